@@ -1,0 +1,127 @@
+#!/usr/bin/env python
+"""Execute course notebooks in place, deterministically, with their widget state stored.
+
+Usage (from the repository root)::
+
+    .venv/bin/python scripts/execute_notebooks.py notebooks/01-manipulator-jacobian.ipynb
+    .venv/bin/python scripts/execute_notebooks.py --build notebooks/0[1-3]*.ipynb   # rebuild from source first
+    .venv/bin/python scripts/execute_notebooks.py --all --build                      # every notebook
+
+``--build`` first regenerates a notebook from its builder ``scripts/notebook_src/<stem>.py``
+(which defines ``build() -> nbformat.NotebookNode``), when that builder exists.
+
+What makes the stored outputs reproducible:
+
+* the kernel runs with ``MPLBACKEND=Agg`` and ``PYTHONHASHSEED=0`` (set before it starts);
+* the kernelspec metadata is set to ``python3`` (the name nbval's ``--nbval-current-env``
+  and myst-nb expect) and cell timing metadata is not recorded;
+* the working directory of the kernel is the notebook's folder;
+* widget state is stored (``store_widget_state=True``) so the static HTML shows the widgets.
+
+Notebooks must seed their own random numbers and end plot cells with ``;`` or ``plt.show()``.
+Exits 1 if a notebook fails or takes longer than ``--budget`` seconds (default 30).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import runpy
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+SRC = ROOT / "scripts" / "notebook_src"
+KERNELSPEC = {"name": "python3", "display_name": "Python 3 (ipykernel)", "language": "python"}
+
+
+def build(path: Path) -> bool:
+    """Regenerate ``path`` from ``scripts/notebook_src/<stem>.py``; False if there is no builder."""
+    builder = SRC / f"{path.stem}.py"
+    if not builder.exists():
+        return False
+    import nbformat
+
+    if str(SRC) not in sys.path:  # so builders can ``from _nb import md, code, notebook``
+        sys.path.insert(0, str(SRC))
+    ns = runpy.run_path(str(builder))
+    nb = ns["build"]()
+    nbformat.validate(nb)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    nbformat.write(nb, str(path))
+    return True
+
+
+def execute(path: Path, timeout: int) -> float:
+    """Execute one notebook in place; return the wall time in seconds."""
+    import nbformat
+    from nbclient import NotebookClient
+
+    nb = nbformat.read(str(path), as_version=4)
+    nb.metadata["kernelspec"] = dict(KERNELSPEC)
+    nb.metadata.setdefault("language_info", {"name": "python"})
+    client = NotebookClient(
+        nb,
+        timeout=timeout,
+        kernel_name="python3",
+        resources={"metadata": {"path": str(path.parent)}},
+        store_widget_state=True,
+        record_timing=False,
+        allow_errors=False,
+    )
+    t0 = time.perf_counter()
+    client.execute()
+    elapsed = time.perf_counter() - t0
+    for cell in nb.cells:  # nothing that varies between runs in metadata
+        cell.metadata.pop("execution", None)
+    nb.metadata.get("language_info", {}).pop("version", None)
+    nbformat.write(nb, str(path))
+    return elapsed
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("notebooks", nargs="*", type=Path, help="notebooks to execute in place")
+    p.add_argument("--all", action="store_true", help="every notebook in notebooks/")
+    p.add_argument("--build", action="store_true", help="regenerate from scripts/notebook_src/ first")
+    p.add_argument("--timeout", type=int, default=120, help="per-cell timeout in seconds (default 120)")
+    p.add_argument("--budget", type=float, default=30.0, help="max seconds per notebook (default 30)")
+    p.add_argument("--times", type=Path, help="write {notebook: seconds} as JSON here")
+    args = p.parse_args(argv)
+
+    paths = list(args.notebooks)
+    if args.all:
+        paths += sorted((ROOT / "notebooks").glob("*.ipynb"))
+    if args.build and not paths:
+        paths = [ROOT / "notebooks" / f"{b.stem}.ipynb" for b in sorted(SRC.glob("[0-9]*.py"))]
+    if not paths:
+        p.error("no notebooks given (name them, or use --all)")
+
+    os.environ["MPLBACKEND"] = "Agg"
+    os.environ["PYTHONHASHSEED"] = "0"
+    os.environ.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")
+
+    status, times = 0, {}
+    for path in paths:
+        path = path.resolve()
+        if args.build and build(path):
+            print(f"built    {path.relative_to(ROOT)}")
+        try:
+            t = execute(path, args.timeout)
+        except Exception as exc:  # report and go on with the others
+            print(f"FAILED   {path.relative_to(ROOT)}: {type(exc).__name__}: {exc}"[:2000], file=sys.stderr)
+            status = 1
+            continue
+        times[path.name] = round(t, 2)
+        flag = "" if t <= args.budget else f"  (over the {args.budget:g} s budget)"
+        if flag:
+            status = 1
+        print(f"executed {path.relative_to(ROOT)} in {t:.1f} s{flag}")
+    if args.times:
+        args.times.write_text(json.dumps(times, indent=1) + "\n")
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())
