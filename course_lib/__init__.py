@@ -1,0 +1,58 @@
+"""course_lib: the helper library of the robocourse course on velocity kinematics.
+
+Import it as ``import course_lib as cl``. Units are SI and radians; Jacobian rows are
+[vx, vy, vz, wx, wy, wz]; DH is standard DH, A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i).
+"""
+from __future__ import annotations
+
+import math as _math
+
+from . import robots
+from .arm import DHRow, SerialArm, SymbolicArm
+from .display import show, tex
+from .errors import SingularityError
+from .ik import (
+    IKResult,
+    RepeatabilityMap,
+    Trajectory,
+    ik_planar_3r,
+    ikine,
+    integrate_then_ik,
+    repeatability_map,
+    resolved_rate,
+    wrap_angle,
+)
+from .inverse import condition_number, joint_velocities, manipulability
+from .reduced import change_frame, reduce
+from .repeatability import Repeatability, repeatability, sign_combinations
+from .singularities import classify_singularity, det_factors, wrist_decoupling
+
+#: pi as a float (DH rows such as ``"alpha": cl.pi / 2`` are recognised as exact multiples of 90deg)
+pi = _math.pi
+
+
+def deg2rad(x):
+    """Degrees to radians (numbers or arrays)."""
+    import numpy as _np
+
+    return _np.radians(x)
+
+
+def rad2deg(x):
+    """Radians to degrees (numbers or arrays)."""
+    import numpy as _np
+
+    return _np.degrees(x)
+
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "robots", "DHRow", "SerialArm", "SymbolicArm", "SingularityError",
+    "reduce", "change_frame", "repeatability", "Repeatability", "sign_combinations",
+    "joint_velocities", "manipulability", "condition_number",
+    "det_factors", "wrist_decoupling", "classify_singularity",
+    "ik_planar_3r", "repeatability_map", "RepeatabilityMap", "ikine", "IKResult",
+    "resolved_rate", "integrate_then_ik", "Trajectory", "wrap_angle",
+    "tex", "show", "pi", "deg2rad", "rad2deg",
+]

@@ -1,0 +1,69 @@
+"""The ``robocourse`` command line.
+
+Each subcommand lives in its own module, which provides two functions:
+
+``add_arguments(parser)``
+    adds the subcommand's options to an :class:`argparse.ArgumentParser`;
+``run(args) -> int``
+    does the work and returns the exit status.
+
+A subcommand whose module is not part of this installation is not offered.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+#: subcommand -> (module, one-line help)
+SUBCOMMANDS = {
+    "lab": ("course_lib.lab", "open the course in JupyterLab"),
+    "notes": ("course_lib.notes", "build the rendered HTML course notes (offline)"),
+    "exercises": ("course_lib.authoring", "regenerate exercises/ from solutions/"),
+    "grade": ("course_lib.grading", "grade submitted exercise notebooks with nbval"),
+}
+
+
+def _available():
+    found = {}
+    for name, (module, help_text) in SUBCOMMANDS.items():
+        try:
+            mod = importlib.import_module(module)
+        except ModuleNotFoundError as exc:
+            if exc.name == module:
+                continue
+            raise
+        if hasattr(mod, "add_arguments") and hasattr(mod, "run"):
+            found[name] = (mod, help_text)
+    return found
+
+
+def build_parser(available=None):
+    available = _available() if available is None else available
+    parser = argparse.ArgumentParser(
+        prog="robocourse",
+        description="robocourse: velocity kinematics of robot manipulators, as a Jupyter course.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name, (mod, help_text) in available.items():
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        mod.add_arguments(p)
+        p.set_defaults(_run=mod.run)
+    return parser
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "_run", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args._run(args) or 0)
+    except KeyboardInterrupt:
+        print("robocourse: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

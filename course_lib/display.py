@@ -1,0 +1,83 @@
+r"""Sympy results in the chapter's notation: C_1 for cos(theta1), S_{12} for sin(theta1 + theta2).
+
+>>> import sympy as sp
+>>> t1, t2, a1 = sp.symbols("theta1 theta2 a1")
+>>> tex(a1 * sp.cos(t1) + sp.sin(t1 + t2))
+'a_{1} C_{1} + S_{12}'
+"""
+from __future__ import annotations
+
+import re
+
+import sympy as sp
+from sympy.printing.latex import LatexPrinter
+
+__all__ = ["tex", "show", "ChapterLatexPrinter"]
+
+_JOINT = re.compile(r"^(?:theta|q)_?(\d+)$")
+
+
+def _joint_index(symbol):
+    m = _JOINT.match(symbol.name)
+    return m.group(1) if m else None
+
+
+def _angle_subscript(arg):
+    """'12' for theta1 + theta2 (each joint once, coefficient +1), else None."""
+    terms = sp.Add.make_args(arg)
+    indices = []
+    for t in terms:
+        if not isinstance(t, sp.Symbol):
+            return None
+        idx = _joint_index(t)
+        if idx is None:
+            return None
+        indices.append(idx)
+    if len(set(indices)) != len(indices):
+        return None
+    indices.sort(key=int)
+    return "".join(indices) if all(len(i) == 1 for i in indices) else ",".join(indices)
+
+
+class ChapterLatexPrinter(LatexPrinter):
+    """LaTeX with the chapter's shorthand for sines and cosines of joint angles."""
+
+    def _trig(self, letter, expr, exp):
+        sub = _angle_subscript(expr.args[0])
+        if sub is None:
+            return None
+        out = f"{letter}_{{{sub}}}"
+        return f"{out}^{{{exp}}}" if exp is not None else out
+
+    def _print_cos(self, expr, exp=None):
+        return self._trig("C", expr, exp) or super()._print_Function(expr, exp)
+
+    def _print_sin(self, expr, exp=None):
+        return self._trig("S", expr, exp) or super()._print_Function(expr, exp)
+
+
+def tex(expr, **settings):
+    """LaTeX of a sympy expression or Matrix in the chapter's notation (C_1, S_{12}, C_{123})."""
+    settings.setdefault("mat_delim", "")
+    settings.setdefault("mat_str", "bmatrix")
+    return ChapterLatexPrinter(settings).doprint(sp.sympify(expr))
+
+
+class _Math:
+    def __init__(self, latex):
+        self.latex = latex
+
+    def _repr_latex_(self):
+        return f"$\\displaystyle {self.latex}$"
+
+    def __repr__(self):
+        return self.latex
+
+
+def show(expr, lhs=None):
+    """An object that Jupyter displays as the equation ``lhs = expr`` in the chapter's notation.
+
+    ``lhs`` is LaTeX (e.g. ``"{}^{0}T_{3}"``).
+    """
+    body = tex(expr)
+    return _Math(f"{lhs} = {body}" if lhs else body)

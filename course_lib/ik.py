@@ -1,0 +1,327 @@
+"""Inverse kinematics and motion: the closed-form planar 3R solution (for Example 3.2(b)), a
+general numerical solver, and the resolved-rate scheme of Section 3.6.
+
+>>> import numpy as np, course_lib as cl
+>>> q = cl.ik_planar_3r(0.3, 0.6, np.pi / 2, 0.5, 0.5, 0.1)   # elbow down: theta2 > 0
+>>> bool(q[1] > 0), cl.robots.planar_3r(0.5, 0.5, 0.1).fkine(q)[:2, 3].round(6).tolist()
+(True, [0.3, 0.6])
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._validate import as_float_array, check_finite, joint_values
+from .inverse import joint_velocities
+from .reduced import reduce
+
+__all__ = [
+    "ik_planar_3r", "repeatability_map", "RepeatabilityMap", "ikine", "IKResult",
+    "resolved_rate", "integrate_then_ik", "Trajectory", "rotation_from_vector", "wrap_angle",
+]
+
+
+def wrap_angle(a):
+    """Angles wrapped to (-pi, pi]."""
+    return np.pi - np.mod(np.pi - np.asarray(a, dtype=float), 2 * np.pi)
+
+
+def ik_planar_3r(x, y, phi, a1, a2, a3, elbow="down"):
+    """Joint angles of the planar 3R arm that put the tool at (x, y) with orientation phi.
+
+    Vectorised over x, y (and phi): returns an array of shape ``broadcast(x, y, phi).shape + (3,)``
+    with NaN where the point can't be reached. ``elbow="down"`` is the branch theta2 > 0 (the
+    chapter's choice for Figures 3.2 and 3.3), ``"up"`` the branch theta2 < 0.
+    """
+    if elbow not in ("down", "up"):
+        raise ValueError(f"elbow must be 'down' (theta2 > 0) or 'up' (theta2 < 0), got {elbow!r}")
+    x, y, phi = np.broadcast_arrays(*(as_float_array(v, name) for v, name in ((x, "x"), (y, "y"), (phi, "phi"))))
+    for v, name in ((x, "x"), (y, "y"), (phi, "phi")):
+        check_finite(v, name)
+    a1, a2, a3 = (float(v) for v in (a1, a2, a3))
+    if a1 <= 0 or a2 <= 0 or a3 < 0:
+        raise ValueError("link lengths must be positive (a3 may be 0)")
+    xw = x - a3 * np.cos(phi)
+    yw = y - a3 * np.sin(phi)
+    c2 = (xw ** 2 + yw ** 2 - a1 ** 2 - a2 ** 2) / (2 * a1 * a2)
+    reachable = np.abs(c2) <= 1 + 1e-12
+    c2 = np.clip(c2, -1.0, 1.0)
+    s2 = np.sqrt(1 - c2 ** 2) * (1 if elbow == "down" else -1)
+    t2 = np.arctan2(s2, c2)
+    t1 = np.arctan2(yw, xw) - np.arctan2(a2 * s2, a1 + a2 * c2)
+    t3 = phi - t1 - t2
+    q = np.stack([wrap_angle(t1), t2, wrap_angle(t3)], axis=-1)
+    q[~reachable] = np.nan
+    return q
+
+
+@dataclass(frozen=True)
+class RepeatabilityMap:
+    """Predicted repeatability over tool positions (Example 3.2(b)); NaN where unreachable."""
+
+    x: np.ndarray
+    y: np.ndarray
+    phi: float
+    elbow: str
+    q: np.ndarray
+    ex: np.ndarray
+    ey: np.ndarray
+    erz: np.ndarray
+
+    @property
+    def reachable(self):
+        return ~np.isnan(self.ex)
+
+
+def _planar_3r_lengths(arm):
+    if arm.joint_types != "RRR" or any(abs(float(r.alpha)) > 1e-12 for r in arm.rows) \
+            or any(abs(float(r.d)) > 1e-12 or abs(float(r.offset)) > 1e-12 for r in arm.rows):
+        raise ValueError(f"repeatability_map needs a planar 3R arm (cl.robots.planar_3r(...)), got {arm.name}")
+    return [float(r.a) for r in arm.rows]
+
+
+def repeatability_map(arm, x, y, phi, joint_errors, elbow="down", chunk=65536):
+    """e_x, e_y, e_rz bounds (3.16)-(3.18) at tool positions (x, y) with orientation phi.
+
+    Inverse kinematics by :func:`ik_planar_3r`, then J and the exact worst case
+    sum_j |J_kj| |e_j| at every reachable point, in batches of ``chunk`` points.
+    """
+    a1, a2, a3 = _planar_3r_lengths(arm)
+    e = as_float_array(joint_errors, "joint_errors")
+    e = np.abs(np.full(3, float(e)) if e.ndim == 0 else e)
+    if e.shape != (3,):
+        raise ValueError(f"joint_errors must be one value or three, got shape {e.shape}")
+    q = ik_planar_3r(x, y, phi, a1, a2, a3, elbow=elbow)
+    shape = q.shape[:-1]
+    flat = q.reshape(-1, 3)
+    out = np.full((flat.shape[0], 3), np.nan)
+    ok = np.flatnonzero(~np.isnan(flat[:, 0]))
+    for start in range(0, ok.size, chunk):
+        idx = ok[start:start + chunk]
+        J = reduce(arm.jacobian(flat[idx]), "planar")
+        out[idx] = np.abs(J) @ e
+    out = out.reshape(shape + (3,))
+    xb, yb = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+    return RepeatabilityMap(xb, yb, float(np.asarray(phi).flat[0]), elbow, q, out[..., 0], out[..., 1], out[..., 2])
+
+
+# ---------------------------------------------------------------------------------------------
+# numerical inverse kinematics
+
+
+def rotation_from_vector(w):
+    """The rotation exp([w]x) (Rodrigues): about the axis w/|w| by the angle |w|."""
+    w = np.asarray(w, dtype=float)
+    th = np.linalg.norm(w)
+    if th < 1e-12:
+        K = _skew(w)
+        return np.eye(3) + K
+    k = w / th
+    K = _skew(k)
+    return np.eye(3) + np.sin(th) * K + (1 - np.cos(th)) * (K @ K)
+
+
+def _skew(w):
+    return np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+
+
+def rotation_error(R_target, R):
+    """A rotation vector e with exp([e]x) R = R_target (base frame)."""
+    Re = R_target @ R.T
+    cos = np.clip((np.trace(Re) - 1) / 2, -1.0, 1.0)
+    angle = np.arccos(cos)
+    v = np.array([Re[2, 1] - Re[1, 2], Re[0, 2] - Re[2, 0], Re[1, 0] - Re[0, 1]])
+    if angle < 1e-9:
+        return v / 2
+    if np.pi - angle < 1e-6:
+        # near 180 degrees: axis from the symmetric part
+        M = (Re + np.eye(3)) / 2
+        axis = np.sqrt(np.clip(np.diag(M), 0, None))
+        i = int(np.argmax(axis))
+        axis = M[:, i] / np.sqrt(M[i, i])
+        return angle * axis / np.linalg.norm(axis)
+    return angle / (2 * np.sin(angle)) * v
+
+
+def _task_error(arm, q, target, task, k):
+    T = arm.transforms(q)[k]
+    if task == "xy":
+        return target - T[:2, 3]
+    if task == "position":
+        return target - T[:3, 3]
+    if task == "planar":
+        phi = np.arctan2(T[1, 0], T[0, 0])
+        return np.array([target[0] - T[0, 3], target[1] - T[1, 3], wrap_angle(target[2] - phi)])
+    return np.concatenate([target[:3, 3] - T[:3, 3], rotation_error(target[:3, :3], T[:3, :3])])
+
+
+_TASK_ROWS = {"xy": [0, 1], "planar": [0, 1, 5], "position": [0, 1, 2], "pose": list(range(6))}
+
+
+def _ik_task(arm, target, q0, task, k, iterations=200, tol=1e-10, lam0=1e-3):
+    """Levenberg-Marquardt on the task error; returns (q, |error|)."""
+    q = np.array(q0, dtype=float)
+    rows = _TASK_ROWS[task]
+    e = _task_error(arm, q, target, task, k)
+    err = float(np.linalg.norm(e))
+    lam = lam0
+    for _ in range(iterations):
+        if err < tol:
+            break
+        J = arm.jacobian(q, point=k)[rows, :]
+        A = J.T @ J + lam * np.eye(arm.n)
+        dq = np.linalg.solve(A, J.T @ e)
+        q_new = q + dq
+        revolute = np.array([t == "R" for t in arm.joint_types])
+        q_new[revolute] = wrap_angle(q_new[revolute])
+        e_new = _task_error(arm, q_new, target, task, k)
+        err_new = float(np.linalg.norm(e_new))
+        if err_new < err:
+            q, e, err = q_new, e_new, err_new
+            lam = max(lam / 3, 1e-9)
+        else:
+            lam = min(lam * 4, 1e6)
+            if lam >= 1e6:
+                break
+    return q, err
+
+
+@dataclass(frozen=True)
+class IKResult:
+    q: np.ndarray
+    success: bool
+    iterations: int
+    residual: float
+
+
+def ikine(arm, target, q0=None, point=None, tol=1e-9, iterations=200, restarts=5, seed=0):
+    """Numerical inverse kinematics by damped least squares (Levenberg-Marquardt).
+
+    ``target`` is a 4x4 pose (6 task coordinates, n >= 6 joints), a position 3-vector, or for a
+    planar arm [x, y, phi] / [x, y]. Starts at ``q0`` (zeros by default), then from ``restarts``
+    seeded random configurations if that fails. Returns :class:`IKResult`.
+    """
+    T = as_float_array(target, "target")
+    check_finite(T, "target")
+    k = arm.n if point is None else arm._point(point)
+    if T.shape == (4, 4):
+        task = "pose"
+    elif T.shape == (3,):
+        from .singularities import _task
+
+        kind, _ = _task(arm, np.zeros(arm.n))
+        task = "planar" if kind == "planar" else "position"
+    elif T.shape == (2,):
+        task = "xy"
+    else:
+        raise ValueError(f"target must be a 4x4 pose, a 3-vector or a 2-vector, got shape {T.shape}")
+    rows = len(_TASK_ROWS[task])
+    if rows > arm.n:
+        raise ValueError(f"{arm.name} has {arm.n} joints; it can't reach a target with {rows} coordinates in general")
+    q0 = np.zeros(arm.n) if q0 is None else joint_values(q0, arm, allow_batch=False)[0]
+    rng = np.random.default_rng(seed)
+    best = None
+    total = 0
+    for attempt in range(restarts + 1):
+        start = q0 if attempt == 0 else rng.uniform(-np.pi, np.pi, arm.n)
+        q, err = _ik_task(arm, T, start, task, k, iterations=iterations, tol=tol)
+        total += 1
+        if best is None or err < best[1]:
+            best = (q, err)
+        if err < max(tol, 1e-8) * 10:
+            break
+    q, err = best
+    return IKResult(q=q, success=bool(err < 1e-6), iterations=total, residual=float(err))
+
+
+# ---------------------------------------------------------------------------------------------
+# Section 3.6: resolved-rate motion
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A simulated motion: times (K,), joint values (K, n), joint velocities (K-1, n) and task
+    values x (K, m) (tool position, plus phi for a planar [vx, vy, wz] task)."""
+
+    t: np.ndarray
+    q: np.ndarray
+    qdot: np.ndarray
+    x: np.ndarray
+
+
+def _task_rows(arm, rows, v):
+    if rows is not None:
+        return rows
+    m = np.asarray(v).shape[0] if not callable(v) else None
+    if m == 6:
+        return "full"
+    if m == 2:
+        return "xy"
+    if m == 3:
+        from .singularities import _task
+
+        kind, _ = _task(arm, np.zeros(arm.n))
+        return "planar" if kind == "planar" else "position"
+    raise ValueError("give rows= ('planar', 'position', 'xy' or 'full') for a velocity function")
+
+
+def _task_x(arm, T, rows):
+    p = T[:3, 3]
+    if rows == "planar":
+        return np.array([p[0], p[1], np.arctan2(T[1, 0], T[0, 0])])
+    if rows == "xy":
+        return p[:2].copy()
+    return p.copy()
+
+
+def resolved_rate(arm, q0, v, dt, steps, damping=None, rows=None):
+    """Resolved-rate motion: at every step qdot = J(q)^-1 v, q <- q + qdot dt (Euler).
+
+    ``v`` is a constant task velocity or a function ``v(t, q)``. ``rows`` picks the controlled
+    rows of J ("planar", "position", "xy", "full"). Without ``damping`` a singular J raises
+    :class:`SingularityError` (with the step); with it, damped least squares is used.
+    """
+    from .errors import SingularityError
+
+    q = joint_values(q0, arm, allow_batch=False)[0].copy()
+    dt = float(dt)
+    steps = int(steps)
+    if not np.isfinite(dt) or dt <= 0:
+        raise ValueError(f"dt must be a positive time step in seconds, got {dt}")
+    if steps < 1:
+        raise ValueError("steps must be at least 1")
+    rows = _task_rows(arm, rows, v)
+    qs, qdots, xs = [q.copy()], [], [_task_x(arm, arm.fkine(q), rows)]
+    for i in range(steps):
+        t = i * dt
+        vi = np.asarray(v(t, q) if callable(v) else v, dtype=float)
+        J = reduce(arm.jacobian(q), rows)
+        try:
+            qdot = joint_velocities(J, vi, damping=damping, q=q)
+        except SingularityError as exc:
+            raise SingularityError(f"step {i} (t = {t:.4g} s): {exc}", det=exc.det, cond=exc.cond, q=q) from None
+        q = q + qdot * dt
+        qs.append(q.copy())
+        qdots.append(qdot)
+        xs.append(_task_x(arm, arm.fkine(q), rows))
+    return Trajectory(t=np.arange(steps + 1) * dt, q=np.array(qs), qdot=np.array(qdots), x=np.array(xs))
+
+
+def integrate_then_ik(arm, q0, v, dt, steps, rows=None):
+    """Section 3.6's first alternative: integrate the desired tool velocity into desired task
+    positions, then solve the inverse kinematics at each step (numerically, warm-started)."""
+    q = joint_values(q0, arm, allow_batch=False)[0].copy()
+    rows = _task_rows(arm, rows, v)
+    x = _task_x(arm, arm.fkine(q), rows)
+    qs, xs = [q.copy()], [x.copy()]
+    for i in range(steps):
+        t = i * dt
+        vi = np.asarray(v(t, q) if callable(v) else v, dtype=float)
+        x = x + vi * dt
+        task = {"planar": "planar", "xy": "xy", "position": "position"}.get(rows, "position")
+        q, _ = _ik_task(arm, x, q, task, arm.n, iterations=50)
+        qs.append(q.copy())
+        xs.append(_task_x(arm, arm.fkine(q), rows))
+    qs = np.array(qs)
+    return Trajectory(t=np.arange(steps + 1) * dt, q=qs, qdot=np.diff(qs, axis=0) / dt, x=np.array(xs))

@@ -1,0 +1,102 @@
+"""The inverse velocity problem (eqs. 3.23, 3.24, 3.28) and measures of nearness to a singularity.
+
+>>> import numpy as np, course_lib as cl
+>>> arm = cl.robots.planar_rr(0.5, 0.5)
+>>> J = cl.reduce(arm.jacobian(np.radians([45, -90])), "xy")
+>>> cl.joint_velocities(J, [1.0, 0.0]).round(5)
+array([-1.41421,  2.82843])
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ._validate import as_float_array, check_finite, matrix
+from .errors import SingularityError
+
+__all__ = ["joint_velocities", "manipulability", "condition_number", "COND_LIMIT"]
+
+#: J with a larger condition number is treated as singular by :func:`joint_velocities`
+COND_LIMIT = 1e6
+
+
+def condition_number(J):
+    """sigma_max / sigma_min of J (inf when J loses rank). Batch (N, m, n) gives (N,)."""
+    arr = as_float_array(J, "J")
+    if arr.ndim not in (2, 3):
+        raise ValueError(f"J must be (m, n) or a batch (N, m, n), got shape {arr.shape}")
+    check_finite(arr, "J")
+    s = np.linalg.svd(arr, compute_uv=False)
+    with np.errstate(divide="ignore"):
+        smax = s[..., 0]
+        smin = s[..., -1]
+        out = np.where(smin > smax * 1e-300, smax / np.where(smin == 0, 1, smin), np.inf)
+    full_rank_possible = min(arr.shape[-2:])
+    if full_rank_possible == 0:
+        raise ValueError("J is empty")
+    return float(out) if arr.ndim == 2 else out
+
+
+def manipulability(J):
+    """Yoshikawa's measure sqrt(det(J J^T)); equals |det J| for square J. Batch aware."""
+    arr = as_float_array(J, "J")
+    if arr.ndim not in (2, 3):
+        raise ValueError(f"J must be (m, n) or a batch (N, m, n), got shape {arr.shape}")
+    check_finite(arr, "J")
+    JJt = arr @ np.swapaxes(arr, -1, -2)
+    d = np.linalg.det(JJt)
+    out = np.sqrt(np.clip(d, 0.0, None))
+    return float(out) if arr.ndim == 2 else out
+
+
+def joint_velocities(J, v, damping=None, q=None, cond_limit=COND_LIMIT):
+    """Solve J qdot = v for the joint velocities (the inverse velocity problem, eq. 3.24).
+
+    * square J: ``qdot = J^-1 v`` (3.24, 3.28);
+    * non-square J: least squares (more rows than joints) or the minimum-norm solution (more
+      joints than rows), i.e. the pseudo-inverse (errata item 9);
+    * ``damping=lam``: damped least squares ``qdot = J^T (J J^T + lam^2 I)^-1 v``, which stays
+      finite at a singularity at the price of a tracking error.
+
+    Raises :class:`SingularityError` (naming det J, the condition number and q when given) when J
+    is singular or its condition number exceeds ``cond_limit``, unless ``damping`` is given.
+    """
+    J = matrix(J, "J")
+    m, n = J.shape
+    v = as_float_array(v, "v")
+    if v.ndim != 1 or v.shape[0] != m:
+        raise ValueError(
+            f"v must have one entry per row of J: J is {m}x{n}, so v needs {m} entries, got shape {v.shape}"
+        )
+    check_finite(v, "v")
+    if damping is not None:
+        lam = float(damping)
+        if not np.isfinite(lam) or lam < 0:
+            raise ValueError(f"damping must be a non-negative number, got {damping!r}")
+        if lam > 0:
+            return J.T @ np.linalg.solve(J @ J.T + (lam ** 2) * np.eye(m), v)
+    cond = condition_number(J)
+    if not np.isfinite(cond) or cond > cond_limit:
+        _raise(J, q, cond_limit, cond)
+    if m == n:
+        return np.linalg.solve(J, v)
+    return np.linalg.lstsq(J, v, rcond=None)[0]
+
+
+def _raise(J, q, cond_limit, cond=None):
+    cond = condition_number(J) if cond is None else cond
+    m, n = J.shape
+    det = float(np.linalg.det(J)) if m == n else None
+    parts = []
+    if det is not None:
+        parts.append(f"det J = {det:.3g}")
+    parts.append(f"condition number {cond:.3g}" + (f" > {cond_limit:.0e}" if np.isfinite(cond) else ""))
+    where = ""
+    if q is not None:
+        qa = np.asarray(q, dtype=float).reshape(-1)
+        where = " at q = [" + ", ".join(f"{x:.4g}" for x in qa) + "] rad"
+    raise SingularityError(
+        f"J is singular or nearly so{where} ({', '.join(parts)}): the joint velocities would be "
+        f"unbounded; move away from the singular configuration or pass damping=... for damped "
+        f"least squares",
+        det=det, cond=float(cond), q=q,
+    )

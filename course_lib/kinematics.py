@@ -1,0 +1,214 @@
+"""The one definition of the kinematics, shared by the numeric and the symbolic arm.
+
+Standard DH: ``A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)``.
+
+The chain is written once, in terms of "scalars" that may be Python floats, numpy arrays (one
+entry per configuration of a batch) or sympy expressions. Only ``+``, ``*``, ``sin`` and ``cos``
+are used, so the same code serves all three; the caller picks ``sin``/``cos`` through a
+:class:`Backend`.
+
+Two ideas keep both the numbers and the formulas lean:
+
+* consecutive rotations about the same z axis are merged before any product is formed
+  (``Rz(theta_1) Rx(0) Rz(theta_2) = Rz(theta_1 + theta_2)``), so a planar arm's rotation is
+  ``Rz(theta_1 + theta_2 + theta_3)`` and sympy writes ``cos(theta1 + theta2)`` directly, the
+  chapter's ``C_{12}``, with no trigonometric simplification;
+* exact zeros and ones (``cos 90deg`` for instance) are kept as Python ints and short-circuit the
+  arithmetic, so a twist of +-90deg costs nothing and leaves no ``6e-17`` behind.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+__all__ = ["Backend", "NUMPY", "MATH", "SYMPY", "chain", "geometric_columns"]
+
+
+@dataclass(frozen=True)
+class Backend:
+    """The two functions the chain needs, and a name for messages."""
+
+    name: str
+    sin: Callable
+    cos: Callable
+
+
+def _numpy_backend():
+    import numpy as np
+
+    return Backend("numpy", np.sin, np.cos)
+
+
+def _sympy_backend():
+    import sympy as sp
+
+    return Backend("sympy", sp.sin, sp.cos)
+
+
+NUMPY = _numpy_backend()
+MATH = Backend("math", math.sin, math.cos)
+SYMPY = _sympy_backend()
+
+_PLAIN = (int, float)
+
+
+def _is_const(x, value):
+    return type(x) in _PLAIN and x == value
+
+
+def mul(x, y):
+    """x * y, short-circuiting exact Python 0, 1 and -1."""
+    if type(x) in _PLAIN:
+        if x == 0:
+            return 0
+        if x == 1:
+            return y
+        if x == -1:
+            return neg(y)
+    if type(y) in _PLAIN:
+        if y == 0:
+            return 0
+        if y == 1:
+            return x
+        if y == -1:
+            return neg(x)
+    return x * y
+
+
+def add(x, y):
+    """x + y, short-circuiting exact Python zeros."""
+    if _is_const(x, 0):
+        return y
+    if _is_const(y, 0):
+        return x
+    return x + y
+
+
+def sub(x, y):
+    return add(x, neg(y))
+
+
+def neg(x):
+    if _is_const(x, 0):
+        return 0
+    return -x
+
+
+def _rotate_z(cols, c, s):
+    """cols @ Rz: columns (x, y, z) -> (x c + y s, -x s + y c, z)."""
+    x, y, z = cols
+    nx = [add(mul(xi, c), mul(yi, s)) for xi, yi in zip(x, y)]
+    ny = [sub(mul(yi, c), mul(xi, s)) for xi, yi in zip(x, y)]
+    return [nx, ny, z]
+
+
+def _rotate_x(cols, c, s):
+    """cols @ Rx: columns (x, y, z) -> (x, y c + z s, -y s + z c)."""
+    x, y, z = cols
+    ny = [add(mul(yi, c), mul(zi, s)) for yi, zi in zip(y, z)]
+    nz = [sub(mul(zi, c), mul(yi, s)) for yi, zi in zip(y, z)]
+    return [x, ny, nz]
+
+
+def chain(rows, backend, frames=True):
+    """Walk the DH chain.
+
+    Parameters
+    ----------
+    rows : sequence of (theta, d, a, alpha_cs)
+        Per joint the actual ``theta`` and ``d`` (joint variable already placed and offset
+        added) and ``a``; ``alpha_cs`` is ``(cos alpha, sin alpha)`` with exact 0/+-1 kept as
+        ints.
+    backend : Backend
+    frames : bool
+        If true, also return every intermediate frame.
+
+    Returns
+    -------
+    list of (cols, p)
+        For frame 0..n (or only frame n when ``frames`` is false): the rotation ``0R_i`` as a
+        list of its three columns (x_i, y_i, z_i, each a list of three scalars) and the origin
+        ``p`` (three scalars).
+    """
+    cols = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]  # accumulated rotation up to the last Rx
+    angle = 0  # pending rotation about the current z axis, not yet multiplied in
+    p = [0, 0, 0]
+    out = [([c[:] for c in cols], p[:])] if frames else []
+    for theta, d, a, (ca, sa) in rows:
+        angle = add(angle, theta)
+        # Tz(d): along the current z axis, which the pending Rz does not change
+        if not _is_const(d, 0):
+            p = [add(pi, mul(d, zi)) for pi, zi in zip(p, cols[2])]
+        pending = angle
+        if type(pending) in _PLAIN:
+            c, s = _snap(math.cos(pending)), _snap(math.sin(pending))
+        else:
+            c, s = backend.cos(pending), backend.sin(pending)
+        rz = _rotate_z(cols, c, s)
+        # Tx(a): along the new x axis
+        if not _is_const(a, 0):
+            p = [add(pi, mul(a, xi)) for pi, xi in zip(p, rz[0])]
+        if _is_const(ca, 1) and _is_const(sa, 0):
+            frame_cols = rz  # Rx(0): the z rotation stays pending and merges with the next
+        else:
+            cols = _rotate_x(rz, ca, sa)
+            angle = 0
+            frame_cols = cols
+        if frames:
+            out.append((frame_cols, p[:]))
+    if not frames:
+        out.append((frame_cols if rows else cols, p))
+    return out
+
+
+def _snap(value, tol=1e-12):
+    """Exact 0/+-1 for cos/sin of constant multiples of 90 degrees."""
+    for exact in (0, 1, -1):
+        if abs(value - exact) < tol:
+            return exact
+    return value
+
+
+def snap_angle_cs(alpha, exact=None):
+    """(cos alpha, sin alpha) with exact 0/+-1 where alpha is a multiple of 90deg.
+
+    ``exact`` computes cos/sin for non-float (sympy) angles.
+    """
+    if isinstance(alpha, _PLAIN):
+        return _snap(math.cos(alpha)), _snap(math.sin(alpha))
+    return exact(alpha)
+
+
+def cross(u, v):
+    """u x v for 3-lists of scalars."""
+    return [
+        sub(mul(u[1], v[2]), mul(u[2], v[1])),
+        sub(mul(u[2], v[0]), mul(u[0], v[2])),
+        sub(mul(u[0], v[1]), mul(u[1], v[0])),
+    ]
+
+
+def geometric_columns(frames, joint_types, point):
+    """Columns of J from the frames: Schilling's partition (3.7) with dp/dq_i written out.
+
+    For a revolute joint i, ``dp/dq_i = z_{i-1} x (p - o_{i-1})`` and the angular part is
+    ``z_{i-1}``; for a prismatic joint, ``dp/dq_i = z_{i-1}`` and the angular part is zero
+    (zeta_i = 0). ``p`` is the origin of frame ``point``; joints after it do not move that point.
+
+    Returns a list of n columns, each six scalars [vx, vy, vz, wx, wy, wz].
+    """
+    target = frames[point][1]
+    columns = []
+    for i, kind in enumerate(joint_types, start=1):
+        cols, origin = frames[i - 1]
+        z = cols[2]
+        if i > point:
+            lin = [0, 0, 0]
+        elif kind == "R":
+            lin = cross(z, [sub(t, o) for t, o in zip(target, origin)])
+        else:
+            lin = list(z)
+        ang = list(z) if kind == "R" else [0, 0, 0]
+        columns.append(lin + ang)
+    return columns

@@ -1,0 +1,239 @@
+"""Singularities: det J in factored textbook form, the spherical-wrist decoupling (3.29)-(3.31),
+boundary versus interior singularities.
+
+>>> import course_lib as cl
+>>> J11 = cl.robots.elbow().symbolic().jacobian(point=3)[:3, :3]
+>>> det, factors = cl.det_factors(J11)
+>>> det
+-a2*a3*(a2*cos(theta2) + a3*cos(theta2 + theta3))*sin(theta3)
+>>> factors
+[sin(theta3), a2*cos(theta2) + a3*cos(theta2 + theta3)]
+"""
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import sympy as sp
+
+from ._validate import joint_values
+
+__all__ = ["det_factors", "wrist_decoupling", "classify_singularity", "is_joint_symbol"]
+
+_JOINT_NAME = re.compile(r"^(theta|q)_?\d+$")
+
+
+def is_joint_symbol(s, joints=None):
+    """True for a joint variable: in ``joints`` if given, else named theta<i>/q<i>, or the
+    joint symbol of a prismatic joint of an arm built here (d<i> registered by SymbolicArm)."""
+    if joints is not None:
+        return s in joints
+    return bool(_JOINT_NAME.match(s.name)) or s.name in _PRISMATIC_NAMES
+
+
+#: names of prismatic joint symbols handed out by SymbolicArm (d3 for the RRP arm, ...)
+_PRISMATIC_NAMES: set = set()
+
+
+def _joint_set(joints):
+    if joints is None:
+        return None
+    if hasattr(joints, "symbolic"):
+        return set(joints.symbolic().q)
+    return {sp.Symbol(j) if isinstance(j, str) else j for j in joints}
+
+
+def _block_det(M):
+    """det M, using a zero off-diagonal block where there is one (J12 = 0 at the wrist centre)."""
+    n = M.rows
+    for k in range(1, n):
+        if M[:k, k:].is_zero_matrix or M[k:, :k].is_zero_matrix:
+            return _block_det(M[:k, :k]) * _block_det(M[k:, k:])
+    if n == 1:
+        return M[0, 0]
+    return M.det(method="berkowitz")
+
+
+def _tidy_factor(f):
+    g = sp.trigsimp(f)
+    return sp.factor_terms(g)
+
+
+def det_factors(M, joints=None):
+    """``(det, factors)``: det M in factored textbook form and its configuration-dependent factors.
+
+    The determinant keeps its true sign (errata item 7: det J11 of the elbow arm is
+    ``-a2 a3 S3 (a2 C2 + a3 C23)``). ``factors`` lists, once each, the factors that depend on
+    joint variables: their zeros are the singular configurations. ``joints`` (an arm or a list
+    of symbols) says which symbols are joint variables; by default theta<i>, q<i> and the
+    prismatic joint symbols of the arms built by course_lib.
+    """
+    if not isinstance(M, sp.MatrixBase):
+        try:
+            M = sp.Matrix(M)
+        except (TypeError, ValueError, sp.SympifyError):
+            raise ValueError(f"det_factors takes a square sympy Matrix, got {type(M).__name__}") from None
+    if M.rows != M.cols:
+        raise ValueError(f"det_factors needs a square matrix, got {M.rows}x{M.cols}")
+    if M.rows == 0:
+        raise ValueError("det_factors needs a non-empty matrix")
+    joint_set = _joint_set(joints)
+    has_floats = bool(M.atoms(sp.Float))
+    if has_floats:  # exact arithmetic, then back to floats, so no 1e-19 residue survives
+        M = M.applyfunc(lambda e: sp.nsimplify(e, rational=True))
+    raw = _block_det(M)
+    expanded = sp.expand(sp.expand_trig(raw))
+    if expanded == 0:
+        return sp.Integer(0), []
+    coeff, pairs = sp.factor_list(expanded)
+    sign = 1
+    const_factors = []
+    config_factors = []
+    for f, mult in pairs:
+        g = _tidy_factor(f)
+        c, g = g.as_independent(*[s for s in g.free_symbols if is_joint_symbol(s, joint_set)], as_Add=False) \
+            if g.free_symbols else (g, sp.Integer(1))
+        # keep only the joint-dependent part as a factor; its constant part joins the coefficient
+        coeff *= c ** mult
+        if g == 1:
+            continue
+        if g.could_extract_minus_sign():
+            g = -g
+            sign *= (-1) ** mult
+        if any(is_joint_symbol(s, joint_set) for s in g.free_symbols):
+            config_factors.append((g, mult))
+        else:
+            const_factors.append((g, mult))
+    coeff = sign * coeff
+    det = coeff
+    for g, mult in const_factors + config_factors:
+        det = det * g ** mult
+    factors = []
+    for g, _ in config_factors:
+        if g not in factors:
+            factors.append(g)
+    if has_floats:
+        det = sp.nfloat(det)
+        factors = [sp.nfloat(f) for f in factors]
+    return det, factors
+
+
+def wrist_decoupling(arm):
+    """The partition (3.29) of J at the wrist centre of a 6-joint arm with a spherical wrist.
+
+    Returns a dict with the 3x3 blocks ``J11, J12, J21, J22`` (J12 = 0), ``J`` itself,
+    ``det_J11``, ``det_J22`` (factored, see :func:`det_factors`) and their ``factors_J11``,
+    ``factors_J22``. det J = det J11 det J22 (3.30).
+    """
+    sym = arm.symbolic()
+    if sym.n != 6:
+        raise ValueError(f"the decoupling is for 6-joint arms; {sym.name} has {sym.n} joints")
+    if sym.wrist_centre is None:
+        raise ValueError(f"{sym.name} has no wrist centre (arm.wrist_centre is None)")
+    J = sym.jacobian(point=sym.wrist_centre)
+    J11, J12, J21, J22 = J[:3, :3], J[:3, 3:], J[3:, :3], J[3:, 3:]
+    if not J12.applyfunc(sp.simplify).is_zero_matrix:
+        raise ValueError(
+            f"J12 is not zero at frame {sym.wrist_centre}: the wrist axes z3, z4, z5 do not meet at that point"
+        )
+    d11, f11 = det_factors(J11, joints=sym.q)
+    d22, f22 = det_factors(J22, joints=sym.q)
+    return {"J": J, "J11": J11, "J12": J12, "J21": J21, "J22": J22,
+            "det_J11": d11, "det_J22": d22, "factors_J11": f11, "factors_J22": f22}
+
+
+# ---------------------------------------------------------------------------------------------
+# boundary or interior
+
+
+def _task(arm, q):
+    """Pick the task coordinates an arm controls: ('xy' | 'planar' | 'position' | 'pose', point)."""
+    rng = np.random.default_rng(0)
+    samples = np.vstack([q[None, :], rng.uniform(-np.pi, np.pi, (4, arm.n))])
+    for j, t in enumerate(arm.joint_types):
+        if t == "P":
+            samples[1:, j] = rng.uniform(0.1, 1.0, 4)
+    J = arm.jacobian(samples)
+    planar = np.allclose(J[:, [2, 3, 4], :], 0, atol=1e-9)
+    if planar:
+        return ("xy" if arm.n <= 2 else "planar"), arm.n
+    if arm.n <= 3:
+        return "position", arm.n
+    if arm.n == 6:
+        return "pose", arm.n
+    return "position", arm.n
+
+
+def classify_singularity(arm, q, tol=1e-6, point=None):
+    """"boundary", "interior" or ``None`` (not singular) for a numeric arm at configuration q.
+
+    At a singular q the task Jacobian loses rank: there is a direction u of tool motion that no
+    joint velocity produces. The singularity is a workspace *boundary* one if the tool can't
+    get past that point in one of the directions +u, -u at all (the arm is stretched out or
+    folded at the edge of its reach), and an *interior* one if both sides are reachable (the
+    lost direction is only lost to first order, e.g. two joint axes lined up). This is decided
+    numerically by trying to reach the two targets x0 +- eps u with damped least squares from
+    several starting configurations.
+    """
+    from .ik import _ik_task
+
+    q, batched = joint_values(q, arm, allow_batch=False)
+    task, k = _task(arm, q)
+    if point is not None:
+        k = arm._point(point)
+        task = "position"
+    Jt = _task_jacobian(arm, q, task, k)
+    m, n = Jt.shape
+    if m > n:
+        raise ValueError(f"{arm.name} has {n} joints and can't control {m} task coordinates")
+    U, sv, _ = np.linalg.svd(Jt)
+    if sv[-1] > tol * max(sv[0], 1e-12):
+        return None
+    u = U[:, -1]
+    x0 = _task_value(arm, q, task, k)
+    reach = 0.0
+    for (theta, d, a, _, _), qj, row in zip(arm._numeric_rows, q, arm.rows):
+        reach += abs(a) + abs(qj if row.joint == "P" else d)
+    eps = 1e-3 * max(reach, 1e-3)
+    rng = np.random.default_rng(12345)
+    starts = [q + rng.normal(0, 0.2, arm.n) for _ in range(6)]
+    starts += [rng.uniform(-np.pi, np.pi, arm.n) for _ in range(10)]
+    reachable = []
+    for sgn in (1, -1):
+        target = _task_shift(x0, sgn * eps * u, task)
+        ok = False
+        for q0 in starts:
+            _, residual = _ik_task(arm, target, q0, task, k, iterations=300)
+            if residual < 0.02 * eps:
+                ok = True
+                break
+        reachable.append(ok)
+    return "interior" if all(reachable) else "boundary"
+
+
+def _task_jacobian(arm, q, task, k):
+    J = arm.jacobian(q, point=k)
+    rows = {"xy": [0, 1], "planar": [0, 1, 5], "position": [0, 1, 2], "pose": list(range(6))}[task]
+    return J[rows, :]
+
+
+def _task_value(arm, q, task, k):
+    T = arm.transforms(q)[k]
+    if task == "xy":
+        return T[:2, 3].copy()
+    if task == "planar":
+        return np.array([T[0, 3], T[1, 3], np.arctan2(T[1, 0], T[0, 0])])
+    if task == "position":
+        return T[:3, 3].copy()
+    return T  # pose: the 4x4 itself
+
+
+def _task_shift(x0, du, task):
+    if task != "pose":
+        return x0 + du
+    from .ik import rotation_from_vector
+
+    T = x0.copy()
+    T[:3, 3] += du[:3]
+    T[:3, :3] = rotation_from_vector(du[3:]) @ x0[:3, :3]
+    return T
