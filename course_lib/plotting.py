@@ -233,6 +233,11 @@ def draw_arm(arm, q=None, ax=None, *, dims=None, frames=False, frame_scale=None,
         ax.set_ylim(-reach, reach)
         ax.set_zlim(-reach, reach)
         ax.set_box_aspect((1, 1, 1))
+        from matplotlib.ticker import MaxNLocator
+
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+            axis.set_major_locator(MaxNLocator(4))
+        ax.tick_params(labelsize=7)
         ax.set_xlabel("$x_0$ (m)")
         ax.set_ylabel("$y_0$ (m)")
         ax.set_zlabel("$z_0$ (m)")
@@ -263,18 +268,16 @@ def draw_arm(arm, q=None, ax=None, *, dims=None, frames=False, frame_scale=None,
 
 
 def _reach(arm, P):
-    total = None
-    if arm is not None:
-        try:
-            rows = getattr(arm, "dh", None) or getattr(arm, "rows", None)
-            if rows is not None:
-                total = 0.0
-                for r in rows:
-                    get = r.get if isinstance(r, dict) else (lambda k, _r=r: getattr(_r, k, 0.0))
-                    total += abs(float(get("a", 0.0) or 0.0)) + abs(float(get("d", 0.0) or 0.0))
-        except (TypeError, ValueError):
-            total = None
-    if not total:
+    """Half-width of the view: 1.1 x (sum of |a_i| + |d_i| of the arm), or of the drawing."""
+    total = 0.0
+    for r in getattr(arm, "rows", None) or ():
+        for key in ("a", "d"):
+            v = getattr(r, key, None) if not isinstance(r, dict) else r.get(key)
+            try:
+                total += abs(float(v or 0.0))
+            except (TypeError, ValueError):  # a symbol or a joint variable
+                pass
+    if total <= 0.0:
         total = float(np.max(np.linalg.norm(P - P[0], axis=1))) if len(P) > 1 else 1.0
         total = max(total, 1e-3)
     return 1.1 * total
@@ -344,9 +347,9 @@ def _error_table(J, joint_errors):
     J = np.asarray(J, dtype=float)
     e = np.broadcast_to(np.asarray(joint_errors, dtype=float), (J.shape[1],))
     try:
-        from . import repeatability as _rep  # the core's definition when present
+        import course_lib as cl  # the core's definition (eqs. 3.16-3.18) when it is importable
 
-        res = _rep.repeatability(J, e)
+        res = cl.repeatability(J, e)
         return np.asarray(res.signs), np.asarray(res.table), np.asarray(res.bound)
     except (ImportError, AttributeError):
         n = J.shape[1]

@@ -43,3 +43,21 @@ def notebook(cells, title=None):
         nb.metadata["title"] = title
     nbformat.validate(nb)
     return nb
+
+
+def erratum(title: str, body: str):
+    """An erratum box in the HTML-notes convention (/work/team/NOTES_CONVENTIONS.md, section 3).
+
+    ``title`` follows "Erratum: " (name the place, e.g. "equation (3.14)"); ``body`` is markdown
+    saying what the chapter printed and what is right.
+    """
+    return new_markdown_cell(
+        f'<div class="admonition erratum">\n<p class="admonition-title">Erratum: {title}</p>\n\n'
+        f"{_clean(body)}\n\n</div>")
+
+
+def note(title: str, body: str):
+    """A note box, same shape as :func:`erratum`."""
+    return new_markdown_cell(
+        f'<div class="admonition note">\n<p class="admonition-title">{title}</p>\n\n'
+        f"{_clean(body)}\n\n</div>")
