@@ -1,0 +1,40 @@
+/* robocourse notes: make the vendored ipywidgets HTML manager work offline.
+ *
+ * 1. Tell require.js where the manager lives, so the files it loads relative to itself
+ *    (its icon fonts) come from _static/vendor/html-manager/ and not from a CDN or the
+ *    page's folder.
+ * 2. The manager typesets HTMLMath widgets with the MathJax 2 call
+ *    MathJax.Hub.Queue(["Typeset", MathJax.Hub, element]); the site serves MathJax 3, so
+ *    provide that one call on top of MathJax 3's typesetPromise.
+ */
+(function () {
+  "use strict";
+  var me = document.currentScript && document.currentScript.src;
+  if (me && window.require && window.require.config) {
+    var base = me.substring(0, me.lastIndexOf("/")) + "/vendor/html-manager";
+    window.require.config({ paths: { "@jupyter-widgets/html-manager/dist": base } });
+  }
+  function hub() {
+    return {
+      Queue: function (job) {
+        var el = job && job[2];
+        var mj = window.MathJax;
+        if (!el || !mj || !mj.startup || !mj.startup.promise) { return; }
+        mj.startup.promise
+          .then(function () { return mj.typesetPromise ? mj.typesetPromise([el]) : null; })
+          .catch(function (err) { console.warn("robocourse: widget math not typeset", err); });
+      }
+    };
+  }
+  function install() {
+    if (window.MathJax && !window.MathJax.Hub) { window.MathJax.Hub = hub(); }
+  }
+  install();
+  document.addEventListener("DOMContentLoaded", install);
+  var tries = 0;
+  var timer = setInterval(function () {
+    install();
+    tries += 1;
+    if ((window.MathJax && window.MathJax.startup) || tries > 400) { clearInterval(timer); }
+  }, 25);
+})();

@@ -1,0 +1,117 @@
+"""``robocourse lab``: open the course (notebooks/ and exercises/) in JupyterLab.
+
+The course folder is the directory that holds ``notebooks/`` (normally the root of the
+robocourse checkout). It is found, in this order, from ``--course``, the environment
+variable ``ROBOCOURSE_HOME``, the current directory and its parents, and the folder the
+installed (editable) package lives in.
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+__all__ = ["course_root", "lab_command", "add_arguments", "run"]
+
+
+def _is_course(path: Path) -> bool:
+    return (path / "notebooks").is_dir() and (
+        (path / "exercises").is_dir() or (path / "pyproject.toml").is_file()
+    )
+
+
+def course_root(start=None) -> Path:
+    """The course folder (the one that holds ``notebooks/``).
+
+    ``start`` (a path) is checked first and must be a course folder if given.
+    Raises ``FileNotFoundError`` naming the places looked at when there is none.
+    """
+    looked = []
+    if start is not None:
+        path = Path(start).expanduser().resolve()
+        if _is_course(path):
+            return path
+        raise FileNotFoundError(
+            f"{path} is not a robocourse folder (it needs a notebooks/ folder next to "
+            "exercises/ or pyproject.toml)"
+        )
+    candidates = []
+    env = os.environ.get("ROBOCOURSE_HOME")
+    if env:
+        candidates.append(Path(env).expanduser())
+    cwd = Path.cwd().resolve()
+    candidates.extend([cwd, *cwd.parents])
+    candidates.append(Path(__file__).resolve().parents[1])
+    for path in candidates:
+        looked.append(str(path))
+        if _is_course(path):
+            return path.resolve()
+    raise FileNotFoundError(
+        "cannot find the robocourse folder (a folder with notebooks/ and exercises/); "
+        "run from inside it, pass --course DIR or set ROBOCOURSE_HOME. Looked in: "
+        + ", ".join(looked[:6])
+    )
+
+
+def _is_root() -> bool:
+    return hasattr(os, "geteuid") and os.geteuid() == 0
+
+
+def lab_command(root: Path, port=None, no_browser=False, extra=()) -> list[str]:
+    """The ``jupyter lab`` command line that opens the course folder ``root``."""
+    cmd = [sys.executable, "-m", "jupyterlab", f"--ServerApp.root_dir={root}"]
+    if no_browser:
+        cmd.append("--no-browser")
+    if port is not None:
+        port = int(port)
+        if not 0 < port < 65536:
+            raise ValueError(f"--port must be between 1 and 65535, got {port}")
+        cmd.append(f"--port={port}")
+    if _is_root() and "--allow-root" not in extra:
+        cmd.append("--allow-root")
+    cmd.extend(extra)
+    return cmd
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--course", metavar="DIR", default=None,
+                        help="the course folder (default: found from the current directory)")
+    parser.add_argument("--port", type=int, default=None, help="port for the Jupyter server")
+    parser.add_argument("--no-browser", action="store_true",
+                        help="do not open a web browser (print the URL instead)")
+    parser.add_argument("--dry-run", action="store_true",
+                        help="print the jupyter lab command and exit")
+    parser.add_argument("jupyter_args", nargs="*", metavar="JUPYTER_ARG",
+                        help="more options passed to jupyter lab (after --)")
+
+
+def run(args) -> int:
+    try:
+        root = course_root(args.course)
+        cmd = lab_command(root, port=args.port, no_browser=args.no_browser,
+                          extra=tuple(args.jupyter_args or ()))
+    except (FileNotFoundError, ValueError) as exc:
+        print(f"robocourse lab: {exc}", file=sys.stderr)
+        return 2
+    if args.dry_run:
+        print(" ".join(cmd))
+        return 0
+    if shutil.which("jupyter") is None and not _has_jupyterlab():
+        print("robocourse lab: JupyterLab is not installed (pip install jupyterlab)",
+              file=sys.stderr)
+        return 2
+    print(f"robocourse lab: opening {root} (notebooks/ and exercises/) in JupyterLab")
+    try:
+        return subprocess.call(cmd, cwd=root)
+    except KeyboardInterrupt:
+        return 130
+
+
+def _has_jupyterlab() -> bool:
+    try:
+        import jupyterlab  # noqa: F401
+    except ImportError:
+        return False
+    return True

@@ -1,0 +1,124 @@
+"""Sphinx extension used by ``robocourse notes`` (loaded as ``course_lib.notes._ext``).
+
+What it adds to the pages myst-nb makes from the chapter notebooks:
+
+* display math is wrapped the way Jupyter wraps it (``\\[ ... \\]``, never Sphinx's
+  ``split`` environment), so a chapter number written as ``\\tag{3.7}`` renders as
+  ``(3.7)`` exactly as in JupyterLab; each tagged block gets the anchor ``eq-3-7``;
+* a "source notebook" line under each page title, linking the ``.ipynb`` copied next
+  to the page;
+* next to every saved widget, a note that the static copy cannot recompute, with a
+  link to the notebook;
+* the course stylesheet (erratum boxes, the notes above).
+"""
+from __future__ import annotations
+
+import posixpath
+import re
+
+from docutils import nodes
+
+WIDGET_VIEW_MIME = "application/vnd.jupyter.widget-view+json"
+TAG_RE = re.compile(r"\\tag\*?\{([^{}]*)\}")
+_NOWRAP_ENVS = re.compile(
+    r"^\s*\\begin\{(equation|align|alignat|gather|multline|flalign)\*?\}"
+)
+
+
+def tag_anchor(tag: str) -> str:
+    """Anchor id for an equation tag: ``"3.7"`` -> ``"eq-3-7"``.
+
+    >>> tag_anchor("3.7a")
+    'eq-3-7a'
+    """
+    return "eq-" + re.sub(r"[^0-9A-Za-z]+", "-", tag).strip("-").lower()
+
+
+def _fix_math(doctree: nodes.document) -> None:
+    seen: set[str] = set()
+    for node in list(doctree.findall(nodes.math_block)):
+        text = node.astext()
+        for tag in TAG_RE.findall(text):
+            anchor = tag_anchor(tag)
+            if anchor not in seen and anchor not in node["ids"]:
+                node["ids"].append(anchor)
+                seen.add(anchor)
+        if node.get("nowrap") or "\n\n" in text.strip():
+            continue
+        if _NOWRAP_ENVS.match(text):
+            node["nowrap"] = True
+            continue
+        node["nowrap"] = True
+        node.children = [nodes.Text("\\[" + text.strip() + "\\]")]
+
+
+def _notebook_name(env, docname: str) -> str | None:
+    path = env.doc2path(docname, False)
+    path = str(path)
+    if not path.endswith(".ipynb"):
+        return None
+    return posixpath.basename(path.replace("\\", "/"))
+
+
+def _source_line(nb_file: str) -> nodes.paragraph:
+    para = nodes.paragraph(classes=["nb-source-link"])
+    para += nodes.Text("Source notebook: ")
+    ref = nodes.reference("", "", refuri=nb_file, classes=["nb-source"])
+    ref += nodes.literal(nb_file, nb_file)
+    para += ref
+    para += nodes.Text(
+        " (download it, or open the course with robocourse lab to run and change it)."
+    )
+    return para
+
+
+def _widget_note(nb_file: str) -> nodes.container:
+    box = nodes.container(classes=["widget-static-note"])
+    para = nodes.paragraph()
+    para += nodes.strong("", "Static copy. ")
+    para += nodes.Text(
+        "These controls show the values saved when the notebook was run; moving them "
+        "here cannot recompute the plot or the numbers (there is no Python kernel in "
+        "the HTML notes). To explore, open "
+    )
+    ref = nodes.reference("", "", refuri=nb_file, classes=["nb-source"])
+    ref += nodes.literal(nb_file, nb_file)
+    para += ref
+    para += nodes.Text(" in JupyterLab (robocourse lab) and run it.")
+    box += para
+    return box
+
+
+def _add_source_links(doctree: nodes.document, nb_file: str) -> None:
+    section = next(iter(doctree.findall(nodes.section)), None)
+    if section is not None and section.children and isinstance(section[0], nodes.title):
+        section.insert(1, _source_line(nb_file))
+    else:
+        doctree.insert(0, _source_line(nb_file))
+    # one note per cell output block that holds widget views
+    done = set()
+    for raw in list(doctree.findall(nodes.raw)):
+        if WIDGET_VIEW_MIME not in raw.astext():
+            continue
+        holder = raw
+        # climb to the cell container (myst-nb: container.cell > container.cell_output)
+        while holder.parent is not None and "cell" not in holder.parent.get("classes", []):
+            holder = holder.parent
+        if id(holder) in done or holder.parent is None:
+            continue
+        done.add(id(holder))
+        parent = holder.parent
+        parent.insert(parent.index(holder) + 1, _widget_note(nb_file))
+
+
+def on_doctree_read(app, doctree) -> None:
+    _fix_math(doctree)
+    nb_file = _notebook_name(app.env, app.env.docname)
+    if nb_file:
+        _add_source_links(doctree, nb_file)
+
+
+def setup(app):
+    app.connect("doctree-read", on_doctree_read)
+    app.add_css_file("robocourse.css")
+    return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}
