@@ -1,0 +1,46 @@
+"""Checks for the course's exercises: feedback in the notebook, scores for the grader.
+
+In an exercise notebook, each part ends with a check cell::
+
+    from course_lib.checks import check
+    check("ex01.b", lambda: J)
+
+The lambda defers evaluation, so an answer that was never defined reads as "not attempted
+yet". Checks compare *by property*: symbolic answers are evaluated at several random
+configurations that vary every joint and every link length (so any equivalent form passes,
+trig identities included, and a J that is wrong only at some q1 fails); numbers are compared
+within a tolerance; sets of angles modulo 2π; tables in any row order. Common mistakes are
+recognised by building the mistaken answer from the correct one (z_i for z_{i-1}, degrees for
+radians, transposed, one entry with the wrong sign, wrong frame, a missing row, a forgotten
+link length, ...), and the feedback says where an answer is wrong.
+
+Answers may be sympy Matrices or expressions, numpy arrays, nested lists or plain numbers;
+sympy symbols are matched by name (with or without assumptions; ``theta_1``, ``θ1`` and
+``q1`` all mean joint 1's variable).
+
+Grading API (used by :mod:`course_lib.grading`):
+
+- :data:`PARTS` (part id -> :class:`Part` with ``exercise``, ``points``, ``hidden``,
+  ``title``) and :func:`parts_for`;
+- :func:`score` (never raises; plain-float points) -> :class:`CheckResult`;
+- :func:`dump_answer` / :func:`load_answer`: safe JSON, no pickle, no eval.
+
+Hidden parts are parts of their own (``hidden=True``, e.g. ``ex01.d``): their check cell
+(id ``hidden-ex01-d``) is only in ``solutions/``, the grader runs it, its points are added to
+the exercise's total, and its feedback never states the expected answer.
+"""
+from __future__ import annotations
+
+from . import exercises as _exercises  # noqa: F401  (registers the parts)
+from ._core import NOT_ATTEMPTED, PARTS, CheckResult, Part, check, is_blank, parts_for, score
+from ._serial import AnswerError, Unsupported, dump_answer, load_answer
+from .exercises import DATA, EXERCISES
+
+__all__ = ["PARTS", "Part", "CheckResult", "parts_for", "score", "check", "dump_answer",
+           "load_answer", "is_blank", "NOT_ATTEMPTED", "EXERCISES", "DATA", "AnswerError",
+           "Unsupported", "max_points"]
+
+
+def max_points(exercise_id, include_hidden=True):
+    """Total points of an exercise (plain float)."""
+    return float(sum(p.points for p in parts_for(exercise_id) if include_hidden or not p.hidden))

@@ -1,0 +1,607 @@
+"""Comparisons by property, and the detectors of common mistakes.
+
+Every check here takes the student's (already converted) answer and returns an
+:class:`Outcome`: a fraction of the part's points, pass/fail, student-facing lines of feedback
+and stable mistake tags. The checks never look for one frozen array:
+
+* :class:`MatrixCheck` evaluates the expected and the given matrix (or vector, or scalar) at
+  several random configurations that vary *every* symbol the part defines (all joints and all
+  link lengths), so an answer is right exactly when it is the same function of the
+  configuration. Trig identities therefore pass; numbers pass within a tolerance. Mistakes are
+  detected by building the mistaken answer from the correct one and comparing.
+* :class:`SetCheck` compares unordered sets of values (e.g. singular angles modulo 2 pi).
+* :class:`LabelsCheck` grades named items (e.g. "boundary"/"interior"), with partial credit.
+* :class:`TableCheck` compares a table whose rows may come in any order (the 2^n sign list).
+* :class:`NullVectorCheck` accepts any non-zero vector in the null space of a matrix.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import sympy as sp
+
+from ._convert import AnswerProblem, Value, to_value
+
+__all__ = ["Outcome", "Mistake", "Sampler", "MatrixCheck", "SetCheck", "LabelsCheck",
+           "TableCheck", "NullVectorCheck", "ChoiceCheck", "ROW_NAMES_6"]
+
+ROW_NAMES_6 = ["v_x", "v_y", "v_z", "ω_x", "ω_y", "ω_z"]
+DEG = math.pi / 180
+
+
+@dataclass
+class Outcome:
+    fraction: float
+    passed: bool
+    lines: list = field(default_factory=list)
+    mistakes: list = field(default_factory=list)
+
+
+@dataclass
+class Mistake:
+    """A common mistake, given as the answer a student making it would produce.
+
+    ``value`` is anything :func:`to_value` accepts (usually built from the correct answer);
+    ``rows``/``cols`` restrict the comparison to a block (e.g. the angular rows only).
+    """
+    tag: str
+    message: str
+    value: object
+    rows: object = None
+    cols: object = None
+
+
+class Sampler:
+    """Random configurations: ``ranges`` maps symbol name -> (low, high)."""
+
+    def __init__(self, ranges, k=7, seed=20261213):
+        self.ranges = dict(ranges)
+        self.k = k
+        rng = np.random.default_rng(seed)
+        self.env = {name: rng.uniform(lo, hi, size=k) for name, (lo, hi) in sorted(self.ranges.items())}
+
+
+def _fmt_num(x):
+    if abs(x) < 5e-13:
+        x = 0.0
+    return f"{x:.4g}"
+
+
+def _sel(arr, rows, cols):
+    """Select a block of the (k, r, c) or (k, n) array."""
+    if rows is None and cols is None:
+        return arr
+    if arr.ndim == 2:
+        return arr[:, rows if rows is not None else slice(None)]
+    r = rows if rows is not None else slice(None)
+    c = cols if cols is not None else slice(None)
+    if isinstance(r, (list, tuple)) and isinstance(c, (list, tuple)):
+        return arr[:, r][:, :, c]
+    return arr[:, r][:, :, c] if isinstance(r, (list, tuple)) else arr[:, r, c]
+
+
+class MatrixCheck:
+    """Compare a matrix/vector/scalar answer with an expected one, by value at many configurations.
+
+    Parameters
+    ----------
+    expected : sympy Matrix / expression, numpy array or number
+    ranges : dict name -> (low, high) of every symbol the answer may use (joints and lengths)
+    joint_vars : names of the joint variables in order (for ``q1``-style aliases)
+    row_names, col_names : labels used to say where an answer is wrong
+    blocks : list of (name, rows, weight) giving partial credit for correct row blocks
+    mistakes : list of :class:`Mistake` (tried in order, before the generic detectors)
+    vector : accept shapes (n,), (n,1), (1,n) alike
+    angle : the answer is an angle or angular rate (so degrees-for-radians is looked for)
+    rtol, atol : tolerance; atol is relative to the largest expected magnitude
+    """
+
+    def __init__(self, expected, ranges=None, joint_vars=(), row_names=None, col_names=None,
+                 blocks=None, mistakes=(), vector=False, angle=False, rtol=1e-6, atol=1e-6,
+                 symbolic_required=None, what="matrix", hidden=False):
+        self.ranges = dict(ranges or {})
+        self.joint_vars = tuple(joint_vars)
+        self.known = set(self.ranges)
+        self.expected = to_value(expected, self.joint_vars, self.known)
+        self.vector = vector
+        if vector:
+            self.expected = self.expected.reshape((-1,))
+        self.row_names = row_names
+        self.col_names = col_names
+        self.blocks = blocks
+        self.mistakes = list(mistakes)
+        self.angle = angle
+        self.rtol = rtol
+        self.atol = atol
+        self.what = what
+        self.hidden = hidden
+        self.sampler = Sampler(self.ranges)
+        self.k = self.sampler.k if self.ranges else 1
+        self.env = self.sampler.env
+        self.exp_vals = self.expected.evaluate(self.env, self.k)
+        self.scale = max(1.0, float(np.max(np.abs(self.exp_vals)))) if self.exp_vals.size else 1.0
+        self.symbolic_required = (self.expected.symbolic if symbolic_required is None
+                                  else symbolic_required)
+
+    # --------------------------------------------------------------------- helpers
+    def _close(self, a, b):
+        """Entry-wise closeness at every sample: bool array of the entry shape."""
+        tol = self.atol * self.scale + self.rtol * np.abs(b)
+        ok = np.abs(a - b) <= tol
+        ok &= np.isfinite(a)
+        return np.all(ok, axis=0)
+
+    def _eval(self, value):
+        return value.evaluate(self.env, self.k)
+
+    def _convert(self, answer):
+        v = to_value(answer, self.joint_vars, self.known)
+        if self.vector and v.entries.ndim <= 2 and 1 in v.shape or (self.vector and v.entries.ndim == 1):
+            v = v.reshape((-1,))
+        if self.expected.shape == () and v.entries.size == 1:
+            v = v.reshape(())
+        return v
+
+    def loc(self, idx):
+        """Human name of an entry index."""
+        idx = tuple(int(i) for i in idx)
+        if len(idx) == 0:
+            return "the value"
+        if len(idx) == 1:
+            name = f" ({self.row_names[idx[0]]})" if self.row_names else ""
+            return f"entry {idx[0] + 1}{name}"
+        r, c = idx
+        rn = f" ({self.row_names[r]})" if self.row_names and r < len(self.row_names) else ""
+        cn = f" ({self.col_names[c]})" if self.col_names and c < len(self.col_names) else ""
+        return f"row {r + 1}{rn}, column {c + 1}{cn}"
+
+    def _col_label(self, c):
+        return f"{c + 1}" + (f" ({self.col_names[c]})" if self.col_names and c < len(self.col_names) else "")
+
+    def where(self, bad, shape):
+        """Say which entries are wrong, grouped by row."""
+        if len(bad) == int(np.prod(shape)) and len(bad) > 1:
+            return "Every entry differs from the expected one."
+        if len(shape) == 1:
+            return "Wrong: " + ", ".join(self.loc(i) for i in bad) + "."
+        rows = {}
+        for r, c in bad:
+            rows.setdefault(int(r), []).append(int(c))
+        parts = []
+        for r, cols in rows.items():
+            if len(cols) == shape[1] and shape[1] > 1:
+                parts.append(f"all of {self._row_label(r)}")
+            else:
+                word = "column" if len(cols) == 1 else "columns"
+                parts.append(f"{self._row_label(r)}, {word} " + ", ".join(self._col_label(c) for c in cols))
+        return f"Wrong entries ({len(bad)} of {int(np.prod(shape))}): " + "; ".join(parts) + "."
+
+    def _shape_text(self, shape):
+        if shape == ():
+            return "a single value"
+        return " × ".join(str(s) for s in shape)
+
+    def _row_label(self, r):
+        return f"row {r + 1}" + (f" ({self.row_names[r]})" if self.row_names and r < len(self.row_names) else "")
+
+    # --------------------------------------------------------------------- grading
+    def grade(self, answer):
+        try:
+            got = self._convert(answer)
+        except AnswerProblem as exc:
+            return Outcome(0.0, False, [str(exc)], [exc.tag])
+        exp = self.expected
+        if got.shape != exp.shape:
+            return self._wrong_shape(got)
+        vals = self._eval(got)
+        ok = self._close(vals, self.exp_vals)
+        if ok.all():
+            return Outcome(1.0, True, self._pass_lines(got))
+        return self._diagnose(got, vals, ok)
+
+    def _pass_lines(self, got):
+        if self.symbolic_required and self.expected.symbolic:
+            return [f"Correct: equal to the expected {self.what} at {self.k} random "
+                    "configurations that vary every variable."]
+        return [f"Correct (within a relative tolerance of {self.atol:g})."]
+
+    def _wrong_shape(self, got):
+        exp = self.expected
+        es, gs = exp.shape, got.shape
+        lines = [f"Wrong shape: this part expects {self._shape_text(es)}, your answer is "
+                 f"{self._shape_text(gs)}."]
+        tags = ["wrong shape"]
+        try:
+            gv = self._eval(got)
+        except Exception:  # noqa: BLE001
+            gv = None
+        if gv is not None and len(es) == 2 and len(gs) == 2:
+            if gs == (es[1], es[0]) and self._close(np.swapaxes(gv, 1, 2), self.exp_vals).all():
+                return Outcome(0.0, False, ["Your matrix is the transpose of the expected one: rows "
+                               "should be " + (", ".join(self.row_names) if self.row_names else "the "
+                               "output components") + (" and columns the joints." if self.col_names
+                               else ".")], ["transposed"])
+            if gs[1] == es[1] and gs[0] != es[0]:
+                # match the student's rows against expected rows, in order
+                matched = []
+                for gr in range(gs[0]):
+                    for er in range(es[0]):
+                        if er not in matched and self._close(gv[:, gr], self.exp_vals[:, er]).all():
+                            matched.append(er)
+                            break
+                if gs[0] < es[0] and len(matched) == gs[0]:
+                    missing = [self._row_label(r) for r in range(es[0]) if r not in matched]
+                    zero_rows = [r for r in range(es[0]) if r not in matched
+                                 and np.allclose(self.exp_vals[:, r], 0)]
+                    lines.append("Your rows are right, but " + ", ".join(missing) + " "
+                                 + ("is" if len(missing) == 1 else "are") + " missing.")
+                    if len(zero_rows) == len(missing):
+                        lines.append("Keep the rows that are identically zero: this part asks "
+                                     "for the full matrix, not a reduced one.")
+                        tags.append("reduced instead of full")
+                    else:
+                        tags.append("missing row")
+                elif gs[0] > es[0] and len(matched) == es[0]:
+                    lines.append(f"Your answer has {gs[0] - es[0]} extra row(s); this part wants "
+                                 f"only {self._shape_text(es)}.")
+                    tags.append("extra row")
+        return Outcome(0.0, False, lines, tags)
+
+    def _diagnose(self, got, vals, ok):
+        exp_vals = self.exp_vals
+        lines, tags = [], []
+        bad = list(zip(*np.nonzero(~ok))) if ok.ndim else [()]
+        # part-specific mistakes, built from the correct answer
+        for m in self.mistakes:
+            try:
+                mv = self._convert(m.value)
+                if mv.shape != got.shape:
+                    continue
+                mvals = self._eval(mv)
+            except AnswerProblem:
+                continue
+            a, b = _sel(vals, m.rows, m.cols), _sel(mvals, m.rows, m.cols)
+            e = _sel(exp_vals, m.rows, m.cols)
+            if self._close(a, b).all() and not self._close(a, e).all():
+                tags.append(m.tag)
+                lines.append(m.message)
+                break
+        if not tags:
+            self._generic(got, vals, ok, lines, tags)
+        # where
+        if bad and bad != [()]:
+            lines.append(self.where(bad, ok.shape))
+        elif bad == [()]:
+            if not self.hidden and not got.symbolic and not self.expected.symbolic:
+                lines.append("The value is not within tolerance of the expected one.")
+        # symbols
+        if self.expected.symbolic:
+            missing = sorted(self.expected.free - got.free)
+            if not got.symbolic:
+                lines.append("Your answer is all numbers, but this part asks for an expression in "
+                             "the symbols " + ", ".join(sorted(self.expected.free)) + ".")
+                tags.append("numbers instead of symbols")
+            elif missing:
+                lines.append("Your answer does not depend on " + ", ".join(missing)
+                             + ", but the correct one does.")
+                if any(s.startswith(("a", "d")) and s not in self.joint_vars for s in missing) and \
+                        "forgot a link length" not in tags:
+                    tags.append("forgot a link length")
+        fraction = self._partial(ok)
+        if not tags:
+            tags.append("wrong value")
+        return Outcome(fraction, False, lines, tags)
+
+    def _generic(self, got, vals, ok, lines, tags):
+        e = self.exp_vals
+        nz = np.any(np.abs(e) > self.atol * self.scale * 10, axis=0)
+        close = self._close
+        # whole answer negated
+        if nz.any() and close(vals, -e).all():
+            tags.append("overall sign")
+            lines.append("Your answer is the negative of the expected one: check the sign "
+                         "convention (e.g. the order of a subtraction or the direction of an axis).")
+            return
+        # transposed (square)
+        if vals.ndim == 3 and vals.shape[1] == vals.shape[2] and close(np.swapaxes(vals, 1, 2), e).all():
+            tags.append("transposed")
+            lines.append("Your matrix is the transpose of the expected one.")
+            return
+        # angular rows first (as in some textbooks: [w; v])
+        if vals.ndim == 3 and vals.shape[1] == 6:
+            swapped = np.concatenate([vals[:, 3:], vals[:, :3]], axis=1)
+            if close(swapped, e).all():
+                tags.append("angular rows first")
+                lines.append("Your rows are in the order [ω; v]; this course orders the rows "
+                             "[v_x, v_y, v_z, ω_x, ω_y, ω_z].")
+                return
+        # degrees for radians (numbers only)
+        if self.angle and nz.any():
+            for factor, msg in ((1 / DEG, "Your values are in degrees (or degrees per second); "
+                                 "this part expects radians (rad/s)."),
+                                (DEG, "Your values look like radians converted once too often: "
+                                 "they are the expected ones times π/180.")):
+                if close(vals, e * factor).all():
+                    tags.append("degrees for radians")
+                    lines.append(msg)
+                    return
+        # sign of some entries
+        wrong = ~ok
+        neg = close(vals, -e) & nz & wrong if vals.ndim > 1 else None
+        if neg is not None and wrong.any() and (neg == wrong).all():
+            n = int(neg.sum())
+            tags.append("sign of one entry" if n == 1 else "sign of some entries")
+            where = ", ".join(self.loc(i) for i in zip(*np.nonzero(neg)))
+            lines.append(f"The sign of {where} is wrong; everything else is right." if n == 1
+                         else f"The signs of {n} entries are wrong ({where}); their sizes are right.")
+            return
+        # a column or row out of place (swapped columns)
+        if vals.ndim == 3 and vals.shape[2] > 1:
+            for i, j in itertools.combinations(range(vals.shape[2]), 2):
+                sw = vals.copy()
+                sw[:, :, [i, j]] = sw[:, :, [j, i]]
+                if close(sw, e).all():
+                    tags.append("columns swapped")
+                    names = (f" ({self.col_names[i]} and {self.col_names[j]})"
+                             if self.col_names else "")
+                    lines.append(f"Columns {i + 1} and {j + 1}{names} are swapped; everything "
+                                 "else is right.")
+                    return
+
+    def _partial(self, ok):
+        if not self.blocks:
+            return 0.0
+        total = sum(w for _, _, w in self.blocks)
+        got = 0.0
+        for _name, rows, w in self.blocks:
+            if np.all(ok[rows]):
+                got += w
+        return got / total if total else 0.0
+
+
+class SetCheck:
+    """An unordered set of values, e.g. all singular angles in (-pi, pi].
+
+    ``periodic`` (e.g. 2 pi) folds values into (-period/2, period/2] first. Partial credit:
+    found - extra, over the number expected, clipped at 0.
+    """
+
+    def __init__(self, expected, periodic=None, angle=True, tol=1e-4, what="values"):
+        self.periodic = periodic
+        self.tol = tol
+        self.angle = angle
+        self.what = what
+        self.expected = sorted({self._fold(float(v)) for v in expected})
+
+    def _fold(self, x):
+        if self.periodic:
+            p = self.periodic
+            x = -((-x + p / 2) % p - p / 2)  # into (-p/2, p/2]
+            if abs(x + p / 2) < 1e-9:
+                x = p / 2
+        return x
+
+    def _dedupe(self, vals):
+        out = []
+        for v in vals:
+            if not any(abs(v - o) <= self.tol for o in out):
+                out.append(v)
+        return out
+
+    def grade(self, answer):
+        try:
+            if isinstance(answer, (set, frozenset, list, tuple, np.ndarray, sp.MatrixBase)):
+                items = list(answer) if not isinstance(answer, np.ndarray) else answer.reshape(-1).tolist()
+            else:
+                items = [answer]
+            vals = []
+            for x in items:
+                v = to_value(x, known=set())
+                if v.entries.size != 1:
+                    raise AnswerProblem("give a flat list of numbers", "wrong shape")
+                vals.append(float(v.entries.reshape(-1)[0]))
+        except AnswerProblem as exc:
+            return Outcome(0.0, False, [str(exc)], [exc.tag])
+        if not vals:
+            return Outcome(0.0, False, ["Your list is empty."], ["wrong value"])
+        got = self._dedupe([self._fold(v) for v in vals])
+
+        def match(a, b):
+            return abs(a - b) <= self.tol * max(1.0, abs(b))
+
+        found = [e for e in self.expected if any(match(g, e) for g in got)]
+        extra = [g for g in got if not any(match(g, e) for e in self.expected)]
+        missing = [e for e in self.expected if e not in found]
+        if not missing and not extra:
+            return Outcome(1.0, True, [f"Correct: all {len(self.expected)} {self.what}."])
+        lines, tags = [], []
+        if self.angle:
+            fold = self.periodic or 0
+            got_rad = self._dedupe([self._fold(v * DEG) for v in vals]) if fold else []
+            if fold and len(got_rad) == len(self.expected) and all(
+                    any(match(g, e) for g in got_rad) for e in self.expected):
+                return Outcome(0.0, False, ["These are the right angles in degrees; give them in "
+                                            "radians (e.g. np.pi, not 180)."], ["degrees for radians"])
+        if missing:
+            lines.append(f"{len(missing)} of the {len(self.expected)} {self.what} "
+                         f"{'is' if len(missing) == 1 else 'are'} missing.")
+            tags.append("missing value")
+        if extra:
+            lines.append("Not correct: " + ", ".join(_fmt_num(x) for x in extra) + ".")
+            tags.append("extra value")
+        frac = max(0.0, (len(found) - len(extra)) / len(self.expected))
+        return Outcome(frac, False, lines, tags)
+
+
+class LabelsCheck:
+    """Named items with a label each (e.g. {"A": "boundary", "B": "interior"}); partial credit.
+
+    ``synonyms`` maps accepted spellings to the canonical label.
+    """
+
+    def __init__(self, expected, synonyms=None, what="item"):
+        self.expected = {str(k): str(v).lower() for k, v in expected.items()}
+        self.synonyms = {str(k).lower(): str(v).lower() for k, v in (synonyms or {}).items()}
+        self.what = what
+
+    def _norm(self, v):
+        if v is None:
+            return "none"
+        s = str(v).strip().lower().replace("-", " ").replace("_", " ")
+        return self.synonyms.get(s, s)
+
+    def grade(self, answer):
+        if not isinstance(answer, dict):
+            if isinstance(answer, (list, tuple)) and len(answer) == len(self.expected):
+                answer = dict(zip(self.expected, answer))
+            else:
+                return Outcome(0.0, False, [f"Give a dict mapping each {self.what} "
+                               f"({', '.join(self.expected)}) to its label."], ["wrong type"])
+        ans = {str(k).strip(): v for k, v in answer.items()}
+        right, wrong, missing = [], [], []
+        for k, v in self.expected.items():
+            if k not in ans:
+                missing.append(k)
+            elif self._norm(ans[k]) == v:
+                right.append(k)
+            else:
+                wrong.append(k)
+        if not wrong and not missing:
+            return Outcome(1.0, True, [f"Correct: all {len(right)} {self.what}s."])
+        lines, tags = [], []
+        if wrong:
+            lines.append(f"Wrong label for {self.what} " + ", ".join(wrong) + ".")
+            tags.append("wrong label")
+        if missing:
+            lines.append(f"No answer for {self.what} " + ", ".join(missing) + ".")
+            tags.append("incomplete")
+        return Outcome(len(right) / len(self.expected), False, lines, tags)
+
+
+class TableCheck:
+    """A table whose rows may be given in any order (or transposed, when unambiguous).
+
+    ``expected`` is an (m, k) array; ``row_labels`` describe each expected row (e.g. sign
+    combinations) so missing rows can be named; ``mistakes`` are (tag, message, table).
+    """
+
+    def __init__(self, expected, row_labels=None, mistakes=(), rtol=1e-3, what="row"):
+        self.expected = np.asarray(expected, dtype=float)
+        self.row_labels = row_labels
+        self.mistakes = list(mistakes)
+        self.rtol = rtol
+        self.what = what
+        self.scale = max(1e-300, float(np.max(np.abs(self.expected))))
+
+    def _rows(self, answer):
+        v = to_value(answer, known=set())
+        arr = v.entries.astype(float)
+        m, k = self.expected.shape
+        if arr.shape == (m, k):
+            return arr
+        if arr.shape == (k, m) and m != k:
+            return arr.T
+        if arr.ndim == 3 and arr.shape[2] == 1 and arr.shape[:2] == (m, k):
+            return arr[:, :, 0]
+        raise AnswerProblem(f"Wrong shape: expected a {m} × {k} table (one row per {self.what}), "
+                            f"your answer is {' × '.join(map(str, arr.shape))}.", "wrong shape")
+
+    def _match(self, rows, table):
+        tol = self.rtol * self.scale
+        used, found = set(), []
+        for i, er in enumerate(table):
+            for j, gr in enumerate(rows):
+                if j not in used and np.all(np.abs(gr - er) <= tol):
+                    used.add(j)
+                    found.append(i)
+                    break
+        return found, used
+
+    def grade(self, answer):
+        try:
+            rows = self._rows(answer)
+        except AnswerProblem as exc:
+            # a table with missing rows: say which
+            try:
+                arr = to_value(answer, known=set()).entries.astype(float)
+                if arr.ndim == 2 and arr.shape[1] == self.expected.shape[1] and arr.shape[0] < self.expected.shape[0]:
+                    found, used = self._match(arr, self.expected)
+                    if len(used) == arr.shape[0]:
+                        miss = [self.row_labels[i] if self.row_labels else str(i + 1)
+                                for i in range(len(self.expected)) if i not in found]
+                        return Outcome(0.0, False, [str(exc), "Your rows are right, but these are "
+                                       "missing: " + ", ".join(miss) + "."], ["missing row"])
+            except Exception:  # noqa: BLE001
+                pass
+            return Outcome(0.0, False, [str(exc)], [exc.tag])
+        found, used = self._match(rows, self.expected)
+        n = len(self.expected)
+        if len(found) == n:
+            return Outcome(1.0, True, [f"Correct: all {n} {self.what}s (in any order)."])
+        for tag, msg, table in self.mistakes:
+            f2, _ = self._match(rows, np.asarray(table, dtype=float))
+            if len(f2) == n:
+                return Outcome(0.0, False, [msg], [tag])
+        missing = [self.row_labels[i] if self.row_labels else str(i + 1) for i in range(n) if i not in found]
+        wrong_rows = [str(j + 1) for j in range(len(rows)) if j not in used]
+        lines = [f"{len(found)} of {n} {self.what}s are right.",
+                 "Rows of your table that match no expected row: " + ", ".join(wrong_rows) + ".",
+                 "Not found: " + ", ".join(missing) + "."]
+        return Outcome(len(found) / n, False, lines, ["wrong value"])
+
+
+class NullVectorCheck:
+    """Any non-zero vector v with M v = 0 (M a numeric matrix) passes."""
+
+    def __init__(self, M, tol=1e-6, what="joint-rate vector"):
+        self.M = np.asarray(M, dtype=float)
+        self.tol = tol
+        self.what = what
+
+    def grade(self, answer):
+        try:
+            v = to_value(answer, known=set()).entries.astype(float).reshape(-1)
+        except AnswerProblem as exc:
+            return Outcome(0.0, False, [str(exc)], [exc.tag])
+        n = self.M.shape[1]
+        if v.size != n:
+            return Outcome(0.0, False, [f"Wrong shape: expected a vector of {n} entries, your "
+                           f"answer has {v.size}."], ["wrong shape"])
+        norm = float(np.linalg.norm(v))
+        if norm < 1e-12:
+            return Outcome(0.0, False, ["The zero vector is in every null space: give a non-zero "
+                           "vector."], ["zero vector"])
+        res = float(np.linalg.norm(self.M @ (v / norm)))
+        if res <= self.tol * max(1.0, float(np.linalg.norm(self.M))):
+            return Outcome(1.0, True, [f"Correct: this {self.what} produces no motion (any "
+                           "non-zero multiple is right too)."])
+        return Outcome(0.0, False, [f"This {self.what} is not in the null space: it produces a "
+                       f"velocity of size {res:.3g} per unit joint rate."], ["not in null space"])
+
+
+class ChoiceCheck:
+    """One label out of a few options (case and spacing ignored)."""
+
+    def __init__(self, expected, options, mistakes=None):
+        self.expected = str(expected).strip().lower()
+        self.options = [str(o).strip().lower() for o in options]
+        self.mistakes = {str(k).strip().lower(): v for k, v in (mistakes or {}).items()}
+
+    def grade(self, answer):
+        if isinstance(answer, (list, tuple)) and len(answer) == 1:
+            answer = answer[0]
+        if not isinstance(answer, str):
+            return Outcome(0.0, False, ["Give one of the options as a string: "
+                           + ", ".join(repr(o.upper() if len(o) == 1 else o) for o in self.options)
+                           + "."], ["wrong type"])
+        a = answer.strip().lower()
+        if a not in self.options:
+            return Outcome(0.0, False, [f"{answer[:30]!r} is not one of the options ("
+                           + ", ".join(self.options) + ")."], ["not an option"])
+        if a == self.expected:
+            return Outcome(1.0, True, ["Correct."])
+        tag, msg = self.mistakes.get(a, ("wrong choice", "Not this one."))
+        return Outcome(0.0, False, [msg], [tag])

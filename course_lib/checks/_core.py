@@ -1,0 +1,259 @@
+"""Registry of exercise parts, scoring, and the in-notebook ``check`` call."""
+from __future__ import annotations
+
+import html
+import math
+import os
+import types
+from dataclasses import dataclass, field
+
+import numpy as np
+import sympy as sp
+
+from ._serial import AnswerError, Unsupported, dump_answer
+
+__all__ = ["Part", "CheckResult", "PARTS", "register", "parts_for", "score", "check",
+           "NOT_ATTEMPTED", "is_blank"]
+
+NOT_ATTEMPTED = "Not attempted yet: replace the placeholder with your answer and run the cell again."
+PLACEHOLDER = "YOUR ANSWER HERE"
+
+
+@dataclass
+class Part:
+    """One gradable part of an exercise.
+
+    ``build`` returns the part's checker (an object with ``grade(answer) -> Outcome``); it is
+    called once, on first use, so importing the checks is cheap. ``hidden`` parts have no
+    visible check cell in the student's notebook; they are scored only by the grader, and
+    their feedback never states the expected answer.
+    """
+    id: str
+    exercise: str
+    points: float
+    title: str
+    build: object = field(repr=False, default=None)
+    hidden: bool = False
+    answer: str = ""          #: what to give, e.g. "sympy Matrix 6×3 in theta1..3, a1..a3"
+    _checker: object = field(repr=False, default=None)
+
+    @property
+    def max_points(self):
+        return float(self.points)
+
+    def checker(self):
+        if self._checker is None:
+            self._checker = self.build()
+        return self._checker
+
+
+PARTS: dict = {}
+
+
+def register(part):
+    if part.id in PARTS:
+        raise ValueError(f"part {part.id} registered twice")
+    if not part.id.startswith(part.exercise + "."):
+        raise ValueError(f"part id {part.id} does not belong to exercise {part.exercise}")
+    PARTS[part.id] = part
+    return part
+
+
+def parts_for(exercise_id):
+    """The parts of one exercise (``"ex03"``), in notebook order."""
+    return [p for p in PARTS.values() if p.exercise == exercise_id]
+
+
+@dataclass
+class CheckResult:
+    """The result of checking one part; every field is a plain Python value."""
+    part: str
+    points: float
+    max_points: float
+    status: str                       # "pass" | "fail" | "not_attempted"
+    message: str
+    mistakes: list = field(default_factory=list)
+    title: str = ""
+    hidden: bool = False
+
+    @property
+    def passed(self):
+        return self.status == "pass"
+
+    def to_dict(self):
+        return {"part": self.part, "points": self.points, "max_points": self.max_points,
+                "status": self.status, "message": self.message, "mistakes": list(self.mistakes)}
+
+    # ------------------------------------------------------------------ display
+    _STYLE = {
+        # Okabe-Ito colours (safe for colour-blind readers) plus a text marker
+        "pass": ("✓", "Correct", "#009E73", "#e6f5ef"),
+        "fail": ("✗", "Not yet right", "#D55E00", "#fbeee6"),
+        "not_attempted": ("○", "Not attempted yet", "#5f5f5f", "#f2f2f2"),
+    }
+
+    def __str__(self):
+        mark, word, _, _ = self._STYLE.get(self.status, self._STYLE["fail"])
+        head = f"{mark} {self.part}"
+        if self.title:
+            head += f" ({self.title})"
+        head += f": {word}, {_fmt_pts(self.points)}/{_fmt_pts(self.max_points)} points"
+        body = "\n".join("  " + line for line in self.message.splitlines() if line.strip())
+        return head + ("\n" + body if body else "")
+
+    __repr__ = __str__
+
+    def _repr_html_(self):
+        mark, word, colour, bg = self._STYLE.get(self.status, self._STYLE["fail"])
+        title = f" <span style='font-weight:normal'>({html.escape(self.title)})</span>" if self.title else ""
+        lines = [html.escape(x) for x in self.message.splitlines() if x.strip()]
+        items = "".join(f"<li>{x}</li>" for x in lines)
+        return (
+            f"<div class='robocourse-check robocourse-{self.status}' role='status' "
+            f"style='border-left:6px solid {colour};background:{bg};color:#1a1a1a;"
+            f"padding:6px 12px;margin:4px 0;font-family:sans-serif;font-size:14px'>"
+            f"<div style='font-weight:bold'><span style='color:{colour};font-size:16px' "
+            f"aria-hidden='true'>{mark}</span> {html.escape(self.part)}{title}: "
+            f"<span style='color:{colour}'>{word}</span> &middot; "
+            f"{_fmt_pts(self.points)}/{_fmt_pts(self.max_points)} points</div>"
+            + (f"<ul style='margin:4px 0 0 0;padding-left:20px'>{items}</ul>" if items else "")
+            + "</div>")
+
+
+def _fmt_pts(x):
+    return f"{x:g}"
+
+
+def is_blank(answer):
+    """True for the student-notebook placeholders: None, ``...``, the placeholder text, or
+    a name that was never defined."""
+    if answer is None or answer is Ellipsis:
+        return True
+    if isinstance(answer, str) and (not answer.strip() or PLACEHOLDER.lower() in answer.lower()):
+        return True
+    if isinstance(answer, AnswerError) and answer.type_name in ("NameError", "UnboundLocalError"):
+        return True
+    if isinstance(answer, (list, tuple)) and answer and all(x is None or x is Ellipsis for x in answer):
+        return True
+    return False
+
+
+def _plain_float(x):
+    x = float(x)
+    if not math.isfinite(x):
+        return 0.0
+    return float(round(x, 6))
+
+
+def score(part_id, answer):
+    """Score ``answer`` for part ``part_id``; never raises.
+
+    Returns a :class:`CheckResult` whose ``points`` is a plain float in [0, max_points].
+
+    >>> r = score("ex05.c", [0.0, 3.141592653589793])
+    >>> r.status, r.points, type(r.points).__name__
+    ('pass', 1.0, 'float')
+    >>> score("ex05.c", None).status
+    'not_attempted'
+    >>> score("ex05.c", [0, 180]).mistakes
+    ['degrees for radians']
+    """
+    part = PARTS.get(part_id)
+    if part is None:
+        return CheckResult(str(part_id)[:40], 0.0, 0.0, "fail", f"Unknown exercise part {str(part_id)[:40]!r}.",
+                           ["unknown part"])
+    maxp = _plain_float(part.points)
+    base = dict(part=part.id, max_points=maxp, title=part.title, hidden=part.hidden)
+    try:
+        if is_blank(answer):
+            return CheckResult(points=0.0, status="not_attempted", message=NOT_ATTEMPTED, **base)
+        if isinstance(answer, AnswerError):
+            return CheckResult(points=0.0, status="fail", message=(
+                f"Computing your answer raised {answer.type_name}: {answer.message}. Fix the cells "
+                "above and run them again."), mistakes=["answer raised an error"], **base)
+        if isinstance(answer, Unsupported):
+            return CheckResult(points=0.0, status="fail", message=(
+                f"Your answer (of type {answer.type_name}) is not something this part can check: "
+                f"give {part.answer or 'a number, list, numpy array or sympy object'}."),
+                mistakes=["unreadable answer"], **base)
+        with np.errstate(all="ignore"):
+            outcome = part.checker().grade(answer)
+        frac = min(1.0, max(0.0, float(outcome.fraction)))
+        if outcome.passed:
+            frac = 1.0
+        points = _plain_float(maxp * frac)
+        status = "pass" if outcome.passed else "fail"
+        tags = [str(t) for t in outcome.mistakes]
+        if part.hidden:
+            message = ("Hidden check passed." if outcome.passed else
+                       "Hidden check: not correct yet (details are shown after grading).")
+        else:
+            lines = list(outcome.lines)
+            if not outcome.passed and points > 0:
+                lines.append(f"Partial credit: {_fmt_pts(points)} of {_fmt_pts(maxp)} points.")
+            if not outcome.passed and part.answer:
+                lines.append(f"This part expects {part.answer}.")
+            message = "\n".join(lines)
+        return CheckResult(points=points, status=status, message=message, mistakes=tags, **base)
+    except Exception as exc:  # noqa: BLE001 - a check never shows a traceback
+        return CheckResult(points=0.0, status="fail", message=(
+            f"This answer could not be checked ({type(exc).__name__}). Check that it is "
+            f"{part.answer or 'a number, list, numpy array or sympy object'}."),
+            mistakes=["unreadable answer"], **base)
+
+
+def _evaluate(answer_or_thunk):
+    """Call a zero-argument thunk (``lambda: J``); a NameError means "not attempted"."""
+    f = answer_or_thunk
+    if isinstance(f, (types.FunctionType, types.LambdaType, types.MethodType)) and not isinstance(f, sp.Basic):
+        try:
+            code = f.__code__
+            n_req = code.co_argcount - len(f.__defaults__ or ())
+        except AttributeError:
+            n_req = 1
+        if n_req == 0:
+            try:
+                return f()
+            except (NameError, UnboundLocalError) as exc:
+                return AnswerError(type(exc).__name__, str(exc))
+            except Exception as exc:  # noqa: BLE001
+                return AnswerError(type(exc).__name__, str(exc))
+    return f
+
+
+def _in_kernel():
+    try:
+        from IPython import get_ipython
+    except ImportError:
+        return False
+    ip = get_ipython()
+    return ip is not None and getattr(ip, "kernel", None) is not None
+
+
+def check(part_id, answer_or_thunk):
+    """Check a part in a notebook: score it and show the feedback.
+
+    Pass the answer as a thunk, ``check("ex01.b", lambda: J)``, so that an answer name that
+    was never defined reads as "not attempted yet" instead of a NameError.
+
+    If ``ROBOCOURSE_ANSWERS_DIR`` is set, the answer is also written there (see
+    :func:`dump_answer`); if ``ROBOCOURSE_CHECKS_RAISE=1`` (set by the pytest plugin under
+    nbval), a result that is not a pass raises ``AssertionError`` so the cell fails.
+    """
+    answer = _evaluate(answer_or_thunk)
+    directory = os.environ.get("ROBOCOURSE_ANSWERS_DIR")
+    if directory:
+        try:
+            dump_answer(part_id, None if is_blank(answer) else answer, directory)
+        except Exception as exc:  # noqa: BLE001
+            print(f"(could not save the answer for grading: {type(exc).__name__})")
+    result = score(part_id, answer)
+    if _in_kernel():
+        from IPython.display import display
+        display(result)
+    else:
+        print(str(result))
+    if os.environ.get("ROBOCOURSE_CHECKS_RAISE") == "1" and not result.passed:
+        raise AssertionError(f"{result.part}: {result.status}, {result.points:g}/{result.max_points:g} "
+                             f"points. {result.message}")
+    return None

@@ -1,0 +1,452 @@
+"""Safe JSON encoding of students' answers (no pickle, no eval).
+
+An answer is written as a tree of tagged JSON objects, ``{"t": <tag>, ...}``. Only the tags
+below exist, and sympy expressions are rebuilt from a whitelist of node types with
+``evaluate=False`` (so a hostile file cannot make sympy compute ``10**10**9``). Anything else in
+a file makes :func:`load_answer` raise :class:`ValueError`.
+
+Tags: ``none``, ``ellipsis``, ``bool``, ``int``, ``float``, ``complex``, ``str``, ``list``,
+``tuple``, ``set``, ``dict``, ``ndarray``, ``matrix``, ``sym``, ``num`` (sympy Integer, Rational,
+Float), ``const`` (pi, E, I, oo, zoo, nan), ``op`` (Add, Mul, Pow, a whitelisted function),
+``ufunc`` (an undefined function such as ``theta1(t)``), ``unsupported`` (a value that could not
+be written: its type name only), ``error`` (evaluating the answer raised: exception type and
+message).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+from pathlib import Path
+
+import numpy as np
+import sympy as sp
+
+__all__ = ["encode", "decode", "dump_answer", "load_answer", "Unsupported", "AnswerError",
+           "FORMAT", "MAX_FILE_BYTES"]
+
+FORMAT = "robocourse-answer"
+VERSION = 1
+MAX_FILE_BYTES = 20_000_000
+MAX_NODES = 500_000
+MAX_DEPTH = 200
+MAX_STR = 100_000
+MAX_INT_DIGITS = 400
+_NAME_RE = re.compile(r"^[^\W\d]\w{0,63}$", re.UNICODE)
+
+#: sympy node types that may appear in an answer file, by name
+_OPS = {
+    "Add": sp.Add, "Mul": sp.Mul, "Pow": sp.Pow,
+    "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "cot": sp.cot, "sec": sp.sec, "csc": sp.csc,
+    "asin": sp.asin, "acos": sp.acos, "atan": sp.atan, "atan2": sp.atan2, "acot": sp.acot,
+    "sinh": sp.sinh, "cosh": sp.cosh, "tanh": sp.tanh,
+    "exp": sp.exp, "log": sp.log, "Abs": sp.Abs, "sign": sp.sign,
+    "re": sp.re, "im": sp.im, "conjugate": sp.conjugate,
+    "Max": sp.Max, "Min": sp.Min, "floor": sp.floor, "ceiling": sp.ceiling,
+}
+_CONSTS = {"pi": sp.pi, "E": sp.E, "I": sp.I, "oo": sp.oo, "-oo": -sp.oo, "zoo": sp.zoo,
+           "nan": sp.nan}
+_CONST_NAMES = {id(v): k for k, v in _CONSTS.items()}
+
+
+class Unsupported:
+    """Stands for an answer value that could not be written to a file (e.g. a function)."""
+
+    def __init__(self, type_name):
+        self.type_name = str(type_name)[:200]
+
+    def __repr__(self):
+        return f"<unsupported answer of type {self.type_name}>"
+
+    def __eq__(self, other):
+        return isinstance(other, Unsupported) and other.type_name == self.type_name
+
+
+class AnswerError:
+    """Evaluating the student's answer raised an exception (its type and message are kept)."""
+
+    def __init__(self, type_name, message=""):
+        self.type_name = str(type_name)[:200]
+        self.message = str(message)[:500]
+
+    def __repr__(self):
+        return f"<answer raised {self.type_name}: {self.message}>"
+
+    def __eq__(self, other):
+        return (isinstance(other, AnswerError) and other.type_name == self.type_name
+                and other.message == self.message)
+
+
+# ---------------------------------------------------------------------------------- encoding
+def _float(x):
+    x = float(x)
+    if math.isfinite(x):
+        return {"t": "float", "v": x}
+    return {"t": "float", "v": "nan" if math.isnan(x) else ("inf" if x > 0 else "-inf")}
+
+
+def encode(obj, _depth=0):
+    """Encode an answer as a JSON-compatible tree (see the module docstring)."""
+    if _depth > MAX_DEPTH:
+        return {"t": "unsupported", "type": "too deeply nested"}
+    d = _depth + 1
+    if obj is None:
+        return {"t": "none"}
+    if obj is Ellipsis:
+        return {"t": "ellipsis"}
+    if isinstance(obj, (Unsupported,)):
+        return {"t": "unsupported", "type": obj.type_name}
+    if isinstance(obj, AnswerError):
+        return {"t": "error", "type": obj.type_name, "message": obj.message}
+    if isinstance(obj, (bool, np.bool_)):
+        return {"t": "bool", "v": bool(obj)}
+    if isinstance(obj, (int, np.integer)):
+        s = str(int(obj))
+        if len(s) > MAX_INT_DIGITS:
+            return _float(float(obj)) if abs(int(obj)) < 10 ** 308 else {"t": "unsupported", "type": "huge int"}
+        return {"t": "int", "v": s}
+    if isinstance(obj, (float, np.floating)):
+        return _float(obj)
+    if isinstance(obj, (complex, np.complexfloating)):
+        return {"t": "complex", "re": _float(obj.real), "im": _float(obj.imag)}
+    if isinstance(obj, str):
+        return {"t": "str", "v": obj[:MAX_STR]}
+    if isinstance(obj, np.ndarray):
+        if obj.dtype.kind in "biuf":
+            kind = {"b": "bool", "i": "int", "u": "int", "f": "float"}[obj.dtype.kind]
+            flat = [encode(x.item() if kind != "float" else float(x), d)
+                    for x in obj.reshape(-1)]
+            return {"t": "ndarray", "shape": list(obj.shape), "kind": kind, "v": flat}
+        if obj.dtype.kind == "c" or obj.dtype == object:
+            return {"t": "ndarray", "shape": list(obj.shape), "kind": "object",
+                    "v": [encode(x, d) for x in obj.reshape(-1).tolist()]}
+        return {"t": "unsupported", "type": f"ndarray[{obj.dtype}]"}
+    if isinstance(obj, sp.MatrixBase):
+        return {"t": "matrix", "rows": int(obj.rows), "cols": int(obj.cols),
+                "v": [encode(x, d) for x in list(obj)]}
+    if isinstance(obj, sp.Basic):
+        return _encode_sympy(obj, d)
+    if isinstance(obj, (list, tuple)):
+        return {"t": "list" if isinstance(obj, list) else "tuple", "v": [encode(x, d) for x in obj]}
+    if isinstance(obj, (set, frozenset)):
+        items = [encode(x, d) for x in obj]
+        items.sort(key=lambda e: json.dumps(e, sort_keys=True))
+        return {"t": "set", "v": items}
+    if isinstance(obj, dict):
+        return {"t": "dict", "v": [[encode(k, d), encode(v, d)] for k, v in obj.items()]}
+    if isinstance(obj, np.generic):
+        return encode(obj.item(), d)
+    return {"t": "unsupported", "type": type(obj).__name__}
+
+
+def _encode_sympy(e, d):
+    if d > MAX_DEPTH:
+        return {"t": "unsupported", "type": "too deeply nested"}
+    if isinstance(e, sp.Symbol):
+        return {"t": "sym", "name": e.name}
+    if isinstance(e, sp.Integer):
+        return encode(int(e), d) | {"t": "num", "k": "int"} if len(str(int(e))) <= MAX_INT_DIGITS \
+            else _float(float(e))
+    if isinstance(e, sp.Rational):
+        return {"t": "num", "k": "rat", "p": str(e.p), "q": str(e.q)}
+    if isinstance(e, sp.Float):
+        f = _float(float(e))
+        return {"t": "num", "k": "float", "v": f["v"]}
+    for name, c in _CONSTS.items():
+        if e == c:
+            return {"t": "const", "v": name}
+    if isinstance(e, sp.logic.boolalg.BooleanAtom):
+        return {"t": "bool", "v": bool(e)}
+    func = e.func
+    if isinstance(func, sp.core.function.UndefinedFunction):
+        return {"t": "ufunc", "name": str(func.__name__), "args": [_encode_sympy(a, d + 1) for a in e.args]}
+    name = getattr(func, "__name__", "")
+    if name in _OPS and _OPS[name] is func:
+        return {"t": "op", "op": name, "args": [_encode_sympy(a, d + 1) for a in e.args]}
+    if isinstance(e, sp.Expr) and e.is_number:
+        try:
+            val = complex(e.evalf())
+            if val.imag == 0:
+                return {"t": "num", "k": "float", "v": _float(val.real)["v"]}
+        except Exception:  # noqa: BLE001
+            pass
+    return {"t": "unsupported", "type": f"sympy {name or type(e).__name__}"}
+
+
+# ---------------------------------------------------------------------------------- decoding
+class _Budget:
+    def __init__(self):
+        self.nodes = 0
+
+    def tick(self):
+        self.nodes += 1
+        if self.nodes > MAX_NODES:
+            raise ValueError("answer file has too many nodes")
+
+
+def _bad(msg):
+    raise ValueError(f"malformed answer file: {msg}")
+
+
+def _int(s):
+    if isinstance(s, bool) or not isinstance(s, (str, int)):
+        _bad("integer expected")
+    s = str(s)
+    if len(s) > MAX_INT_DIGITS + 1 or not re.fullmatch(r"-?\d+", s):
+        _bad("bad integer")
+    return int(s)
+
+
+def _fl(v):
+    if isinstance(v, bool):
+        _bad("float expected")
+    if isinstance(v, (int, float)):
+        return float(v)
+    if v in ("nan", "inf", "-inf"):
+        return float(v)
+    _bad("float expected")
+
+
+def _name(n):
+    if not isinstance(n, str) or not _NAME_RE.match(n):
+        _bad("bad symbol name")
+    return n
+
+
+def _node(x):
+    if not isinstance(x, dict) or "t" not in x or not isinstance(x["t"], str):
+        _bad("node expected")
+    return x["t"]
+
+
+def _list(x, key="v"):
+    v = x.get(key)
+    if not isinstance(v, list):
+        _bad(f"list expected in {x.get('t')!r}")
+    return v
+
+
+def decode(tree, _depth=0, _budget=None):
+    """Rebuild an answer from :func:`encode`'s tree; raises ValueError on anything unexpected."""
+    budget = _budget or _Budget()
+    budget.tick()
+    if _depth > MAX_DEPTH + 5:
+        _bad("nested too deeply")
+    t = _node(tree)
+    d = _depth + 1
+    if t == "none":
+        return None
+    if t == "ellipsis":
+        return Ellipsis
+    if t == "bool":
+        if not isinstance(tree.get("v"), bool):
+            _bad("bool expected")
+        return tree["v"]
+    if t == "int":
+        return _int(tree.get("v"))
+    if t == "float":
+        return _fl(tree.get("v"))
+    if t == "complex":
+        return complex(decode(tree.get("re"), d, budget), decode(tree.get("im"), d, budget))
+    if t == "str":
+        v = tree.get("v")
+        if not isinstance(v, str) or len(v) > MAX_STR:
+            _bad("string expected")
+        return v
+    if t in ("list", "tuple", "set"):
+        items = [decode(x, d, budget) for x in _list(tree)]
+        if t == "list":
+            return items
+        if t == "tuple":
+            return tuple(items)
+        try:
+            return set(items)
+        except TypeError:
+            _bad("unhashable set item")
+    if t == "dict":
+        out = {}
+        for pair in _list(tree):
+            if not isinstance(pair, list) or len(pair) != 2:
+                _bad("dict item expected")
+            k = decode(pair[0], d, budget)
+            try:
+                out[k] = decode(pair[1], d, budget)
+            except TypeError:
+                _bad("unhashable dict key")
+        return out
+    if t == "ndarray":
+        shape = tree.get("shape")
+        if (not isinstance(shape, list) or len(shape) > 8
+                or not all(isinstance(s, int) and not isinstance(s, bool) and 0 <= s for s in shape)):
+            _bad("bad shape")
+        items = [decode(x, d, budget) for x in _list(tree)]
+        if math.prod(shape) != len(items):
+            _bad("shape does not match the data")
+        kind = tree.get("kind")
+        if kind in ("float", "int", "bool"):
+            if not all(isinstance(x, (int, float, bool)) for x in items):
+                _bad("numbers expected in a numeric array")
+            dtype = {"float": float, "int": np.int64, "bool": bool}[kind]
+            try:
+                return np.array(items, dtype=dtype).reshape(shape)
+            except (OverflowError, ValueError):
+                return np.array(items, dtype=float).reshape(shape)
+        if kind == "object":
+            arr = np.empty(len(items), dtype=object)
+            for i, x in enumerate(items):
+                arr[i] = x
+            return arr.reshape(shape)
+        _bad("bad array kind")
+    if t == "matrix":
+        r, c = tree.get("rows"), tree.get("cols")
+        if not all(isinstance(s, int) and not isinstance(s, bool) and 0 <= s <= 10_000 for s in (r, c)):
+            _bad("bad matrix size")
+        items = [decode(x, d, budget) for x in _list(tree)]
+        if r * c != len(items):
+            _bad("matrix size does not match the data")
+        items = [_as_sympy(x) for x in items]
+        return sp.ImmutableMatrix(r, c, items).as_mutable()
+    if t in ("sym", "num", "const", "op", "ufunc"):
+        return _decode_sympy(tree, d, budget)
+    if t == "unsupported":
+        return Unsupported(str(tree.get("type", "?")))
+    if t == "error":
+        return AnswerError(str(tree.get("type", "?")), str(tree.get("message", "")))
+    _bad(f"unknown node type {t[:40]!r}")
+
+
+def _as_sympy(x):
+    if isinstance(x, sp.Basic):
+        return x
+    if isinstance(x, bool):
+        return sp.true if x else sp.false
+    if isinstance(x, int):
+        return sp.Integer(x)
+    if isinstance(x, float):
+        return sp.Float(x)
+    if isinstance(x, complex):
+        return sp.Float(x.real) + sp.I * sp.Float(x.imag)
+    _bad("matrix entries must be numbers or expressions")
+
+
+def _decode_sympy(tree, d, budget):
+    budget.tick()
+    if d > MAX_DEPTH + 5:
+        _bad("nested too deeply")
+    t = _node(tree)
+    if t == "sym":
+        return sp.Symbol(_name(tree.get("name")))
+    if t == "num":
+        k = tree.get("k")
+        if k == "int":
+            return sp.Integer(_int(tree.get("v")))
+        if k == "rat":
+            p, q = _int(tree.get("p")), _int(tree.get("q"))
+            if q == 0:
+                _bad("zero denominator")
+            return sp.Rational(p, q)
+        if k == "float":
+            return sp.Float(_fl(tree.get("v")))
+        _bad("bad number kind")
+    if t == "const":
+        v = tree.get("v")
+        if v not in _CONSTS:
+            _bad("unknown constant")
+        return _CONSTS[v]
+    if t in ("int", "float", "bool"):
+        return _as_sympy(decode(tree, d, budget))
+    if t == "op":
+        op = tree.get("op")
+        if op not in _OPS:
+            _bad(f"operation {str(op)[:40]!r} is not allowed")
+        args = [_decode_sympy(a, d + 1, budget) for a in _list(tree, "args")]
+        if op in ("Add", "Mul", "Max", "Min"):
+            if op in ("Add", "Mul"):
+                return _OPS[op](*args, evaluate=False)
+            return _OPS[op](*args) if args else _bad("empty Max/Min")
+        if op == "Pow":
+            if len(args) != 2:
+                _bad("Pow takes two arguments")
+            base, ex = args
+            if isinstance(ex, sp.Number) and abs(float(ex)) > 1000:
+                _bad("exponent too large")
+            return sp.Pow(base, ex, evaluate=False)
+        try:
+            return _OPS[op](*args, evaluate=False)
+        except TypeError:
+            _bad(f"wrong number of arguments for {op}")
+    if t == "ufunc":
+        name = _name(tree.get("name"))
+        args = [_decode_sympy(a, d + 1, budget) for a in _list(tree, "args")]
+        if not args:
+            _bad("function without arguments")
+        return sp.Function(name)(*args)
+    _bad(f"unexpected node {t[:40]!r} in an expression")
+
+
+# ---------------------------------------------------------------------------------- files
+_PART_RE = re.compile(r"^ex\d{2,3}\.[A-Za-z0-9_]{1,32}$")
+
+
+def dump_answer(part_id, answer, directory):
+    """Write ``answer`` to ``directory/<part_id>.json`` (safe JSON, see the module docstring).
+
+    Returns the path written. The file is written to a temporary name and renamed, so a reader
+    never sees half a file.
+    """
+    if not isinstance(part_id, str) or not _PART_RE.match(part_id):
+        raise ValueError(f"bad part id {part_id!r}")
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    doc = {"format": FORMAT, "version": VERSION, "part": part_id, "answer": encode(answer)}
+    text = json.dumps(doc, sort_keys=True, allow_nan=False)
+    if len(text) > MAX_FILE_BYTES:
+        doc["answer"] = {"t": "unsupported", "type": "answer too large"}
+        text = json.dumps(doc, sort_keys=True, allow_nan=False)
+    path = directory / f"{part_id}.json"
+    tmp = directory / f".{part_id}.{os.getpid()}.tmp"
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
+    return path
+
+
+def _no_constants(name):
+    raise ValueError(f"malformed answer file: non-standard JSON constant {name}")
+
+
+def load_answer(path, *, with_part=False):
+    """Read an answer written by :func:`dump_answer`.
+
+    Raises ValueError (never executes anything) for a file that is too big, not JSON, of the
+    wrong format, or contains any node outside the whitelist. With ``with_part=True`` returns
+    ``(part_id, answer)``.
+    """
+    path = Path(path)
+    try:
+        size = path.stat().st_size
+    except OSError as exc:
+        raise ValueError(f"cannot read answer file {path}: {exc}") from None
+    if size > MAX_FILE_BYTES:
+        raise ValueError(f"answer file {path} is too large ({size} bytes)")
+    try:
+        raw = path.read_bytes().decode("utf-8")
+        doc = json.loads(raw, parse_constant=_no_constants)
+    except (UnicodeDecodeError, json.JSONDecodeError, RecursionError) as exc:
+        raise ValueError(f"answer file {path} is not valid JSON: {str(exc)[:200]}") from None
+    if not isinstance(doc, dict) or doc.get("format") != FORMAT:
+        raise ValueError(f"{path} is not a robocourse answer file")
+    if doc.get("version") != VERSION:
+        raise ValueError(f"{path}: unsupported answer file version {doc.get('version')!r}")
+    part = doc.get("part")
+    if not isinstance(part, str) or not _PART_RE.match(part):
+        raise ValueError(f"{path}: bad part id")
+    try:
+        answer = decode(doc.get("answer"))
+    except RecursionError:
+        raise ValueError(f"{path}: answer nested too deeply") from None
+    except ValueError as exc:
+        raise ValueError(f"{path}: {exc}") from None
+    except Exception as exc:  # noqa: BLE001 - anything sympy/numpy raises on odd input
+        raise ValueError(f"{path}: malformed answer ({type(exc).__name__})") from None
+    return (part, answer) if with_part else answer

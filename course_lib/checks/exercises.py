@@ -1,0 +1,775 @@
+"""The exercise parts: what each part asks for, its points, and how it is checked.
+
+Each entry registers a :class:`~course_lib.checks.Part`. The expected answer is built from
+the chapter's definitions with the independent reference code in ``_ref`` (never typed in),
+and each part lists the mistakes students commonly make, *as the answer the mistake would
+produce*, so the check can recognise them.
+
+Hidden parts (``hidden=True``) have their own part ids; their check cell exists only in
+``solutions/`` and is run by the grader, and their points are separate from the visible parts.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import sympy as sp
+
+from ._compare import (ROW_NAMES_6, ChoiceCheck, LabelsCheck, MatrixCheck, Mistake,
+                       NullVectorCheck, SetCheck, TableCheck)
+from ._core import Part, register
+from ._ref import S, blockdiag, chain, numeric, rotz, schilling
+
+__all__ = ["EXERCISES", "DATA"]
+
+pi = sp.pi
+DEG = math.pi / 180
+t1, t2, t3, t4, t5, t6 = (S(f"theta{i}") for i in range(1, 7))
+a1, a2, a3, d3, d6, d2 = S("a1"), S("a2"), S("a3"), S("d3"), S("d6"), S("d2")
+ANG = (-math.pi, math.pi)
+LEN = (0.3, 1.5)
+JOINTS3 = {"theta1": ANG, "theta2": ANG, "theta3": ANG}
+
+#: exercise id -> title (notebook order)
+EXERCISES = {
+    "ex01": "The planar 3R Jacobian by Schilling's method",
+    "ex02": "In-class exercise 3.1: the RRP spherical arm",
+    "ex03": "Repeatability from joint errors",
+    "ex04": "Jacobians in the tool frame",
+    "ex05": "The RR arm: determinant, singularities, joint rates",
+    "ex06": "The elbow arm's singularities",
+    "ex07": "A 6-DOF arm's wrist singularity, by decoupling",
+    "ex08": "One step of resolved-rate control",
+    "ex09": "Reduced Jacobians for 2- and 3-DOF arms (addendum)",
+}
+
+#: the numbers each exercise gives the student (the notebooks print them from here, so the
+#: question and the check can never disagree)
+DATA = {
+    "ex01": {"a": (0.40, 0.35, 0.15), "q_deg": (20.0, 75.0, -40.0), "qdot": (0.2, -0.4, 0.6)},
+    "ex03": {"a": (0.45, 0.40, 0.12), "q_deg": (15.0, 100.0, -40.0),
+             "e_deg": (0.05, 0.05, 0.10), "q_new_deg": (-30.0, 60.0, 45.0),
+             "phi_deg": 90.0, "xy": (0.35, 0.45),
+             "candidates": {"A": (0.60, 0.20), "B": (-0.20, 0.60), "C": (0.10, -0.55),
+                            "D": (0.30, 0.65)}},
+    "ex04": {"a": (0.60, 0.40, 0.15), "q_deg": (60.0, -30.0, 45.0),
+             "qdot_deg": (45.0, -90.0, 30.0), "rrp_q": (40.0, 65.0, 0.8)},
+    "ex05": {"a": (0.70, 0.40), "theta1_deg": 40.0, "theta2_deg": (-60.0, -20.0, -5.0, -1.0),
+             "v": (0.0, 0.3), "manip_q_deg": (40.0, -20.0)},
+    "ex06": {"a": (0.50, 0.35), "theta3_C_deg": 60.0,
+             "configs_deg": {"A": (30.0, 20.0, 0.0), "B": (-45.0, 60.0, 180.0),
+                             "C": (75.0, None, 60.0), "D": (10.0, 40.0, 100.0)}},
+    "ex07": {"a2": 0.45, "a3": 0.40, "d6": 0.10,
+             "q_deg": (10.0, 35.0, -70.0, 25.0, 50.0, -15.0),
+             "q_sing_deg": (10.0, 35.0, -70.0, 25.0, 0.0, -15.0)},
+    "ex08": {"a": (0.60, 0.45), "q0_deg": (25.0, 70.0), "v": (-0.10, 0.20), "dt": 0.02,
+             "q_near_deg": (25.0, 2.0), "damping": 0.05},
+    "ex09": {"rrp_q": (-35.0, 50.0, 0.6)},
+}
+
+
+def ex06_theta2_C(a2v, a3v, th3):
+    """theta2 that puts the elbow arm's wrist centre on z0 (a2 C2 + a3 C23 = 0)."""
+    return math.atan2(a2v + a3v * math.cos(th3), a3v * math.sin(th3))
+
+
+def _part(pid, points, title, build, hidden=False, answer=""):
+    register(Part(id=pid, exercise=pid.split(".")[0], points=float(points), title=title,
+                  build=build, hidden=hidden, answer=answer))
+
+
+def _rad(degs):
+    return tuple(float(x) * DEG for x in degs)
+
+
+def _vals(names, numbers):
+    return dict(zip(names, numbers))
+
+
+# ============================================================================ arms
+def planar3r_rows(l1=a1, l2=a2, l3=a3):
+    return [(t1, 0, l1, 0), (t2, 0, l2, 0), (t3, 0, l3, 0)]
+
+
+RRP_ROWS = [(t1, 0, 0, -pi / 2), (t2, 0, 0, pi / 2), (0, d3, 0, 0)]
+ELBOW_ROWS = [(t1, 0, 0, pi / 2), (t2, 0, a2, 0), (t3, 0, a3, 0)]
+WRIST_ROWS = [(t4, 0, 0, -pi / 2), (t5, 0, 0, pi / 2), (t6, d6, 0, 0)]
+PLANAR_ROWS = [0, 1, 5]
+PLANAR_NAMES = ["v_x", "v_y", "ω_z"]
+
+
+def J3r(l1=a1, l2=a2, l3=a3):
+    return schilling(planar3r_rows(l1, l2, l3), [t1, t2, t3], "RRR")
+
+
+def J3r_planar(l1=a1, l2=a2, l3=a3):
+    return J3r(l1, l2, l3)[PLANAR_ROWS, :]
+
+
+def _abs_angle_J():
+    """The planar 3R J a student gets with absolute angles (C2 for C12, ...)."""
+    p = sp.Matrix([a1 * sp.cos(t1) + a2 * sp.cos(t2) + a3 * sp.cos(t3),
+                   a1 * sp.sin(t1) + a2 * sp.sin(t2) + a3 * sp.sin(t3), 0])
+    lin = p.jacobian([t1, t2, t3])
+    return lin.col_join(sp.Matrix([[0, 0, 0], [0, 0, 0], [1, 1, 1]])), p
+
+
+def _forgot_lengths(M, lengths):
+    return [Mistake("forgot a link length", f"Your answer matches the correct one with {L} = 0: "
+                    f"a term with the link length {L} is missing.", M.subs(S(L), 0))
+            for L in lengths]
+
+
+R3 = {**JOINTS3, "a1": LEN, "a2": LEN, "a3": LEN}
+
+# ============================================================================ ex01
+_part("ex01.a", 2, "tool position p of 0T3", lambda: MatrixCheck(
+    chain(planar3r_rows())[3][:3, 3], R3, row_names=["p_x", "p_y", "p_z"], vector=True,
+    mistakes=_forgot_lengths(chain(planar3r_rows())[3][:3, 3], ["a1", "a2", "a3"])
+    + [Mistake("absolute angles for relative", "You used absolute angles: the second link's "
+               "direction is θ1 + θ2 (C_12), the third's θ1 + θ2 + θ3 (C_123).", _abs_angle_J()[1])],
+    what="position vector"),
+    answer="a 3-vector [p_x, p_y, p_z] of sympy expressions in theta1..theta3, a1..a3")
+
+_part("ex01.b", 4, "the 6×3 Jacobian", lambda: MatrixCheck(
+    J3r(), R3, row_names=ROW_NAMES_6, col_names=["θ1", "θ2", "θ3"],
+    blocks=[("linear", slice(0, 3), 2), ("angular", slice(3, 6), 2)],
+    mistakes=_forgot_lengths(J3r(), ["a1", "a2", "a3"])
+    + [Mistake("absolute angles for relative", "Your Jacobian comes from absolute link angles: "
+               "p_x has a2 C_12 and a3 C_123, not a2 C_2 and a3 C_3.", _abs_angle_J()[0])],
+    what="Jacobian"),
+    answer="a 6×3 sympy Matrix, rows [v_x, v_y, v_z, ω_x, ω_y, ω_z], columns θ1, θ2, θ3")
+
+
+def _ex01_num(q_deg=None):
+    d = DATA["ex01"]
+    q = _rad(d["q_deg"]) if q_deg is None else tuple(q_deg)
+    return numeric(J3r(*d["a"]), _vals(["theta1", "theta2", "theta3"], q))
+
+
+_part("ex01.c", 2, "reduced Jacobian at a configuration", lambda: MatrixCheck(
+    _ex01_num()[PLANAR_ROWS], row_names=PLANAR_NAMES, col_names=["θ1", "θ2", "θ3"],
+    mistakes=[Mistake("degrees for radians", "Your matrix is J evaluated with the angles in "
+                      "degrees: convert them to radians first (np.deg2rad).",
+                      _ex01_num(DATA["ex01"]["q_deg"])[PLANAR_ROWS]),
+              Mistake("wrong rows kept", "You kept the rows [v_x, v_y, v_z]; the planar "
+                      "Jacobian keeps [v_x, v_y, ω_z].", _ex01_num()[[0, 1, 2]])],
+    rtol=2e-3, atol=1e-6),
+    answer="a 3×3 array of numbers, rows [v_x, v_y, ω_z]")
+
+_part("ex01.d", 1, "tool velocity for given joint rates", lambda: MatrixCheck(
+    _ex01_num()[PLANAR_ROWS] @ np.array(DATA["ex01"]["qdot"]), vector=True,
+    row_names=PLANAR_NAMES, rtol=2e-3, atol=1e-6, hidden=True),
+    hidden=True, answer="a 3-vector [v_x, v_y, ω_z] in m/s and rad/s")
+
+# ============================================================================ ex02
+RRP_RANGES = {"theta1": ANG, "theta2": ANG, "d3": (0.2, 1.5)}
+DH_TABLE = sp.Matrix([[t1, 0, 0, -pi / 2], [t2, 0, 0, pi / 2], [0, d3, 0, 0]])
+
+
+def _dh_alpha_deg():
+    M = DH_TABLE.copy()
+    M[0, 3], M[1, 3] = -90, 90
+    return M
+
+
+def _dh_alpha_swapped():
+    M = DH_TABLE.copy()
+    M[0, 3], M[1, 3] = pi / 2, -pi / 2
+    return M
+
+
+def _dh_prismatic_theta():
+    M = DH_TABLE.copy()
+    M[2, 0], M[2, 1] = d3, 0
+    return M
+
+
+_part("ex02.a", 3, "DH table", lambda: MatrixCheck(
+    DH_TABLE, RRP_RANGES, joint_vars=("theta1", "theta2", "d3"),
+    row_names=["link 1", "link 2", "link 3"], col_names=["θ", "d", "a", "α"],
+    blocks=[(f"row {i + 1}", (i, slice(None)), 1) for i in range(3)],
+    mistakes=[Mistake("degrees for radians", "Your twist angles α are in degrees; give them in "
+                      "radians (±π/2).", _dh_alpha_deg()),
+              Mistake("alpha signs swapped", "The signs of α1 and α2 are swapped: with α1 = +π/2 "
+                      "the third row of A1 would be [0, 1, 0, 0], but the given A1 has "
+                      "[0, -1, 0, 0].", _dh_alpha_swapped()),
+              Mistake("prismatic variable in the θ column", "Joint 3 is prismatic: its variable "
+                      "d3 goes in the d column and its θ is a constant (0).", _dh_prismatic_theta())],
+    rtol=1e-4, atol=1e-4, what="DH table"),
+    answer="a 3×4 table (rows = links, columns θ, d, a, α; angles in radians), "
+           "e.g. a sympy Matrix or nested list")
+
+
+def _T03():
+    return chain(RRP_ROWS)[3]
+
+
+def _T03_misprint():
+    T = _T03().copy()
+    T[2, 0] = -T[2, 0]
+    return T
+
+
+_part("ex02.b", 3, "forward kinematics 0T3", lambda: MatrixCheck(
+    _T03(), RRP_RANGES, joint_vars=("theta1", "theta2", "d3"),
+    row_names=["1", "2", "3", "4"], col_names=["1", "2", "3", "4"],
+    blocks=[("rotation", (slice(0, 3), slice(0, 3)), 2), ("position", (slice(0, 3), 3), 1)],
+    mistakes=[Mistake("chapter's misprinted entry", "Entry (3, 1) is the chapter's misprint "
+                      "S θ2: the correct entry is -S θ2 (as printed, the rotation part is not "
+                      "orthogonal; see the errata).", _T03_misprint())],
+    what="transform"),
+    answer="a 4×4 sympy Matrix in theta1, theta2, d3")
+
+
+def _J_rrp():
+    return schilling(RRP_ROWS, [t1, t2, d3], "RRP")
+
+
+def _J_rrp_zshift():
+    """Angular columns with z_i instead of z_{i-1} (revolute joints)."""
+    T = chain(RRP_ROWS)
+    J = _J_rrp().copy()
+    for i, typ in enumerate("RRP"):
+        if typ == "R":
+            J[3:, i] = T[i + 1][:3, 2]
+    return J
+
+
+def _J_rrp_prismatic_angular():
+    T = chain(RRP_ROWS)
+    J = _J_rrp().copy()
+    J[3:, 2] = T[2][:3, 2]
+    return J
+
+
+_part("ex02.c", 4, "the 6×3 Jacobian", lambda: MatrixCheck(
+    _J_rrp(), RRP_RANGES, joint_vars=("theta1", "theta2", "d3"),
+    row_names=ROW_NAMES_6, col_names=["θ1", "θ2", "d3"],
+    blocks=[("linear", slice(0, 3), 2), ("angular", slice(3, 6), 2)],
+    mistakes=[Mistake("z_i for z_{i-1}", "The angular part of column i is ζ_i z_{i-1}, the axis "
+                      "joint i turns about; you used z_i (z1 and z2 instead of z0 and z1).",
+                      _J_rrp_zshift(), rows=slice(3, 6)),
+              Mistake("prismatic angular part not zero", "Joint 3 is prismatic (ζ3 = 0): sliding "
+                      "does not rotate the tool, so the angular part of column 3 is zero.",
+                      _J_rrp_prismatic_angular(), rows=slice(3, 6))],
+    what="Jacobian"),
+    answer="a 6×3 sympy Matrix in theta1, theta2, d3, rows [v; ω], columns θ1, θ2, d3")
+
+_part("ex02.d", 2, "determinant of the linear block", lambda: MatrixCheck(
+    _J_rrp()[:3, :].det(), RRP_RANGES, joint_vars=("theta1", "theta2", "d3"), hidden=True,
+    what="determinant"),
+    hidden=True, answer="a sympy expression in theta1, theta2, d3")
+
+# ============================================================================ ex03
+_E3 = DATA["ex03"]
+SIGNS3 = list(itertools.product([1, -1], repeat=3))
+SIGN_LABELS = ["[" + ", ".join(("+" if s > 0 else "-") + f"e{i + 1}" for i, s in enumerate(sg)) + "]"
+               for sg in SIGNS3]
+
+
+def _ex03_J(q_deg=None, q=None):
+    if q is None:
+        q = _rad(q_deg if q_deg is not None else _E3["q_deg"])
+    return numeric(J3r_planar(*_E3["a"]), _vals(["theta1", "theta2", "theta3"], q))
+
+
+def _ex03_table(e=None, J=None):
+    e = np.array(_rad(_E3["e_deg"]) if e is None else e)
+    J = _ex03_J() if J is None else J
+    return np.array([J @ (np.array(s) * e) for s in SIGNS3])
+
+
+_part("ex03.a", 1, "reduced Jacobian at the configuration", lambda: MatrixCheck(
+    _ex03_J(), row_names=PLANAR_NAMES, col_names=["θ1", "θ2", "θ3"], rtol=2e-3, atol=1e-6,
+    mistakes=[Mistake("degrees for radians", "This is J evaluated with the angles in degrees: "
+                      "convert them to radians first.", _ex03_J(q=_E3["q_deg"]))]),
+    answer="a 3×3 array, rows [v_x, v_y, ω_z]")
+
+_part("ex03.b", 2, "all 2^3 predicted tool errors", lambda: TableCheck(
+    _ex03_table(), row_labels=SIGN_LABELS, what="sign combination",
+    mistakes=[("degrees for radians", "Your table uses the joint errors in degrees: convert "
+               "them to radians before multiplying by J.", _ex03_table(e=np.array(_E3["e_deg"])))]),
+    answer="an 8×3 array: one row [e_x, e_y, e_rz] per sign combination, in any order")
+
+
+def _bound(J, e):
+    return np.abs(J) @ np.abs(e)
+
+
+_part("ex03.c", 1, "repeatability from the enumeration", lambda: MatrixCheck(
+    _bound(_ex03_J(), np.array(_rad(_E3["e_deg"]))), vector=True, row_names=["e_x", "e_y", "e_rz"],
+    rtol=2e-3, atol=1e-9, angle=False,
+    mistakes=[Mistake("one sign combination only", "This is |J e| for the all-positive errors; "
+                      "the repeatability is the largest size over all sign combinations.",
+                      np.abs(_ex03_J() @ np.array(_rad(_E3["e_deg"])))),
+              Mistake("degrees for radians", "Your bounds use joint errors in degrees.",
+                      _bound(_ex03_J(), np.array(_E3["e_deg"])))]),
+    answer="a 3-vector [e_x, e_y, e_rz] (m, m, rad)")
+
+
+def _ex03_new():
+    return _ex03_J(q_deg=_E3["q_new_deg"])
+
+
+_part("ex03.d", 2, "closed form at a new configuration", lambda: MatrixCheck(
+    _bound(_ex03_new(), np.array(_rad(_E3["e_deg"]))), vector=True, row_names=["e_x", "e_y", "e_rz"],
+    rtol=2e-3, atol=1e-9,
+    mistakes=[Mistake("one sign combination only", "You computed |J e| with all errors "
+                      "positive; the worst case is Σ_j |J_kj| |e_j| in each row.",
+                      np.abs(_ex03_new() @ np.array(_rad(_E3["e_deg"])))),
+              Mistake("old configuration", "These are the bounds at the first configuration; "
+                      "this part asks for the new one.",
+                      _bound(_ex03_J(), np.array(_rad(_E3["e_deg"])))),
+              Mistake("degrees for radians", "Your bounds use joint errors or angles in degrees.",
+                      _bound(_ex03_new(), np.array(_E3["e_deg"])))]),
+    answer="a 3-vector [e_x, e_y, e_rz] (m, m, rad)")
+
+
+def ik_3r(x, y, phi, a, elbow="down"):
+    """Planar 3R inverse kinematics (elbow down = theta2 > 0)."""
+    l1, l2, l3 = a
+    wx, wy = x - l3 * math.cos(phi), y - l3 * math.sin(phi)
+    c2 = (wx * wx + wy * wy - l1 * l1 - l2 * l2) / (2 * l1 * l2)
+    if abs(c2) > 1:
+        raise ValueError("unreachable")
+    s2 = math.sqrt(1 - c2 * c2) * (1 if elbow == "down" else -1)
+    th2 = math.atan2(s2, c2)
+    th1 = math.atan2(wy, wx) - math.atan2(l2 * s2, l1 + l2 * c2)
+    return th1, th2, phi - th1 - th2
+
+
+def _ex03_map_bound(xy, elbow="down"):
+    q = ik_3r(xy[0], xy[1], _E3["phi_deg"] * DEG, _E3["a"], elbow)
+    return _bound(_ex03_J(q=q), np.array(_rad(_E3["e_deg"])))
+
+
+_part("ex03.e", 2, "read e_x off the repeatability map", lambda: MatrixCheck(
+    _ex03_map_bound(_E3["xy"])[0], rtol=5e-3, atol=1e-9,
+    mistakes=[Mistake("wrong elbow branch", "That is e_x with the elbow up (θ2 < 0); the map "
+                      "is for the elbow-down branch (θ2 > 0).", _ex03_map_bound(_E3["xy"], "up")[0]),
+              Mistake("wrong component", "That is e_y; this part asks for e_x.",
+                      _ex03_map_bound(_E3["xy"])[1])]),
+    answer="one number, e_x in metres")
+
+
+def _ex03_choice():
+    c = _E3["candidates"]
+    ey = {k: _ex03_map_bound(v)[1] for k, v in c.items()}
+    return max(ey, key=ey.get)
+
+
+_part("ex03.f", 1, "where is e_y largest?", lambda: ChoiceCheck(
+    _ex03_choice(), list(_E3["candidates"])), hidden=True,
+    answer="one of the letters 'A', 'B', 'C', 'D'")
+
+# ============================================================================ ex04
+_E4 = DATA["ex04"]
+
+
+def _J3_tool(R_transposed=True, l=(a1, a2, a3)):
+    R = rotz(t1 + t2 + t3)[:2, :2]
+    R = R.T if R_transposed else R
+    B = sp.diag(R, sp.Matrix([[1]]))
+    return B * J3r_planar(*l)
+
+
+_part("ex04.a", 3, "the tool-frame Jacobian 3J", lambda: MatrixCheck(
+    _J3_tool(), R3, row_names=["v_x3", "v_y3", "ω_z3"], col_names=["θ1", "θ2", "θ3"],
+    blocks=[("linear", slice(0, 2), 2), ("angular", slice(2, 3), 1)],
+    mistakes=[Mistake("wrong frame (base vs tool)", "This is the base-frame Jacobian 0J; "
+                      "express it in the tool frame: 3J = 3R0 0J with 3R0 = (0R3)^T.", J3r_planar()),
+              Mistake("R for R^T", "You multiplied by 0R3; the tool-frame Jacobian needs "
+                      "3R0 = (0R3)^T.", _J3_tool(False))],
+    what="Jacobian"),
+    answer="a 3×3 sympy Matrix in theta1..3 and a1..a3, rows [v_x3, v_y3, ω_z3]")
+
+
+def _ex04_v(frame="tool", q=None, qdot=None, R_transposed=True):
+    q = _rad(_E4["q_deg"]) if q is None else q
+    qdot = np.array(_rad(_E4["qdot_deg"]) if qdot is None else qdot)
+    M = _J3_tool(R_transposed, _E4["a"]) if frame == "tool" else J3r_planar(*_E4["a"])
+    return numeric(M, _vals(["theta1", "theta2", "theta3"], q)) @ qdot
+
+
+_part("ex04.b", 2, "tool velocity in the tool frame", lambda: MatrixCheck(
+    _ex04_v(), vector=True, row_names=["v_x3", "v_y3", "ω_z3"], rtol=2e-3, atol=1e-6,
+    mistakes=[Mistake("wrong frame (base vs tool)", "This is the velocity in base coordinates; "
+                      "this part asks for tool-frame coordinates.", _ex04_v("base")),
+              Mistake("degrees for radians", "You used the joint rates in degrees per second: "
+                      "convert them to rad/s.", _ex04_v(qdot=_E4["qdot_deg"])),
+              Mistake("degrees for radians", "You evaluated J with the angles in degrees: "
+                      "convert them to radians.", _ex04_v(q=_E4["q_deg"])),
+              Mistake("R for R^T", "You rotated with 0R3 instead of 3R0 = (0R3)^T.",
+                      _ex04_v(R_transposed=False))]),
+    answer="a 3-vector [v_x3, v_y3, ω_z3] in m/s, m/s, rad/s")
+
+
+def _ex04_rrp(kind="tool"):
+    q = _E4["rrp_q"]
+    vals = {"theta1": q[0] * DEG, "theta2": q[1] * DEG, "d3": q[2]}
+    J = numeric(_J_rrp(), vals)
+    R = numeric(chain(RRP_ROWS)[3][:3, :3], vals)
+    if kind == "base":
+        return J
+    if kind == "R":
+        return np.block([[R, np.zeros((3, 3))], [np.zeros((3, 3)), R]]) @ J
+    if kind == "linear-only":
+        return np.vstack([R.T @ J[:3], J[3:]])
+    return np.block([[R.T, np.zeros((3, 3))], [np.zeros((3, 3)), R.T]]) @ J
+
+
+_part("ex04.c", 2, "tool-frame Jacobian of the RRP arm", lambda: MatrixCheck(
+    _ex04_rrp(), row_names=ROW_NAMES_6, col_names=["θ1", "θ2", "d3"], rtol=2e-3, atol=1e-6,
+    blocks=[("linear", slice(0, 3), 1), ("angular", slice(3, 6), 1)],
+    mistakes=[Mistake("wrong frame (base vs tool)", "This is the base-frame Jacobian.",
+                      _ex04_rrp("base")),
+              Mistake("rotated only the linear rows", "For a spatial arm both halves rotate: "
+                      "3J = blockdiag(3R0, 3R0) 0J (eq. 3.20); your angular rows are still in "
+                      "the base frame.", _ex04_rrp("linear-only")),
+              Mistake("R for R^T", "You multiplied by blockdiag(0R3, 0R3); use its transpose.",
+                      _ex04_rrp("R"))]),
+    answer="a 6×3 array of numbers")
+
+_part("ex04.d", 1, "tool velocity in the base frame", lambda: MatrixCheck(
+    _ex04_v("base"), vector=True, rtol=2e-3, atol=1e-6, hidden=True,
+    mistakes=[Mistake("wrong frame (base vs tool)", "tool frame given", _ex04_v())]),
+    hidden=True, answer="a 3-vector [v_x, v_y, ω_z]")
+
+# ============================================================================ ex05
+_E5 = DATA["ex05"]
+RR_ROWS = [(t1, 0, a1, 0), (t2, 0, a2, 0)]
+RR_RANGES = {"theta1": ANG, "theta2": ANG, "a1": LEN, "a2": LEN}
+
+
+def _J_rr(l1=a1, l2=a2):
+    return schilling([(t1, 0, l1, 0), (t2, 0, l2, 0)], [t1, t2], "RR")[:2, :]
+
+
+def _rr_abs():
+    p = sp.Matrix([a1 * sp.cos(t1) + a2 * sp.cos(t2), a1 * sp.sin(t1) + a2 * sp.sin(t2)])
+    return p.jacobian([t1, t2])
+
+
+_part("ex05.a", 2, "the 2×2 Jacobian", lambda: MatrixCheck(
+    _J_rr(), RR_RANGES, row_names=["v_x", "v_y"], col_names=["θ1", "θ2"],
+    mistakes=[Mistake("absolute angles for relative", "Your Jacobian uses absolute link angles: "
+                      "the second link points along θ1 + θ2.", _rr_abs())]
+    + _forgot_lengths(_J_rr(), ["a1", "a2"]), what="Jacobian"),
+    answer="a 2×2 sympy Matrix in theta1, theta2, a1, a2")
+
+
+def _det_wrong(kind):
+    J = _J_rr()
+    return J[0, 0] * J[1, 1] if kind == "diag" else J[0, 0] * J[1, 1] + J[0, 1] * J[1, 0]
+
+
+_part("ex05.b", 2, "det J", lambda: MatrixCheck(
+    _J_rr().det(), RR_RANGES,
+    mistakes=[Mistake("forgot the off-diagonal product", "det of a 2×2 matrix is j11 j22 - j12 j21; "
+                      "you have only j11 j22.", _det_wrong("diag")),
+              Mistake("sign in the 2×2 determinant", "det is j11 j22 - j12 j21 (a minus, not a "
+                      "plus).", _det_wrong("plus"))], what="determinant"),
+    answer="a sympy expression in theta1, theta2, a1, a2")
+
+_part("ex05.c", 1, "singular values of θ2", lambda: SetCheck(
+    [0.0, math.pi], periodic=2 * math.pi, what="singular values of θ2"),
+    answer="a list of the values of θ2 in (-π, π], in radians")
+
+
+def _ex05_rates(kind="inv", q_in_degrees=False):
+    l1, l2 = _E5["a"]
+    v = np.array(_E5["v"])
+    out = []
+    for th2 in _E5["theta2_deg"]:
+        q = (_E5["theta1_deg"], th2) if q_in_degrees else _rad((_E5["theta1_deg"], th2))
+        J = numeric(_J_rr(l1, l2), _vals(["theta1", "theta2"], q))
+        out.append({"inv": lambda: np.linalg.solve(J, v), "J": lambda: J @ v,
+                    "JT": lambda: J.T @ v}[kind]())
+    return np.array(out)
+
+
+_part("ex05.d", 2, "joint rates approaching the singularity", lambda: MatrixCheck(
+    _ex05_rates(), row_names=[f"θ2 = {x:g}°" for x in _E5["theta2_deg"]],
+    col_names=["θ̇1", "θ̇2"], rtol=2e-3, atol=1e-6, angle=True,
+    mistakes=[Mistake("J for J^{-1}", "You multiplied v by J; the joint rates need J^{-1} v "
+                      "(np.linalg.solve(J, v)).", _ex05_rates("J")),
+              Mistake("J^T for J^{-1}", "You used J^T v; J^T is not the inverse of J.",
+                      _ex05_rates("JT")),
+              Mistake("degrees for radians", "You evaluated J with the angles in degrees.",
+                      _ex05_rates(q_in_degrees=True))]),
+    answer="a 4×2 array: one row [θ̇1, θ̇2] (rad/s) per value of θ2")
+
+
+def _ex05_manip():
+    l1, l2 = _E5["a"]
+    J = numeric(_J_rr(l1, l2), _vals(["theta1", "theta2"], _rad(_E5["manip_q_deg"])))
+    return math.sqrt(np.linalg.det(J @ J.T))
+
+
+_part("ex05.e", 1, "manipulability", lambda: MatrixCheck(
+    _ex05_manip(), rtol=2e-3, atol=1e-9, hidden=True), hidden=True, answer="one number (m²)")
+
+# ============================================================================ ex06
+_E6 = DATA["ex06"]
+EL_RANGES = {**JOINTS3, "a2": LEN, "a3": LEN}
+
+
+def _pc():
+    return chain(ELBOW_ROWS)[3][:3, 3]
+
+
+def _J11():
+    return _pc().jacobian([t1, t2, t3])
+
+
+_part("ex06.a", 1, "wrist-centre position", lambda: MatrixCheck(
+    _pc(), EL_RANGES, row_names=["p_x", "p_y", "p_z"], vector=True,
+    mistakes=_forgot_lengths(_pc(), ["a2", "a3"]), what="position vector"),
+    answer="a 3-vector of sympy expressions in theta1..3, a2, a3")
+
+_part("ex06.b", 3, "J11", lambda: MatrixCheck(
+    _J11(), EL_RANGES, row_names=["v_x", "v_y", "v_z"], col_names=["θ1", "θ2", "θ3"],
+    blocks=[(f"row {i + 1}", (i, slice(None)), 1) for i in range(3)],
+    mistakes=_forgot_lengths(_J11(), ["a2", "a3"]), what="matrix"),
+    answer="a 3×3 sympy Matrix ∂p_c/∂(θ1, θ2, θ3)")
+
+_part("ex06.c", 2, "det J11", lambda: MatrixCheck(
+    _J11().det(), EL_RANGES,
+    mistakes=[Mistake("chapter's sign of det J11", "Your determinant has the sign printed in the "
+                      "chapter's eq. (3.34); with these DH rows det J11 = -a2 a3 S3 (a2 C2 + "
+                      "a3 C23) (see the errata). The singular set is the same.",
+                      -_J11().det())], what="determinant"),
+    answer="a sympy expression in theta1..3, a2, a3")
+
+
+def ex06_configs():
+    """The four configurations of ex06.d, in radians."""
+    a2v, a3v = _E6["a"]
+    out = {}
+    for k, (q1, q2, q3) in _E6["configs_deg"].items():
+        if q2 is None:
+            q2r = ex06_theta2_C(a2v, a3v, q3 * DEG)
+            out[k] = (q1 * DEG, q2r, q3 * DEG)
+        else:
+            out[k] = (q1 * DEG, q2 * DEG, q3 * DEG)
+    return out
+
+
+def _classify(q, tol=1e-9):
+    a2v, a3v = _E6["a"]
+    if abs(math.sin(q[2])) < tol:
+        return "boundary"
+    if abs(a2v * math.cos(q[1]) + a3v * math.cos(q[1] + q[2])) < tol:
+        return "interior"
+    return "none"
+
+
+_part("ex06.d", 2, "boundary or interior?", lambda: LabelsCheck(
+    {k: _classify(q) for k, q in ex06_configs().items()},
+    synonyms={"not singular": "none", "nonsingular": "none", "non singular": "none",
+              "regular": "none", "no": "none", "workspace boundary": "boundary",
+              "workspace interior": "interior"}, what="configuration"),
+    answer="a dict {'A': label, ...} with labels 'boundary', 'interior' or 'none'")
+
+
+def _ex06_e():
+    a2v, a3v = _E6["a"]
+    th = ex06_theta2_C(a2v, a3v, _E6["theta3_C_deg"] * DEG)
+    return [th, th + math.pi]
+
+
+_part("ex06.e", 1, "all interior-singular θ2 for θ3 = 60°", lambda: SetCheck(
+    _ex06_e(), periodic=2 * math.pi, what="values of θ2"), hidden=True,
+    answer="a list of θ2 values in (-π, π], radians")
+
+# ============================================================================ ex07
+_E7 = DATA["ex07"]
+W_RANGES = {f"theta{i}": ANG for i in range(1, 7)} | {"a2": LEN, "a3": LEN, "d6": (0.05, 0.5)}
+W_ROWS = ELBOW_ROWS + WRIST_ROWS
+W_Q = [t1, t2, t3, t4, t5, t6]
+
+
+def _J22(shift=0):
+    T = chain(W_ROWS)
+    return sp.Matrix.hstack(*[T[i + shift][:3, 2] for i in (3, 4, 5)])
+
+
+_part("ex07.a", 3, "J22 = [z3 z4 z5]", lambda: MatrixCheck(
+    _J22(), W_RANGES, row_names=["ω_x", "ω_y", "ω_z"], col_names=["θ4", "θ5", "θ6"],
+    blocks=[(f"column {j + 1}", (slice(None), j), 1) for j in range(3)],
+    mistakes=[Mistake("z_i for z_{i-1}", "Column i of J22 is z_{i-1}, the axis joint i turns "
+                      "about: [z3 z4 z5]. You used [z4 z5 z6].", _J22(1))], what="matrix"),
+    answer="a 3×3 sympy Matrix whose columns are z3, z4, z5 in base coordinates")
+
+_part("ex07.b", 2, "det J22", lambda: MatrixCheck(
+    _J22().det(), W_RANGES, what="determinant"),
+    answer="a sympy expression")
+
+_part("ex07.c", 1, "wrist-singular values of θ5", lambda: SetCheck(
+    [0.0, math.pi], periodic=2 * math.pi, what="singular values of θ5"),
+    answer="a list of θ5 values in (-π, π], radians")
+
+
+def _ex07_vals(q_deg):
+    return {f"theta{i + 1}": v * DEG for i, v in enumerate(q_deg)} | {
+        "a2": _E7["a2"], "a3": _E7["a3"], "d6": _E7["d6"]}
+
+
+def _ex07_det(kind="full"):
+    vals = _ex07_vals(_E7["q_deg"])
+    if kind == "full":
+        return float(np.linalg.det(numeric(schilling(W_ROWS, W_Q, "RRRRRR"), vals)))
+    if kind == "J11":
+        return float(np.linalg.det(numeric(_J11(), vals)))
+    return float(np.linalg.det(numeric(_J22(), vals)))
+
+
+_part("ex07.d", 2, "det J of the whole arm", lambda: MatrixCheck(
+    _ex07_det(), rtol=2e-3, atol=1e-9,
+    mistakes=[Mistake("det J11 only", "That is det J11 alone; det J = det J11 · det J22.",
+                      _ex07_det("J11")),
+              Mistake("det J22 only", "That is det J22 alone; det J = det J11 · det J22.",
+                      _ex07_det("J22"))]),
+    answer="one number")
+
+_part("ex07.e", 1, "a wrist motion that does nothing", lambda: NullVectorCheck(
+    numeric(_J22(), _ex07_vals(_E7["q_sing_deg"]))), hidden=True,
+    answer="a 3-vector [θ̇4, θ̇5, θ̇6]")
+
+# ============================================================================ ex08
+_E8 = DATA["ex08"]
+
+
+def _rr_num(q):
+    return numeric(_J_rr(*_E8["a"]), _vals(["theta1", "theta2"], q))
+
+
+def _rr_p(q):
+    l1, l2 = _E8["a"]
+    return np.array([l1 * math.cos(q[0]) + l2 * math.cos(q[0] + q[1]),
+                     l1 * math.sin(q[0]) + l2 * math.sin(q[0] + q[1])])
+
+
+def _ex08_qdot(kind="inv", q=None):
+    q = _rad(_E8["q0_deg"]) if q is None else q
+    J, v = _rr_num(q), np.array(_E8["v"])
+    return {"inv": lambda: np.linalg.solve(J, v), "J": lambda: J @ v, "JT": lambda: J.T @ v}[kind]()
+
+
+def _ex08_q1(kind="ok"):
+    q0 = np.array(_rad(_E8["q0_deg"]))
+    qd = _ex08_qdot()
+    dt = _E8["dt"]
+    return {"ok": q0 + dt * qd, "nodt": q0 + qd, "minus": q0 - dt * qd}[kind]
+
+
+_part("ex08.a", 2, "joint rates at q0", lambda: MatrixCheck(
+    _ex08_qdot(), vector=True, row_names=["θ̇1", "θ̇2"], rtol=2e-3, atol=1e-6, angle=True,
+    mistakes=[Mistake("J for J^{-1}", "You multiplied v by J; solve J q̇ = v instead.",
+                      _ex08_qdot("J")),
+              Mistake("J^T for J^{-1}", "J^T v is not J^{-1} v.", _ex08_qdot("JT")),
+              Mistake("degrees for radians", "You evaluated J with q0 in degrees.",
+                      _ex08_qdot(q=_E8["q0_deg"]))]),
+    answer="a 2-vector [θ̇1, θ̇2] in rad/s")
+
+_part("ex08.b", 2, "joint angles after one step", lambda: MatrixCheck(
+    _ex08_q1(), vector=True, row_names=["θ1", "θ2"], rtol=1e-4, atol=1e-7, angle=True,
+    mistakes=[Mistake("forgot dt", "You added q̇ itself; one Euler step adds q̇ Δt.",
+                      _ex08_q1("nodt")),
+              Mistake("step in the wrong direction", "You subtracted q̇ Δt; the step is "
+                      "q1 = q0 + q̇ Δt.", _ex08_q1("minus"))]),
+    answer="a 2-vector [θ1, θ2] in radians")
+
+
+def _ex08_err():
+    q1 = _ex08_q1()
+    target = _rr_p(_rad(_E8["q0_deg"])) + np.array(_E8["v"]) * _E8["dt"]
+    return float(np.linalg.norm(_rr_p(q1) - target))
+
+
+_part("ex08.c", 1, "position error of the step", lambda: MatrixCheck(
+    _ex08_err(), rtol=2e-2, atol=1e-9), answer="one number in metres (the size of the error)")
+
+
+def _ex08_dls(kind="ok"):
+    J = _rr_num(_rad(_E8["q_near_deg"]))
+    v = np.array(_E8["v"])
+    lam = _E8["damping"]
+    lam2 = {"ok": lam ** 2, "lam": lam, "none": 0.0}[kind]
+    return np.linalg.solve(J.T @ J + lam2 * np.eye(2), J.T @ v)
+
+
+_part("ex08.d", 2, "damped least squares near the singularity", lambda: MatrixCheck(
+    _ex08_dls(), vector=True, row_names=["θ̇1", "θ̇2"], rtol=2e-3, atol=1e-6,
+    mistakes=[Mistake("λ for λ²", "The damped solution is (JᵀJ + λ² I)⁻¹ Jᵀ v; you added λ I.",
+                      _ex08_dls("lam")),
+              Mistake("no damping", "That is the undamped J⁻¹ v, which is what blows up near "
+                      "the singularity.", _ex08_dls("none"))]),
+    answer="a 2-vector [θ̇1, θ̇2] in rad/s")
+
+
+def _ex08_two(update=True):
+    q = np.array(_rad(_E8["q0_deg"]))
+    J0 = _rr_num(q)
+    for _ in range(2):
+        J = _rr_num(q) if update else J0
+        q = q + _E8["dt"] * np.linalg.solve(J, np.array(_E8["v"]))
+    return q
+
+
+_part("ex08.e", 1, "joint angles after two steps", lambda: MatrixCheck(
+    _ex08_two(), vector=True, rtol=1e-4, atol=1e-7, hidden=True,
+    mistakes=[Mistake("Jacobian not updated", "J must be re-evaluated at each step.",
+                      _ex08_two(False))]),
+    hidden=True, answer="a 2-vector [θ1, θ2] in radians")
+
+# ============================================================================ ex09
+FLIP_ROWS = [(t1, 0, a1, pi), (t2, 0, a2, 0), (t3, 0, a3, 0)]
+
+
+def _J_flip(all_plus=False):
+    J = schilling(FLIP_ROWS, [t1, t2, t3], "RRR")[PLANAR_ROWS, :]
+    if all_plus:
+        J = J.copy()
+        J[2, :] = sp.Matrix([[1, 1, 1]])
+    return J
+
+
+_part("ex09.a", 3, "planar 3R with an axis into the page", lambda: MatrixCheck(
+    _J_flip(), R3, row_names=PLANAR_NAMES, col_names=["θ1", "θ2", "θ3"],
+    blocks=[("linear", slice(0, 2), 2), ("angular", slice(2, 3), 1)],
+    mistakes=[Mistake("t_i sign (axis into the page)", "Joints 2 and 3 turn about axes that point "
+                      "into the page (z1 = z2 = -z0), so t2 = t3 = -1 in the ω_z row.",
+                      _J_flip(True), rows=slice(2, 3))], what="Jacobian"),
+    answer="a 3×3 sympy Matrix, rows [v_x, v_y, ω_z]")
+
+RP_ROWS = [(t1, 0, 0, -pi / 2), (0, d2, 0, 0)]
+RP_RANGES = {"theta1": ANG, "d2": (0.2, 1.5)}
+
+
+def _J_rp():
+    return schilling(RP_ROWS, [t1, d2], "RP")[:2, :]
+
+
+_part("ex09.b", 2, "the planar RP arm's 2×2 Jacobian", lambda: MatrixCheck(
+    _J_rp(), RP_RANGES, joint_vars=("theta1", "d2"), row_names=["v_x", "v_y"],
+    col_names=["θ1", "d2"], what="Jacobian"),
+    answer="a 2×2 sympy Matrix in theta1, d2")
+
+
+def _ex09_c(rows=slice(0, 3)):
+    q = DATA["ex09"]["rrp_q"]
+    return numeric(_J_rrp(), {"theta1": q[0] * DEG, "theta2": q[1] * DEG, "d3": q[2]})[rows]
+
+
+_part("ex09.c", 2, "position Jacobian of the RRP arm", lambda: MatrixCheck(
+    _ex09_c(), row_names=["v_x", "v_y", "v_z"], col_names=["θ1", "θ2", "d3"], rtol=2e-3, atol=1e-6,
+    mistakes=[Mistake("angular rows instead of linear", "These are the angular rows [ω_x, ω_y, "
+                      "ω_z]; the position Jacobian keeps the linear rows.", _ex09_c(slice(3, 6)))]),
+    answer="a 3×3 array of numbers, rows [v_x, v_y, v_z]")
+
+_part("ex09.d", 1, "det of the RP Jacobian", lambda: MatrixCheck(
+    _J_rp().det(), RP_RANGES, joint_vars=("theta1", "d2"), hidden=True,
+    what="determinant"), hidden=True, answer="a sympy expression in theta1, d2")
