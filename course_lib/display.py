@@ -42,18 +42,13 @@ def _angle_subscript(arg):
 class ChapterLatexPrinter(LatexPrinter):
     """LaTeX with the chapter's shorthand for sines and cosines of joint angles."""
 
-    def _trig(self, letter, expr, exp):
-        sub = _angle_subscript(expr.args[0])
+    def _print_Function(self, expr, exp=None):
+        letter = {sp.cos: "C", sp.sin: "S"}.get(expr.func)
+        sub = _angle_subscript(expr.args[0]) if letter else None
         if sub is None:
-            return None
+            return super()._print_Function(expr, exp)
         out = f"{letter}_{{{sub}}}"
         return f"{out}^{{{exp}}}" if exp is not None else out
-
-    def _print_cos(self, expr, exp=None):
-        return self._trig("C", expr, exp) or super()._print_Function(expr, exp)
-
-    def _print_sin(self, expr, exp=None):
-        return self._trig("S", expr, exp) or super()._print_Function(expr, exp)
 
 
 def tex(expr, **settings):

@@ -275,6 +275,18 @@ def _task_x(arm, T, rows):
     return p.copy()
 
 
+def _task_velocity(v, rows):
+    """v as a float vector; a full 6-vector is cut down to the controlled rows."""
+    from .reduced import _row_indices
+
+    v = as_float_array(v, "v")
+    check_finite(v, "v")
+    idx = _row_indices(rows)
+    if v.shape == (6,) and len(idx) < 6:
+        v = v[list(idx)]
+    return v
+
+
 def resolved_rate(arm, q0, v, dt, steps, damping=None, rows=None):
     """Resolved-rate motion: at every step qdot = J(q)^-1 v, q <- q + qdot dt (Euler).
 
@@ -295,7 +307,7 @@ def resolved_rate(arm, q0, v, dt, steps, damping=None, rows=None):
     qs, qdots, xs = [q.copy()], [], [_task_x(arm, arm.fkine(q), rows)]
     for i in range(steps):
         t = i * dt
-        vi = np.asarray(v(t, q) if callable(v) else v, dtype=float)
+        vi = _task_velocity(v(t, q) if callable(v) else v, rows)
         J = reduce(arm.jacobian(q), rows)
         try:
             qdot = joint_velocities(J, vi, damping=damping, q=q)
@@ -317,7 +329,7 @@ def integrate_then_ik(arm, q0, v, dt, steps, rows=None):
     qs, xs = [q.copy()], [x.copy()]
     for i in range(steps):
         t = i * dt
-        vi = np.asarray(v(t, q) if callable(v) else v, dtype=float)
+        vi = _task_velocity(v(t, q) if callable(v) else v, rows)
         x = x + vi * dt
         task = {"planar": "planar", "xy": "xy", "position": "position"}.get(rows, "position")
         q, _ = _ik_task(arm, x, q, task, arm.n, iterations=50)
