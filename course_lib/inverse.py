@@ -37,7 +37,12 @@ def condition_number(J):
 
 
 def manipulability(J):
-    """Yoshikawa's measure sqrt(det(J J^T)); equals |det J| for square J. Batch aware."""
+    """Yoshikawa's measure sqrt(det(J J^T)); equals |det J| for square J. Batch aware; a sympy
+    Matrix with symbols gives a sympy expression."""
+    import sympy as sp
+
+    if isinstance(J, sp.MatrixBase) and J.free_symbols:
+        return sp.sqrt((J * J.T).det())
     arr = as_float_array(J, "J")
     if arr.ndim not in (2, 3):
         raise ValueError(f"J must be (m, n) or a batch (N, m, n), got shape {arr.shape}")
