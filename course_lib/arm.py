@@ -23,6 +23,7 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
+from . import _codegen
 from . import kinematics as kin
 from ._validate import as_float_array, joint_values
 
@@ -297,11 +298,17 @@ class SerialArm:
 
         ``q`` of shape (n,) gives a (4, 4) ndarray; a batch of shape (N, n) gives (N, 4, 4).
         """
+        fast = _codegen.transforms(self, q, last_only=True)
+        if fast is not None:
+            return fast
         frames, batched, N, _ = self._frames(q, all_frames=False)
         return _homogeneous(frames[-1], batched, N)
 
     def transforms(self, q):
         """All frames 0T_0 (identity), 0T_1, ..., 0T_n: shape (n+1, 4, 4), or (N, n+1, 4, 4)."""
+        fast = _codegen.transforms(self, q)
+        if fast is not None:
+            return fast
         frames, batched, N, _ = self._frames(q)
         mats = [_homogeneous(f, batched, N) for f in frames]
         return np.stack(mats, axis=1 if batched else 0)
@@ -351,6 +358,9 @@ class SerialArm:
         """
         k = self._point(point)
         f = self._frame(frame)
+        fast = _codegen.jacobian(self, q, k, f)  # the same chain, traced once into straight code
+        if fast is not None:
+            return fast
         frames, batched, N, _ = self._frames(q)
         columns = kin.geometric_columns(frames, self.joint_types, k)
         if f:
