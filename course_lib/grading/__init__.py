@@ -1,0 +1,246 @@
+"""Grading exercise notebooks with nbval: ``robocourse grade``.
+
+Usage::
+
+    robocourse grade submissions/ --out gradebook.csv [--timeout 300] [--cell-timeout 60]
+                     [--workers 2] [--feedback DIR] [--summary DIR] [--course DIR]
+
+``PATH...`` are notebooks or folders (searched recursively for ``*.ipynb``). For each
+submission the grader
+
+1. reads it (a corrupt, empty, huge or non-notebook file gets ``invalid`` rows and a reason) and
+   tells which exercise it is from ``metadata.robocourse.exercise`` (so a renamed file is fine),
+   else from its check cells, else from the ``exNN`` prefix of the file name;
+2. copies it into its own temporary folder (the submitted file is only read, never written) and
+   puts back every canonical check cell, visible and hidden, from ``solutions/``, matched by cell
+   id: a deleted check cell is reinserted after the student's answer cell, an edited or emptied
+   one is replaced (code the student typed into it is kept as an ordinary cell just before it);
+3. runs the copy with ``pytest --nbval-lax --nbval-current-env --nbval-cell-timeout=S`` in a
+   subprocess with a time limit for the whole submission; when it ends or the time is up, the
+   process group, the kernel and anything they started are killed. Each check cell records the
+   answer it was given (``ROBOCOURSE_ANSWERS_DIR``, see :mod:`course_lib.checks`);
+4. scores the recorded answers in a separate fresh process with
+   ``course_lib.checks.score(part, load_answer(file))``: the student's kernel, which may have
+   redefined or monkeypatched ``cl.checks``, never touches the scoring, so tampering can lose
+   marks (no answer recorded: ``error``) but never earn any;
+5. writes one gradebook row per part: ``pass`` (full marks), ``fail`` (wrong, partly right or
+   not attempted; partial points where the check gives them), ``error`` (the check could not
+   record an answer: an exception before it, a dead kernel, tampering), ``timeout`` (a cell or
+   the whole notebook ran out of time before the check) or ``invalid``. Points are plain floats.
+
+Gradebook columns: ``submission, exercise, points, max_points, status, part, mistakes,
+reason``. ``--feedback DIR`` (default ``feedback/`` next to the gradebook) gets one Markdown file
+per submission; hidden checks appear there only as passed / not passed with their points.
+``--summary DIR`` (default ``<gradebook stem>-summary/`` next to the gradebook) gets
+``summary.csv``, ``summary.md`` and ``summary.png``: per part, the score distribution and the
+mistakes the checks' hints detected most often ("z_i for z_{i-1}: 14 of 40").
+
+Progress goes to stderr, one line per graded submission; ``--workers N`` grades N submissions
+at once (each in its own subprocesses).
+
+Checking one notebook by hand
+-----------------------------
+An instructor can also run nbval directly on a submission::
+
+    pytest --nbval-lax --nbval-current-env submission.ipynb
+
+The robocourse pytest plugin (installed with the package) sets ``ROBOCOURSE_CHECKS_RAISE=1``,
+so every check cell that does not pass fails as its own test item, with the check's message;
+``pytest --nbval-lax --nbval-current-env -rA submission.ipynb`` lists each cell's result. This
+runs the notebook as submitted (edited check cells are not restored, hidden checks do not run,
+no time limit unless you add ``--nbval-cell-timeout``): use ``robocourse grade`` for marks.
+
+Trust model: the student's code runs as your user, with your permissions. The grader protects
+the marks (restored checks, scoring out of reach of the kernel, time limits, kill of every
+process), not your machine: grade untrusted work inside a container or a throw-away VM.
+"""
+from __future__ import annotations
+
+import os
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from pathlib import Path
+
+from .report import GRADEBOOK_COLUMNS, feedback_markdown, read_gradebook, write_feedback, \
+    write_gradebook
+from .run import Course, Options, PartRow, SubmissionResult, close_scorers, grade_submission, \
+    kill_all_running
+from .summary import summarise, write_summary
+
+__all__ = ["grade", "collect_submissions", "Course", "Options", "SubmissionResult", "PartRow",
+           "GRADEBOOK_COLUMNS", "read_gradebook", "write_gradebook", "feedback_markdown",
+           "summarise", "write_summary", "add_arguments", "run"]
+
+_SKIP_DIRS = {".ipynb_checkpoints", "__pycache__", ".git"}
+
+
+def collect_submissions(paths, log=None):
+    """``[(path, name in the gradebook)]`` for the given files and folders.
+
+    A file is named as given; a notebook found in a folder is named relative to that folder
+    (prefixed with the folder when two folders would give the same name). A path that does not
+    exist is kept (it is graded ``invalid``). Non-notebook files inside folders are skipped and
+    listed on ``log``.
+    """
+    found = []
+    for given in paths:
+        p = Path(given)
+        if p.is_dir():
+            for f in sorted(p.rglob("*")):
+                rel = f.relative_to(p)
+                if any(part in _SKIP_DIRS or part.startswith(".") for part in rel.parts):
+                    continue
+                if not f.is_file():
+                    continue
+                if f.suffix.lower() != ".ipynb":
+                    if log is not None:
+                        print(f"robocourse grade: skipping {f} (not .ipynb)", file=log)
+                    continue
+                found.append((f, rel.as_posix(), str(given)))
+        else:
+            found.append((p, str(given), None))
+    names = {}
+    for _f, name, _folder in found:
+        names[name] = names.get(name, 0) + 1
+    out, seen = [], set()
+    for f, name, folder in found:
+        if names[name] > 1 and folder is not None:
+            name = (Path(folder) / name).as_posix()
+        try:
+            key = f.resolve()
+        except OSError:
+            key = f
+        if key in seen:
+            continue
+        seen.add(key)
+        out.append((f, name))
+    return out
+
+
+def grade(paths, out=None, *, course=None, options=None, workers=1, feedback=None,
+          summary=None, progress=None):
+    """Grade the notebooks in ``paths``; returns the list of :class:`SubmissionResult`.
+
+    ``out`` (the gradebook CSV), ``feedback`` and ``summary`` (folders) are written when given.
+    ``course`` is a :class:`Course` (default: the course whose ``solutions/`` is next to this
+    package). ``progress`` is a text stream for progress lines (e.g. ``sys.stderr``).
+    """
+    course = course if course is not None else Course()
+    options = options or Options()
+    subs = collect_submissions(paths, log=progress)
+    results = [None] * len(subs)
+    t0 = time.monotonic()
+    workers = max(1, int(workers))
+    if progress is not None:
+        print(f"robocourse grade: {len(subs)} submission(s), {workers} worker(s), "
+              f"timeout {options.timeout:g} s, cell timeout {options.cell_timeout:g} s",
+              file=progress, flush=True)
+
+    def report(k, res, done):
+        if progress is None:
+            return
+        counts = {}
+        for r in res.rows:
+            counts[r.status] = counts.get(r.status, 0) + 1
+        what = ", ".join(f"{v} {k_}" for k_, v in sorted(counts.items()))
+        w = len(str(len(subs)))
+        print(f"[{done:>{w}}/{len(subs)}] {res.submission}: {res.exercise or '?'} "
+              f"{res.points:g}/{res.max_points:g} ({what}) in {res.seconds:.1f} s",
+              file=progress, flush=True)
+
+    try:
+        if workers == 1:
+            for k, (f, name) in enumerate(subs):
+                results[k] = grade_submission(f, name, course, options)
+                report(k, results[k], k + 1)
+        else:
+            with ThreadPoolExecutor(max_workers=workers) as pool:
+                futures = {pool.submit(grade_submission, f, name, course, options): k
+                           for k, (f, name) in enumerate(subs)}
+                for done, fut in enumerate(as_completed(futures), 1):
+                    k = futures[fut]
+                    results[k] = fut.result()
+                    report(k, results[k], done)
+    except KeyboardInterrupt:
+        kill_all_running()
+        raise
+    finally:
+        close_scorers()
+    elapsed = time.monotonic() - t0
+    if out is not None:
+        write_gradebook(results, out)
+    if feedback is not None:
+        write_feedback(results, feedback)
+    if summary is not None:
+        rows = [{"exercise": res.exercise, "part": r.part, "points": r.points,
+                 "max_points": r.max_points, "status": r.status, "mistakes": r.mistakes}
+                for res in results for r in res.rows]
+        write_summary(rows, summary)
+    if progress is not None and subs:
+        per = sum(r.seconds for r in results) / len(results)
+        print(f"robocourse grade: graded {len(subs)} submission(s) in {elapsed:.1f} s "
+              f"({per:.1f} s each on average, {workers} worker(s))", file=progress, flush=True)
+    return results
+
+
+# ------------------------------------------------------------------ command line
+def add_arguments(parser):
+    parser.add_argument("paths", nargs="+", metavar="PATH",
+                        help="submitted notebooks, or folders searched for *.ipynb")
+    parser.add_argument("--out", required=True, metavar="CSV", help="gradebook file to write")
+    parser.add_argument("--timeout", type=float, default=300.0, metavar="S",
+                        help="time limit for running one submission (default 300 s)")
+    parser.add_argument("--cell-timeout", type=float, default=60.0, metavar="S",
+                        help="time limit for one cell (default 60 s)")
+    parser.add_argument("--score-timeout", type=float, default=60.0, metavar="S",
+                        help="time limit for scoring one answer (default 60 s)")
+    parser.add_argument("--workers", type=int, default=1, metavar="N",
+                        help="grade N submissions at once (default 1)")
+    parser.add_argument("--feedback", metavar="DIR", default=None,
+                        help="folder for one feedback file per submission "
+                             "(default: feedback/ next to the gradebook)")
+    parser.add_argument("--no-feedback", action="store_true", help="write no feedback files")
+    parser.add_argument("--summary", metavar="DIR", default=None,
+                        help="folder for the class summary (default: <gradebook>-summary/)")
+    parser.add_argument("--no-summary", action="store_true", help="write no class summary")
+    parser.add_argument("--course", metavar="DIR", default=None,
+                        help="course folder holding solutions/ (default: this course)")
+    parser.add_argument("--checks", metavar="MODULE", default="course_lib.checks",
+                        help="module with the checks (default course_lib.checks)")
+    parser.add_argument("--keep-temp", action="store_true",
+                        help="keep each submission's temporary folder (for debugging)")
+    parser.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+
+
+def run(args):
+    for name in ("timeout", "cell_timeout", "score_timeout"):
+        if not getattr(args, name) > 0:
+            print(f"robocourse grade: --{name.replace('_', '-')} must be positive",
+                  file=sys.stderr)
+            return 2
+    if args.workers < 1:
+        print("robocourse grade: --workers must be at least 1", file=sys.stderr)
+        return 2
+    try:
+        course = Course(args.course, checks_module=args.checks)
+    except (ValueError, ImportError, OSError) as exc:
+        print(f"robocourse grade: {exc}", file=sys.stderr)
+        return 2
+    out = Path(args.out)
+    feedback = None if args.no_feedback else Path(args.feedback or out.parent / "feedback")
+    summary = None if args.no_summary else Path(args.summary or
+                                                out.parent / f"{out.stem}-summary")
+    options = Options(timeout=args.timeout, cell_timeout=args.cell_timeout,
+                      score_timeout=args.score_timeout, keep_temp=args.keep_temp)
+    progress = None if args.quiet else sys.stderr
+    results = grade(args.paths, out, course=course, options=options, workers=args.workers,
+                    feedback=feedback, summary=summary, progress=progress)
+    if not results:
+        print("robocourse grade: no submissions found", file=sys.stderr)
+        return 2
+    if progress is not None:
+        print(f"robocourse grade: wrote {out}"
+              + (f", feedback in {feedback}" if feedback else "")
+              + (f", summary in {summary}" if summary else ""), file=progress)
+    return 0

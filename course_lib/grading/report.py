@@ -1,0 +1,146 @@
+"""The gradebook CSV and the per-submission feedback files."""
+from __future__ import annotations
+
+import csv
+import os
+import re
+from pathlib import Path
+
+__all__ = ["GRADEBOOK_COLUMNS", "write_gradebook", "read_gradebook", "feedback_markdown",
+           "write_feedback", "feedback_path"]
+
+#: columns of the gradebook, in order (CONTRACT.md asks for the first five)
+GRADEBOOK_COLUMNS = ["submission", "exercise", "points", "max_points", "status", "part",
+                     "mistakes", "reason"]
+
+
+def _num(x):
+    """Points as text: a plain float, at most 4 decimals ("1.5", "2.0")."""
+    return repr(round(float(x), 4))
+
+
+def gradebook_rows(results):
+    for res in results:
+        for row in res.rows:
+            yield {"submission": res.submission, "exercise": res.exercise,
+                   "points": _num(row.points), "max_points": _num(row.max_points),
+                   "status": row.status, "part": row.part,
+                   "mistakes": "; ".join(row.mistakes), "reason": _one_line(row.reason)}
+
+
+def _one_line(text):
+    return re.sub(r"\s+", " ", str(text)).strip()[:500]
+
+
+def write_gradebook(results, out):
+    """Write the gradebook CSV to ``out`` (atomically: a reader never sees half a file)."""
+    out = Path(out)
+    if out.parent and not out.parent.exists():
+        out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
+    with open(tmp, "w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=GRADEBOOK_COLUMNS)
+        w.writeheader()
+        for row in gradebook_rows(results):
+            w.writerow(row)
+    os.replace(tmp, out)
+    return out
+
+
+def read_gradebook(path):
+    """The gradebook's rows as dicts, with ``points``/``max_points`` as floats and
+    ``mistakes`` as a list."""
+    rows = []
+    with open(path, newline="", encoding="utf-8") as fh:
+        for r in csv.DictReader(fh):
+            r["points"] = float(r["points"])
+            r["max_points"] = float(r["max_points"])
+            r["mistakes"] = [m.strip() for m in (r.get("mistakes") or "").split(";") if m.strip()]
+            rows.append(r)
+    return rows
+
+
+def feedback_path(feedback_dir, submission):
+    """Where the feedback of ``submission`` goes: its relative path mirrored under
+    ``feedback_dir`` with ``.md`` appended (absolute or ``..`` paths are flattened)."""
+    p = Path(submission)
+    parts = [x for x in p.parts if x not in ("", ".", "/")]
+    if p.is_absolute() or ".." in parts:
+        parts = ["__".join(x.replace(os.sep, "_") for x in parts if x not in ("..",))]
+    name = Path(*parts) if parts else Path("submission")
+    return Path(feedback_dir) / name.with_name(name.name + ".md")
+
+
+def _md(text):
+    """Text safe inside a Markdown table cell."""
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def feedback_markdown(res):
+    """The feedback for one submission, as Markdown, for the student.
+
+    Hidden checks appear only with their points and pass/not passed: none of their messages,
+    mistakes or reasons (they may describe what the hidden check expects).
+    """
+    title = f"{res.exercise}: {res.title}" if res.title else (res.exercise or "unknown exercise")
+    lines = [f"# Feedback: {title}", "", f"Submission: `{res.submission}`", ""]
+    if res.invalid:
+        lines += [f"**This file could not be graded:** {res.invalid}.", "",
+                  "Submit the exercise notebook itself (`.ipynb`, saved from Jupyter).", ""]
+        return "\n".join(lines) + "\n"
+    lines += [f"**Score: {_num(res.points)} / {_num(res.max_points)}**", ""]
+    if res.notes:
+        lines += ["## When your notebook ran", ""]
+        lines += [f"- {n}" for n in res.notes if not n.startswith("(temporary")]
+        lines += [""]
+    repairs = res.repairs or {}
+    fixed = len(repairs.get("deleted", [])) + len(repairs.get("edited", []))
+    if fixed:
+        lines += ["Check cells that were deleted or edited in your notebook were put back in "
+                  "their original form before grading.", ""]
+    lines += ["| part | points | result |", "| --- | ---: | --- |"]
+    for r in res.rows:
+        label = f"{r.part} (hidden check)" if r.hidden else r.part
+        lines.append(f"| {_md(label)} | {_num(r.points)} / {_num(r.max_points)} | "
+                     f"{_result_word(r)} |")
+    lines.append("")
+    for r in res.rows:
+        if r.hidden:
+            continue
+        lines += [f"## {r.part}: {_num(r.points)} / {_num(r.max_points)}", ""]
+        if r.status in ("pass", "fail") and r.message:
+            lines += [r.message.strip(), ""]
+        elif r.status in ("pass", "fail"):
+            lines += ["Correct." if r.status == "pass" else "Not correct yet.", ""]
+        else:
+            lines += [f"Not graded ({r.status}): {r.reason}.", ""]
+        if r.mistakes and r.status == "fail":
+            lines += ["Detected: " + ", ".join(r.mistakes) + ".", ""]
+    if any(r.hidden for r in res.rows):
+        lines += ["## Hidden checks", "",
+                  "Hidden checks test your answers further, with cases you have not seen; only "
+                  "their result is shown here.", ""]
+    return "\n".join(lines) + "\n"
+
+
+def _result_word(r):
+    if r.status == "pass":
+        return "passed"
+    if r.status == "fail":
+        if r.hidden:
+            return "not passed"
+        return "partly right" if r.points > 0 else ("not attempted" if r.reason == "not attempted"
+                                                    else "not correct yet")
+    return {"error": "error", "timeout": "ran out of time", "invalid": "invalid"}.get(
+        r.status, r.status)
+
+
+def write_feedback(results, feedback_dir):
+    """Write one Markdown file per submission; returns the paths written."""
+    paths = []
+    for res in results:
+        p = feedback_path(feedback_dir, res.submission)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        p.write_text(feedback_markdown(res), encoding="utf-8")
+        paths.append(p)
+    return paths

@@ -1,0 +1,152 @@
+"""Class summary for the instructor: per exercise part, how the class scored and which mistakes
+the checks' hints detected most often.
+
+Works from gradebook rows (dicts with ``exercise``, ``part``, ``points``, ``max_points``,
+``status`` and ``mistakes``), so it can also be rebuilt from a saved gradebook with
+:func:`course_lib.grading.report.read_gradebook`.
+
+>>> rows = [
+...     {"exercise": "ex01", "part": "ex01.a", "points": 2.0, "max_points": 2.0,
+...      "status": "pass", "mistakes": []},
+...     {"exercise": "ex01", "part": "ex01.a", "points": 0.0, "max_points": 2.0,
+...      "status": "fail", "mistakes": ["transposed"]},
+... ]
+>>> s = summarise(rows)[0]
+>>> s["part"], s["submissions"], s["mean"], s["full"], s["zero"], s["top_mistakes"]
+('ex01.a', 2, 1.0, 1, 1, 'transposed: 1 of 2')
+"""
+from __future__ import annotations
+
+import csv
+import statistics
+from collections import Counter, OrderedDict
+from pathlib import Path
+
+__all__ = ["summarise", "write_summary", "summary_markdown", "plot_summary", "SUMMARY_COLUMNS"]
+
+SUMMARY_COLUMNS = ["exercise", "part", "max_points", "submissions", "mean", "median", "min",
+                   "max", "full", "partial", "zero", "not_run", "top_mistakes"]
+
+#: Okabe-Ito colours (colour-blind safe): full, partial, zero, not run
+_COLOURS = {"full": "#009E73", "partial": "#E69F00", "zero": "#D55E00", "not_run": "#999999"}
+_LABELS = {"full": "full marks", "partial": "partial", "zero": "zero (wrong or blank)",
+           "not_run": "error / timeout / invalid"}
+
+
+def _get(row, key, default=None):
+    return row.get(key, default) if isinstance(row, dict) else getattr(row, key, default)
+
+
+def summarise(rows, top=3):
+    """One dict per (exercise, part), in first-seen order, with the columns of
+    :data:`SUMMARY_COLUMNS` plus ``mistake_counts`` (a list of ``(tag, count)``)."""
+    groups = OrderedDict()
+    for r in rows:
+        part = _get(r, "part") or ""
+        if not part:
+            continue
+        groups.setdefault((_get(r, "exercise") or "", part), []).append(r)
+    out = []
+    for (ex, part), rs in groups.items():
+        n = len(rs)
+        pts = [float(_get(r, "points", 0.0)) for r in rs]
+        mx = max(float(_get(r, "max_points", 0.0)) for r in rs)
+        graded = [r for r in rs if _get(r, "status") in ("pass", "fail")]
+        full = sum(1 for r in graded if float(_get(r, "points")) >= mx - 1e-9 and mx > 0)
+        zero = sum(1 for r in graded if float(_get(r, "points")) <= 1e-9)
+        partial = len(graded) - full - zero
+        counts = Counter()
+        for r in rs:
+            m = _get(r, "mistakes") or []
+            if isinstance(m, str):
+                m = [x.strip() for x in m.split(";") if x.strip()]
+            counts.update(set(m))
+        ranked = sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))
+        out.append({
+            "exercise": ex, "part": part, "max_points": float(mx), "submissions": n,
+            "mean": float(round(statistics.fmean(pts), 4)),
+            "median": float(round(statistics.median(pts), 4)),
+            "min": float(min(pts)), "max": float(max(pts)),
+            "full": full, "partial": partial, "zero": zero, "not_run": n - len(graded),
+            "top_mistakes": "; ".join(f"{t}: {c} of {n}" for t, c in ranked[:top]),
+            "mistake_counts": ranked,
+        })
+    return out
+
+
+def summary_markdown(summary, title="Class summary"):
+    lines = [f"# {title}", "",
+             "| part | max | n | mean | median | full | partial | zero | not run | most frequent "
+             "mistakes |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |"]
+    for s in summary:
+        lines.append(f"| {s['part']} | {s['max_points']:g} | {s['submissions']} | "
+                     f"{s['mean']:.2f} | {s['median']:.2f} | {s['full']} | {s['partial']} | "
+                     f"{s['zero']} | {s['not_run']} | "
+                     f"{s['top_mistakes'].replace('|', chr(92) + '|') or '-'} |")
+    lines.append("")
+    return "\n".join(lines)
+
+
+def plot_summary(summary, path=None, top=10):
+    """Two panels: the share of submissions per part with full / partial / zero marks or not
+    run (stacked bars), and the most frequent mistake tags (counts). Returns the figure."""
+    from matplotlib.figure import Figure   # no pyplot: no global state, no GUI backend
+
+    parts = [s["part"] for s in summary]
+    mistakes = []
+    for s in summary:
+        for tag, c in s["mistake_counts"]:
+            mistakes.append((c, f"{s['part']}: {tag}", s["submissions"]))
+    mistakes.sort(key=lambda t: (-t[0], t[1]))
+    mistakes = mistakes[:top]
+    height = max(3.0, 0.38 * max(len(parts), len(mistakes), 1) + 1.6)
+    fig = Figure(figsize=(12, height), layout="constrained")
+    ax, ax2 = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1, 1]})
+    y = list(range(len(parts)))
+    left = [0.0] * len(parts)
+    for key in ("full", "partial", "zero", "not_run"):
+        vals = [s[key] for s in summary]
+        ax.barh(y, vals, left=left, color=_COLOURS[key], label=_LABELS[key],
+                edgecolor="white", linewidth=0.5)
+        left = [a + b for a, b in zip(left, vals)]
+    ax.set_yticks(y, parts)
+    ax.invert_yaxis()
+    ax.set_xlabel("submissions (count)")
+    ax.set_ylabel("exercise part")
+    ax.set_title("Score distribution per part")
+    ax.legend(loc="lower right", fontsize="small", framealpha=0.9)
+    if mistakes:
+        y2 = list(range(len(mistakes)))
+        ax2.barh(y2, [m[0] for m in mistakes], color="#0072B2")
+        ax2.set_yticks(y2, [m[1] for m in mistakes])
+        ax2.invert_yaxis()
+        for yy, (c, _label, n) in zip(y2, mistakes):
+            ax2.annotate(f"{c} of {n}", (c, yy), xytext=(3, 0), textcoords="offset points",
+                         va="center", fontsize="small")
+    else:
+        ax2.text(0.5, 0.5, "no mistakes detected", ha="center", va="center",
+                 transform=ax2.transAxes)
+        ax2.set_yticks([])
+    ax2.set_xlabel("submissions with this mistake (count)")
+    ax2.set_ylabel("part: mistake detected by the hints")
+    ax2.set_title("Most frequent mistakes")
+    if path is not None:
+        fig.savefig(path, dpi=110)
+    return fig
+
+
+def write_summary(rows, out_dir):
+    """Write ``summary.csv``, ``summary.md`` and ``summary.png`` into ``out_dir``; returns the
+    summary (see :func:`summarise`)."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    summary = summarise(rows)
+    with open(out_dir / "summary.csv", "w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=SUMMARY_COLUMNS, extrasaction="ignore")
+        w.writeheader()
+        for s in summary:
+            w.writerow(s)
+    (out_dir / "summary.md").write_text(summary_markdown(summary), encoding="utf-8")
+    plot_summary(summary, out_dir / "summary.png")
+    return summary
