@@ -50,7 +50,7 @@ def _widgets():
     return ipywidgets
 
 
-def _figure(figsize, ncols=1, three_d=(False,), dpi=90):
+def _figure(figsize, ncols=1, three_d=(False,), dpi=80):
     """An Agg figure (no pyplot) with ``ncols`` axes; 3D where ``three_d[i]``."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -90,6 +90,8 @@ class _Explorer:
     """
 
     widget = None
+    #: re-render the picture on every update (False for headless probes and tests: faster)
+    render = True
 
     def _repr_mimebundle_(self, include=None, exclude=None):
         bundle = self.widget._repr_mimebundle_(include=include, exclude=exclude)
@@ -102,12 +104,15 @@ class _Explorer:
     def _plain(self):
         return f"{type(self).__name__}"
 
-    def _refresh(self):
-        self.image.value = _png(self.fig)
+    def _refresh(self, force=False):
+        if self.render or force:
+            self.image.value = _png(self.fig)
 
     @property
     def png(self):
-        """The current picture as PNG bytes."""
+        """The current picture as PNG bytes (rendered now if ``render`` is off)."""
+        if not self.render:
+            self._refresh(force=True)
         return self.image.value
 
 
@@ -126,7 +131,7 @@ class ArmExplorer(_Explorer):
         a planar 2-joint arm, "planar" for a planar 3-joint arm, "position" for a spatial 3-joint
         arm, "full" otherwise). det J is shown when the chosen block is square.
     symbolic : a sympy Matrix of the same block in the chapter's notation (default: derived from
-        ``sym_arm`` or from ``arm.symbolic()``).
+        ``sym_arm`` or from ``arm.symbolic()``); False shows no symbolic J (faster).
     sym_arm : a symbolic arm (e.g. ``cl.robots.planar_3r()`` with symbol lengths) for the J shown.
     singular_ratio : the arm is "near a singularity" when sigma_min / sigma_max of the block is
         below this (default 0.05).
@@ -135,9 +140,10 @@ class ArmExplorer(_Explorer):
     """
 
     def __init__(self, arm, q0=None, *, rows=None, symbolic=None, sym_arm=None,
-                 singular_ratio=0.05, ellipse_scale=0.3, title=None, dims=None):
+                 singular_ratio=0.05, ellipse_scale=0.3, title=None, dims=None, render=True):
         from . import plotting
 
+        self.render = bool(render)
         W = _widgets()
         self.arm = arm
         n = arm.n
@@ -161,8 +167,8 @@ class ArmExplorer(_Explorer):
         self.title = title or arm.name
 
         # symbolic J block in the chapter's notation
-        self.symbolic = symbolic
-        if self.symbolic is None:
+        self.symbolic = None if symbolic is False else symbolic
+        if symbolic is None:
             try:
                 sa = (sym_arm if sym_arm is not None else arm).symbolic()
                 Js = sa.jacobian()
@@ -348,9 +354,10 @@ class RepeatabilityExplorer(_Explorer):
     """
 
     def __init__(self, a=(0.5, 0.5, 0.1), x=0.5, y=0.7, phi=math.pi / 2, joint_errors_deg=0.1,
-                 elbow="down"):
+                 elbow="down", render=True):
         from . import plotting, robots
 
+        self.render = bool(render)
         W = _widgets()
         self.a = tuple(float(v) for v in a)
         self.arm = robots.planar_3r(*self.a)
@@ -486,9 +493,11 @@ class SingularityApproach(_Explorer):
     demanded joint velocities growing like 1/sin(theta2).
     """
 
-    def __init__(self, a1=0.5, a2=0.5, v=(1.0, 0.0), theta2_deg=-90.0, closest_deg=-0.5):
+    def __init__(self, a1=0.5, a2=0.5, v=(1.0, 0.0), theta2_deg=-90.0, closest_deg=-0.5,
+                 render=True):
         from . import plotting, robots
 
+        self.render = bool(render)
         W = _widgets()
         self.a1, self.a2 = float(a1), float(a2)
         self.v = np.asarray(v, dtype=float)

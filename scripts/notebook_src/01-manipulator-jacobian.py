@@ -25,6 +25,7 @@ def build():
         Everything below is computed by `course_lib`; change a number and re-run to see it move.
         """),
         code(r"""
+        %matplotlib inline
         import numpy as np
         import sympy as sp
         import matplotlib.pyplot as plt
@@ -40,6 +41,11 @@ def build():
             # Display lhs = expr in the chapter's notation, tagged with the chapter's equation number.
             tag = rf" \tag{{{number}}}" if number else ""
             return Math(rf"{lhs} = {cl.tex(expr)}{tag}")
+
+
+        def is_zero(M):
+            # Exact test that a symbolic matrix vanishes: write sin/cos as exponentials and expand.
+            return M.applyfunc(lambda e: sp.expand(e.rewrite(sp.exp))) == sp.zeros(*M.shape)
         """),
         md(r"""
         ## 1.1 Small changes, and then velocities
@@ -229,9 +235,9 @@ def build():
         R02 = sym.transforms()[2][:3, :3]
         display(eq(r"{}^{0}R_{1}", R01, "3.10"))
         display(eq(r"{}^{0}R_{2} = {}^{0}R_{1}\,{}^{1}R_{2}", R02, "3.11"))
-        # the product of the two elementary rotations, multiplied out and simplified, is the same matrix:
+        # the product of the two elementary rotations, multiplied out (angle-sum formulas), is the same matrix:
         R12 = sym.A(2)[:3, :3]
-        print("0R1 * 1R2 == 0R2:", sp.simplify(R01 * R12 - R02) == sp.zeros(3, 3))
+        print("0R1 * 1R2 == 0R2:", is_zero(R01 * R12 - R02))
         """),
         md(r"""
         **Step 3: the tool position** $p$ is the last column of ${}^0T_3$:
@@ -239,7 +245,7 @@ def build():
         code(r"""
         p = T03[:3, 3]
         display(eq(r"p = \begin{bmatrix}p_x\\ p_y\\ p_z\end{bmatrix}", p, "3.12"))
-        print("same as sym.position():", sp.simplify(p - sym.position()) == sp.zeros(3, 1))
+        print("same as sym.position():", is_zero(p - sym.position()))
         """),
         md(r"""
         **Step 4: the joint axes** $z_0, z_1, z_2$ from (3.8), the third columns of
@@ -250,7 +256,7 @@ def build():
         z = [e3, R01 * e3, R02 * e3]
         display(Math(r"z_0 = " + cl.tex(z[0]) + r",\quad z_1 = {}^0R_1\,[0\;0\;1]^T = " + cl.tex(z[1])
                      + r",\quad z_2 = " + cl.tex(z[2]) + r" \tag{3.13}"))
-        print("matches sym.z(i):", all(sp.simplify(z[i] - sym.z(i)) == sp.zeros(3, 1) for i in range(3)))
+        print("matches sym.z(i):", all(is_zero(z[i] - sym.z(i)) for i in range(3)))
         """),
         md(r"""
         **Step 5: assemble (3.7).** All joints are revolute, so $\zeta_1=\zeta_2=\zeta_3=1$ and
@@ -261,10 +267,10 @@ def build():
         zeta = cl.robots.planar_3r().zeta                # (1, 1, 1): all joints revolute
         columns = [sp.Matrix.vstack(sp.diff(p, qi), zeta_i * z[i])
                    for i, (qi, zeta_i) in enumerate(zip(sym.q, zeta))]
-        J_by_hand = sp.simplify(sp.Matrix.hstack(*columns))
+        J_by_hand = sp.Matrix.hstack(*columns)
         display(eq("J(q)", J_by_hand, "3.14"))
         print("identical to course_lib's sym.jacobian():",
-              sp.simplify(J_by_hand - sym.jacobian()) == sp.zeros(6, 3))
+              is_zero(J_by_hand - sym.jacobian()))
         """),
         erratum("equation (3.14)", r"""
         The printed (3.14) ends with the row $[1\;1\;1\;1]$, four entries. A 3-joint arm has
@@ -336,8 +342,18 @@ def build():
         R_printed = R_model.copy()
         R_printed[2, 0] = -R_printed[2, 0]        # the sign as printed
         print("entry (3,1) from the model:", R_model[2, 0])
-        print("model R^T R == I:  ", sp.simplify(R_model.T * R_model) == sp.eye(3))
-        print("printed R^T R == I:", sp.simplify(R_printed.T * R_printed) == sp.eye(3))
+
+
+        def orthogonal(R, trials=5):
+            # R^T R == I at random angles (seeded): a quick, exact-enough test of orthogonality
+            f = sp.lambdify(rrp.q[:2], R, "numpy")
+            rng = np.random.default_rng(1)
+            return all(np.allclose((M := np.array(f(*rng.uniform(-np.pi, np.pi, 2)), dtype=float)).T @ M, np.eye(3))
+                       for _ in range(trials))
+
+
+        print("model R^T R == I:  ", orthogonal(R_model))
+        print("printed R^T R == I:", orthogonal(R_printed))
         """),
         md(r"""
         Write your derivation in the exercise notebook for this chapter (`exercises/`), where the
@@ -376,7 +392,7 @@ def build():
         $\det J$ readout with $a_1a_2\sin\theta_2$ for the RR arm.
         """),
         code(r"""
-        probe = widgets.arm_explorer("planar_rr", (0.5, 0.5))   # a second, undisplayed explorer
+        probe = widgets.arm_explorer("planar_rr", (0.5, 0.5), symbolic=False, render=False)  # undisplayed
         for deg in (-90.0, -30.0, -2.0):
             probe.update(np.radians([-deg / 2, deg]))
             expected = 0.5 * 0.5 * np.sin(np.radians(deg))

@@ -1,0 +1,190 @@
+"""Checks on the stored course notebooks in notebooks/ (structure, imports, key numbers).
+
+nbval (run separately, see NOTEBOOKS_HOWTO) re-executes the notebooks and compares outputs;
+these tests check what nbval cannot: that every notebook imports course_lib by name, teaches
+with goals and a summary, was saved fully executed, and that the key numbers it prints agree
+with course_lib computed here, independently of the stored run.
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+nbformat = pytest.importorskip("nbformat")
+
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+
+
+def _read(path):
+    return nbformat.read(str(path), as_version=4)
+
+
+def _code(nb):
+    return [c for c in nb.cells if c.cell_type == "code"]
+
+
+def _stdout(nb):
+    """All stream text printed by the notebook, in order."""
+    out = []
+    for c in _code(nb):
+        for o in c.get("outputs", []):
+            if o.get("output_type") == "stream" and o.get("name") == "stdout":
+                out.append(o.get("text", ""))
+    return "".join(out)
+
+
+def _nb(name_start):
+    found = [p for p in NOTEBOOKS if p.name.startswith(name_start)]
+    if not found:
+        pytest.skip(f"no notebook {name_start}* yet")
+    return _read(found[0])
+
+
+def test_there_are_notebooks():
+    assert len(NOTEBOOKS) >= 3, [p.name for p in NOTEBOOKS]
+
+
+@pytest.fixture(params=NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
+def nb(request):
+    return _read(request.param)
+
+
+def test_imports_course_lib_by_name_without_path_tricks(nb):
+    sources = "\n".join(c.source for c in _code(nb))
+    assert re.search(r"^\s*(import course_lib\b|from course_lib\b)", sources, re.M), \
+        "the notebook never imports course_lib by name"
+    assert "sys.path" not in sources, "notebooks must not touch sys.path (course_lib is installed)"
+    assert "PYTHONPATH" not in sources
+
+
+def test_learning_goals_at_top_and_summary_at_end(nb):
+    md = [c.source for c in nb.cells if c.cell_type == "markdown"]
+    assert md, "no markdown at all"
+    assert re.match(r"#\s+\d+\.\s+\S", md[0]), "the first cell must start with '# N. Title'"
+    assert sum(len(re.findall(r"^# ", s, re.M)) for s in md) == 1, "exactly one level-1 heading"
+    top = "\n".join(md[:2])
+    assert re.search(r"^##\s+Learning goals", top, re.M), "'## Learning goals' missing near the top"
+    goals = top.split("Learning goals", 1)[1]
+    assert len(re.findall(r"^\s*[-*]\s+\S", goals, re.M)) >= 2, "learning goals need a bullet list"
+    assert re.search(r"^##\s+Summary", md[-1], re.M), "the last markdown cell must be '## Summary'"
+
+
+def test_saved_executed_with_python3_kernel_and_no_errors(nb):
+    assert nb.metadata.get("kernelspec", {}).get("name") == "python3"
+    for c in _code(nb):
+        if not c.source.strip():
+            continue
+        assert c.get("execution_count") is not None, f"unexecuted cell: {c.source[:60]!r}"
+        if "NBVAL_RAISES_EXCEPTION" in c.source:
+            continue
+        for o in c.get("outputs", []):
+            assert o.get("output_type") != "error", f"stored error in cell {c.source[:60]!r}: {o.get('evalue')}"
+
+
+def test_plot_cells_have_figures_and_no_reprs(nb):
+    for c in _code(nb):
+        if "plt.show()" not in c.source:
+            continue
+        kinds = [k for o in c.get("outputs", []) for k in o.get("data", {})]
+        assert "image/png" in kinds, (
+            f"a plot cell stored no figure (add %matplotlib inline to the imports cell): {c.source[:60]!r}")
+    for c in _code(nb):
+        for o in c.get("outputs", []):
+            text = o.get("data", {}).get("text/plain", "")
+            assert not re.search(r"<matplotlib\.[^>]* at 0x", text), f"artist repr stored: {text[:80]}"
+
+
+def test_widget_state_stored_when_widgets_are_shown(nb):
+    shows_widget = any("application/vnd.jupyter.widget-view+json" in o.get("data", {})
+                       for c in _code(nb) for o in c.get("outputs", []))
+    if shows_widget:
+        state = nb.metadata.get("widgets", {}).get("application/vnd.jupyter.widget-state+json", {})
+        assert state.get("state"), "widgets displayed but no widget state saved (store_widget_state)"
+
+
+def test_no_typed_in_results_in_prose(nb):
+    """Numbers with 3+ decimals in prose would be results typed in; they must be printed by code.
+
+    Erratum boxes quote what the chapter printed, so they are exempt.
+    """
+    for c in nb.cells:
+        if c.cell_type != "markdown" or "admonition erratum" in c.source:
+            continue
+        prose = re.sub(r"\\tag\{[^}]*\}", "", c.source)
+        found = re.findall(r"(?<![\w.])\d+\.\d{3,}", prose)
+        assert not found, f"typed-in numbers {found} in markdown: {c.source[:80]!r}"
+
+
+# ---------------------------------------------------------------------------------------------
+# key numbers, recomputed here
+# ---------------------------------------------------------------------------------------------
+
+def test_01_detj_readouts_match_a1_a2_sin_theta2():
+    nb = _nb("01-")
+    text = _stdout(nb)
+    rows = re.findall(r"theta2 =\s*(-?\d+\.\d+) deg: readout 'det J = (-?\d+\.\d+)'", text)
+    assert len(rows) >= 3
+    for deg, det in rows:
+        assert float(det) == pytest.approx(0.25 * np.sin(np.radians(float(deg))), abs=6e-5)
+
+
+def test_01_symbolic_checks_printed_true():
+    text = _stdout(_nb("01-"))
+    for label in ("0R1 * 1R2 == 0R2:", "identical to course_lib's sym.jacobian():",
+                  "symbolic J == numeric J", "position rows == finite differences", "model R^T R == I:"):
+        line = next(ln for ln in text.splitlines() if label in ln)
+        assert line.rstrip().endswith("True"), line
+    printed = next(ln for ln in text.splitlines() if "printed R^T R == I:" in ln)
+    assert printed.rstrip().endswith("False"), "the erratum check must show the printed matrix fails"
+
+
+def test_02_table_of_eight_combinations_and_bounds_match_course_lib():
+    import course_lib as cl
+
+    text = _stdout(_nb("02-"))
+    rows = re.findall(r"^\s*([+-])e1 ([+-])e2 ([+-])e3\s+([+-]\d\.\d+)\s+([+-]\d\.\d+)\s+([+-]\d\.\d+)\s*$",
+                      text, re.M)
+    assert len(rows) == 8, f"expected the full table of 8 combinations, found {len(rows)}"
+    arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
+    J = cl.reduce(arm.jacobian(np.radians([0.0, 116.6, 0.0])), "planar")
+    e = np.radians(0.1)
+    signs = np.array([[1 if s == "+" else -1 for s in r[:3]] for r in rows])
+    assert len({tuple(s) for s in signs}) == 8, "every sign combination exactly once"
+    printed = np.array([[float(v) for v in r[3:]] for r in rows])
+    np.testing.assert_allclose(printed, (signs * e) @ J.T, atol=6e-7)
+    m = re.search(r"e_x = \+-(\d\.\d+) m,\s+e_y = \+-(\d\.\d+) m,\s+e_rz = \+-(\d\.\d+) rad", text)
+    assert m, "bounds line not found"
+    np.testing.assert_allclose([float(v) for v in m.groups()], np.abs(J) @ np.full(3, e), atol=6e-7)
+    # the values the errata give, as an outside reference
+    np.testing.assert_allclose([float(v) for v in m.groups()], [0.00202877, 0.000950808, 0.00523599], atol=6e-7)
+
+
+def test_02_map_checks_printed_true():
+    text = _stdout(_nb("02-"))
+    for label in ("equal to 1e-15", "closed form e_x matches the map", "closed form e_y matches the map",
+                  "elbow-up map == elbow-down map mirrored in x", "explorer bounds == Example 3.2(a) bounds",
+                  "reachable set == disk"):
+        line = next(ln for ln in text.splitlines() if label in ln)
+        assert line.rstrip().endswith("True"), line
+
+
+def test_03_tool_velocity_matches_tool_frame_jacobian():
+    import course_lib as cl
+
+    text = _stdout(_nb("03-"))
+    m = re.search(r"v_x3 = (-?\d+\.\d+) m/s, v_y3 = (-?\d+\.\d+) m/s, w_z3 = (-?\d+\.\d+) rad/s", text)
+    assert m, "Example 3.3 result line not found"
+    arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
+    q = np.radians([90.0, 0.0, 0.0])
+    qdot = np.radians([-90.0, 180.0, 90.0])
+    expected = cl.reduce(arm.jacobian(q, frame="tool"), "planar") @ qdot
+    np.testing.assert_allclose([float(v) for v in m.groups()], expected, atol=6e-5)
+    np.testing.assert_allclose(expected, [0.0, 0.1 * np.pi, np.pi], atol=1e-12)   # errata item 5
+    for label in ("simplified form == raw product", "same as cl.change_frame", "same as arm.jacobian(q, frame='tool')",
+                  "(3.20) == arm.jacobian(frame='tool')", "0R3 * 3J == 0J:"):
+        line = next(ln for ln in text.splitlines() if label in ln)
+        assert line.rstrip().endswith("True"), line
