@@ -83,6 +83,7 @@ def check_notebooks(paths) -> list[str]:
         except (OSError, ValueError, KeyError, TypeError) as exc:
             problems.append(f"{path.name}: not a readable notebook ({exc})")
             continue
+        unrun = []
         for index, cell in enumerate(cells):
             if cell.get("cell_type") != "code":
                 continue
@@ -93,10 +94,13 @@ def check_notebooks(paths) -> list[str]:
                         f"({out.get('ename', '?')}: {str(out.get('evalue', ''))[:120]})"
                     )
             if _source(cell).strip() and cell.get("execution_count") is None:
-                problems.append(
-                    f"{path.name}: code cell {index} was never run (no stored output); "
-                    "save the notebook executed"
-                )
+                unrun.append(str(index))
+        if unrun:
+            which = ", ".join(unrun[:8]) + (", ..." if len(unrun) > 8 else "")
+            problems.append(
+                f"{path.name}: code cell{'s' if len(unrun) > 1 else ''} {which} never run "
+                "(no stored output); save the notebook executed"
+            )
     return problems
 
 
@@ -157,9 +161,17 @@ myst_enable_extensions = ["dollarmath", "amsmath", "html_image",
                           "colon_fence"]
 myst_dmath_double_inline = True
 # widgets (HTMLMath) and text outputs write $...$ as Jupyter does
-mathjax3_config = {{"tex": {{"inlineMath": [["$", "$"], ["\\(", "\\)"]],
-                            "displayMath": [["$$", "$$"], ["\\[", "\\]"]],
-                            "processEscapes": True}}}}
+# (and erratum titles, raw HTML in the notebooks, may hold $...$ too)
+myst_update_mathjax = False
+mathjax3_config = {{
+    "tex": {{"inlineMath": [["$", "$"], ["\\(", "\\)"]],
+            "displayMath": [["$$", "$$"], ["\\[", "\\]"]],
+            "processEscapes": True}},
+    "options": {{"processHtmlClass":
+                "tex2jax_process|mathjax_process|math|output_area|admonition-title"}},
+}}
+# markdown outputs (tables of DH rows with $...$) get the full MyST parser
+nb_render_markdown_format = "myst"
 myst_heading_anchors = 3
 html_theme = "sphinx_book_theme"
 html_title = "Velocity kinematics: robocourse notes"

@@ -12,7 +12,11 @@
   var me = document.currentScript && document.currentScript.src;
   if (me && window.require && window.require.config) {
     var base = me.substring(0, me.lastIndexOf("/")) + "/vendor/html-manager";
-    window.require.config({ paths: { "@jupyter-widgets/html-manager/dist": base } });
+    // the manager's own modules and the widget modules it defines (controls, base,
+    // output) all resolve to the vendored folder, which holds the icon fonts
+    window.require.config({
+      paths: { "@jupyter-widgets/html-manager/dist": base, "@jupyter-widgets": base }
+    });
   }
   function hub() {
     return {

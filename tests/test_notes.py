@@ -1,0 +1,247 @@
+"""The HTML course notes (``robocourse notes``) and ``robocourse lab``, without a browser.
+
+The site is built once per session from the real ``notebooks/`` (stored outputs); the
+browser tests in test_browser.py reuse the same build.
+"""
+from __future__ import annotations
+
+import html
+import json
+import re
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from course_lib import cli
+from course_lib import lab as lab_mod
+from course_lib import notes
+from course_lib.notes import _ext
+
+REPO = Path(__file__).resolve().parents[1]
+NOTEBOOKS = sorted((REPO / "notebooks").glob("*.ipynb"))
+EXERCISES = sorted((REPO / "exercises").glob("*.ipynb"))
+WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
+WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
+TAG_RE = re.compile(r"\\tag\{([^{}]*)\}")
+
+
+def built_site(tmp_path_factory) -> Path:
+    """Build the notes from the repository once per test session (shared with test_browser)."""
+    out = tmp_path_factory.getbasetemp() / "notes-site"
+    done = out / ".robocourse-built"
+    if not done.exists():
+        result = notes.build_notes(out=out, course=REPO)
+        assert result.index.is_file()
+        done.write_text(json.dumps({"seconds": result.seconds, "warnings": result.warnings}))
+    return out
+
+
+@pytest.fixture(scope="session")
+def site(tmp_path_factory):
+    return built_site(tmp_path_factory)
+
+
+def page_of(nb: Path) -> str:
+    return f"notebooks/{nb.stem}.html"
+
+
+def markdown_of(nb: Path) -> str:
+    data = nbformat.read(nb, as_version=4)
+    return "\n".join(c.source for c in data.cells if c.cell_type == "markdown")
+
+
+# ---------------------------------------------------------------- a throw-away course
+def _course(tmp_path, cells, name="01_demo.ipynb"):
+    root = tmp_path / "course"
+    (root / "notebooks").mkdir(parents=True)
+    (root / "exercises").mkdir()
+    nb = nbformat.v4.new_notebook()
+    nb.cells = cells
+    nbformat.write(nb, root / "notebooks" / name)
+    return root
+
+
+def _code(source, outputs=(), count=1):
+    cell = nbformat.v4.new_code_cell(source)
+    cell.execution_count = count
+    cell.outputs = list(outputs)
+    return cell
+
+
+ERROR = nbformat.v4.new_output("error", ename="ZeroDivisionError", evalue="division by zero",
+                               traceback=["ZeroDivisionError: division by zero"])
+
+
+def test_error_output_is_reported_with_notebook_and_cell(tmp_path):
+    root = _course(tmp_path, [nbformat.v4.new_markdown_cell("# T"), _code("1/0", [ERROR])])
+    problems = notes.check_notebooks(sorted((root / "notebooks").glob("*.ipynb")))
+    assert len(problems) == 1
+    assert "01_demo.ipynb" in problems[0] and "cell 1" in problems[0]
+    assert "ZeroDivisionError" in problems[0]
+
+
+def test_build_fails_loudly_on_an_error_output(tmp_path, capsys):
+    root = _course(tmp_path, [nbformat.v4.new_markdown_cell("# T"), _code("1/0", [ERROR])])
+    out = tmp_path / "site"
+    status = cli.main(["notes", "--course", str(root), "--out", str(out)])
+    err = capsys.readouterr().err
+    assert status == 1
+    assert "error output" in err and "01_demo.ipynb" in err
+    assert not (out / "index.html").exists()
+    with pytest.raises(notes.NotesBuildError, match="ZeroDivisionError"):
+        notes.build_notes(out=out, course=root)
+
+
+def test_deliberate_exception_cell_is_allowed_but_unrun_cell_is_not(tmp_path):
+    raises = _code("# NBVAL_RAISES_EXCEPTION\n1/0", [ERROR])
+    unrun = _code("x = 1", count=None)
+    root = _course(tmp_path, [nbformat.v4.new_markdown_cell("# T"), raises, unrun])
+    problems = notes.check_notebooks(sorted((root / "notebooks").glob("*.ipynb")))
+    assert len(problems) == 1 and "never run" in problems[0] and "cell 2 " in problems[0]
+
+
+def test_not_a_notebook_is_reported(tmp_path):
+    bad = tmp_path / "broken.ipynb"
+    bad.write_text("{not json")
+    assert "not a readable notebook" in notes.check_notebooks([bad])[0]
+
+
+def test_no_notebooks_is_an_error(tmp_path):
+    root = tmp_path / "course"
+    (root / "notebooks").mkdir(parents=True)
+    (root / "exercises").mkdir()
+    with pytest.raises(notes.NotesBuildError, match="no notebooks"):
+        notes.build_notes(out=tmp_path / "site", course=root)
+
+
+def test_title_and_learning_goals_are_read(tmp_path):
+    md = "# 3. Frames\n\nIntro.\n\n## Learning goals\n\n- use (3.19)\n- use (3.20)\n\n## Next\n\n- not a goal"
+    root = _course(tmp_path, [nbformat.v4.new_markdown_cell(md)])
+    title, goals = notes._title_and_goals(root / "notebooks" / "01_demo.ipynb")
+    assert title == "3. Frames"
+    assert goals == ["use (3.19)", "use (3.20)"]
+
+
+# ---------------------------------------------------------------- the math transform
+def test_tagged_math_is_wrapped_like_jupyter_and_anchored():
+    from docutils import nodes
+    from docutils.utils import new_document
+    from docutils.frontend import get_default_settings
+    from docutils.parsers.rst import Parser
+
+    doc = new_document("t", get_default_settings(Parser))
+    tagged = nodes.math_block("", "a & b \\\\ c & d \\tag{3.14}", nowrap=False)
+    aligned = nodes.math_block("", "\\begin{align} x &= 1 \\tag{3.7a} \\end{align}", nowrap=False)
+    plain = nodes.math_block("", "x = 1", nowrap=False)
+    doc += [tagged, aligned, plain]
+    _ext._fix_math(doc)
+    assert tagged["nowrap"] and tagged.astext().startswith("\\[") and tagged.astext().endswith("\\]")
+    assert "split" not in tagged.astext()
+    assert tagged["ids"] == ["eq-3-14"]
+    assert aligned["nowrap"] and not aligned.astext().startswith("\\[")
+    assert aligned["ids"] == ["eq-3-7a"]
+    assert plain["ids"] == [] and plain.astext() == "\\[x = 1\\]"
+
+
+# ---------------------------------------------------------------- robocourse lab
+def test_lab_command_passes_options_through(tmp_path):
+    root = _course(tmp_path, [nbformat.v4.new_markdown_cell("# T")])
+    cmd = lab_mod.lab_command(root, port=8899, no_browser=True)
+    assert cmd[1:3] == ["-m", "jupyterlab"]
+    assert f"--ServerApp.root_dir={root}" in cmd
+    assert "--port=8899" in cmd and "--no-browser" in cmd
+    assert ("--allow-root" in cmd) == (lab_mod._is_root())
+    with pytest.raises(ValueError, match="port"):
+        lab_mod.lab_command(root, port=70000)
+
+
+def test_lab_dry_run_and_bad_course(tmp_path, capsys):
+    root = _course(tmp_path, [nbformat.v4.new_markdown_cell("# T")])
+    assert cli.main(["lab", "--course", str(root), "--dry-run", "--no-browser", "--port", "9100"]) == 0
+    printed = capsys.readouterr().out
+    assert "jupyterlab" in printed and "--port=9100" in printed and str(root) in printed
+    assert cli.main(["lab", "--course", str(tmp_path / "nowhere"), "--dry-run"]) == 2
+    assert "not a robocourse folder" in capsys.readouterr().err
+
+
+def test_course_root_is_found_from_inside_the_repo(monkeypatch):
+    monkeypatch.delenv("ROBOCOURSE_HOME", raising=False)
+    monkeypatch.chdir(REPO / "notebooks")
+    assert lab_mod.course_root() == REPO
+
+
+# ---------------------------------------------------------------- the real course site
+def test_there_are_chapter_notebooks():
+    assert NOTEBOOKS, "notebooks/ holds no chapter notebooks"
+
+
+def test_every_notebook_has_a_page_with_source_link_and_prev_next(site):
+    for nb in NOTEBOOKS:
+        text = (site / page_of(nb)).read_text(encoding="utf-8")
+        assert f'class="nb-source reference external" href="{nb.name}"' in text, nb.name
+        assert (site / "notebooks" / nb.name).is_file()
+        assert 'class="prev-next-area"' in text
+        assert f"_sources/notebooks/{nb.name}" in text  # the theme's download button
+
+
+def test_landing_page_outline_install_and_exercises(site):
+    text = (site / "index.html").read_text(encoding="utf-8")
+    assert "Course outline" in text and "Install and open the course" in text
+    assert "robocourse lab" in text and "pip install" in text
+    for nb in NOTEBOOKS:
+        title, goals = notes._title_and_goals(nb)
+        assert f'href="notebooks/{nb.stem}.html"' in text, nb.name
+        assert html.escape(title, quote=False).split("$")[0].strip() in text
+    for ex in EXERCISES:
+        assert f'href="exercises/{ex.name}"' in text, ex.name
+        assert (site / "exercises" / ex.name).is_file()
+
+
+def test_site_is_self_contained(site):
+    assert notes._remote_refs(site) == []
+    for rel in ("_static/mathjax/tex-chtml.js", "_static/" + notes.REQUIRE_JS,
+                "_static/" + notes.WIDGETS_JS, "_static/" + notes.SETUP_JS,
+                "_static/vendor/html-manager/LICENSE", "_static/vendor/requirejs/COPYRIGHT.debian"):
+        assert (site / rel).is_file(), rel
+    assert (site / "searchindex.js").is_file()
+
+
+def test_equation_numbers_are_the_chapters(site):
+    seen = set()
+    for nb in NOTEBOOKS:
+        tags = TAG_RE.findall(markdown_of(nb))
+        text = (site / page_of(nb)).read_text(encoding="utf-8")
+        for tag in tags:
+            m = re.fullmatch(r"3\.(\d+)[a-z]?", tag)
+            assert m and 1 <= int(m.group(1)) <= 36, f"{nb.name}: \\tag{{{tag}}} is not a chapter number"
+            assert f'id="{_ext.tag_anchor(tag)}"' in text, f"{nb.name}: no anchor for ({tag})"
+            seen.add(tag)
+    assert seen, "no numbered (\\tag{3.x}) equations in the notebooks"
+
+
+def test_erratum_boxes_all_reach_the_pages(site):
+    total = 0
+    for nb in NOTEBOOKS:
+        wanted = len(re.findall(r'class="admonition erratum"|:class: erratum', markdown_of(nb)))
+        text = (site / page_of(nb)).read_text(encoding="utf-8")
+        got = len(re.findall(r'class="(?:admonition erratum|erratum admonition)"', text))
+        assert got == wanted, f"{nb.name}: {wanted} erratum boxes in the notebook, {got} on the page"
+        total += got
+    assert total > 0, "no erratum boxes in the notes (errata.md lists several)"
+
+
+def test_widgets_have_saved_state_and_a_static_note(site):
+    for nb in NOTEBOOKS:
+        data = nbformat.read(nb, as_version=4)
+        views = [o for c in data.cells if c.cell_type == "code" for o in c.get("outputs", [])
+                 if WIDGET_VIEW in o.get("data", {})]
+        if not views:
+            continue
+        state = data.metadata.get("widgets", {}).get(WIDGET_STATE, {}).get("state", {})
+        assert state, f"{nb.name} shows widgets but was saved without widget state"
+        ids = {v["data"][WIDGET_VIEW]["model_id"] for v in views}
+        assert ids <= set(state), f"{nb.name}: views without saved models {sorted(ids - set(state))}"
+        text = (site / page_of(nb)).read_text(encoding="utf-8")
+        assert text.count("widget-static-note") >= 1
+        assert 'type="application/vnd.jupyter.widget-state+json"' in text
