@@ -211,8 +211,9 @@ def elbow_projection(arm, q, ax=None, wrist=3):
     ax.axvline(0.0, color=OKABE_ITO["black"], ls=":", lw=1.2, label="$z_0$ axis")
     ax.annotate("", xy=(r[-1], z[-1]), xytext=(0.0, z[-1]),
                 arrowprops=dict(arrowstyle="<->", color=OKABE_ITO["vermillion"]))
-    ax.text(0.5 * r[-1], z[-1], f"r = {r[-1]:.3f} m", color=OKABE_ITO["vermillion"],
-            ha="center", va="bottom")
+    span0 = max(float(np.max(np.abs(np.r_[r, z]))), 1e-3)
+    ax.text(0.5 * r[-1], z[-1] - 0.04 * span0, f"r = {r[-1]:.3f} m", color=OKABE_ITO["vermillion"],
+            ha="center", va="top")
     ax.set_aspect("equal")
     span = max(float(np.max(np.abs(np.r_[r, z]))), 1e-3)
     ax.set_xlim(-1.2 * span, 1.2 * span)
@@ -220,7 +221,7 @@ def elbow_projection(arm, q, ax=None, wrist=3):
     ax.set_xlabel(r"r, along $(\cos\theta_1, \sin\theta_1, 0)$ (m)")
     ax.set_ylabel("$z_0$ (m)")
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="upper left", fontsize=8)
     return fig, ax
 
 
