@@ -405,7 +405,8 @@ def draw_repeatability_map(x, y, err, ax=None, *, title=None, cmap="viridis", un
     """Filled contour map of one error component over the tool positions (x, y) (m).
 
     ``err`` in metres (NaN where unreachable) is shown in ``unit`` ("mm" default);
-    ``workspace`` = (cx, cy, r) draws the reachable disk's boundary. Returns (fig, ax, mappable).
+    ``workspace`` = (cx, cy, r) draws the reachable disk's boundary; ``vmax`` (in ``unit``) fixes
+    the top of the colour scale. Returns (fig, ax, mappable).
     """
     factor = {"mm": 1000.0, "m": 1.0}[unit]
     fig, ax = _new_axes(ax)
@@ -451,7 +452,7 @@ def draw_repeatability_maps(x, y, maps, *, cmaps=("viridis", "cividis"), unit="m
     for i, c in enumerate(comps):
         vals = np.concatenate([np.ravel(maps[(c, b)]) for b in branches if (c, b) in maps])
         vals = vals[np.isfinite(vals)]
-        vmax = float(vals.max()) if vals.size else 1.0
+        vmax = factor * float(vals.max()) if vals.size else 1.0   # in display units
         mappable = None
         for j, b in enumerate(branches):
             ax = axes[i, j]
@@ -465,7 +466,6 @@ def draw_repeatability_maps(x, y, maps, *, cmaps=("viridis", "cividis"), unit="m
         if mappable is not None:
             cb = fig.colorbar(mappable, ax=list(axes[i, :]), shrink=0.9)
             cb.set_label(f"${c.replace('e_', 'e_{')}}}$ bound ({unit})")
-    _ = factor
     return fig, axes
 
 

@@ -1,0 +1,280 @@
+"""Tests of course_lib.plotting and course_lib.widgets, headless (Agg)."""
+from __future__ import annotations
+
+import json
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np
+import pytest
+
+import course_lib as cl
+from course_lib import plotting, widgets
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
+
+
+# ---------------------------------------------------------------------------------------------
+# plotting
+# ---------------------------------------------------------------------------------------------
+
+def test_draw_arm_planar_draws_frame_origins_and_updates_in_place():
+    arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
+    q = np.radians([30.0, 45.0, -20.0])
+    d = plotting.draw_arm(arm, q, frames=True)
+    assert d.dims == 2 and d.ax.name != "3d"
+    P = arm.transforms(q)[:, :3, 3]
+    np.testing.assert_allclose(d.links.get_xdata(), P[:, 0])
+    np.testing.assert_allclose(d.links.get_ydata(), P[:, 1])
+    np.testing.assert_allclose(d.tool.get_xdata(), [arm.fkine(q)[0, 3]])
+    assert len(d.frames) == arm.n + 1
+    links_before = d.links
+    q2 = np.radians([-60.0, 10.0, 80.0])
+    d.update(q2)
+    assert d.links is links_before                      # same artist, moved
+    P2 = arm.transforms(q2)[:, :3, 3]
+    np.testing.assert_allclose(d.links.get_xdata(), P2[:, 0])
+    # frame 3's x axis points along the tool's approach direction, length frame_scale
+    fx = d.frames[3][0]
+    vec = np.array([fx.get_xdata()[1] - fx.get_xdata()[0], fx.get_ydata()[1] - fx.get_ydata()[0]])
+    np.testing.assert_allclose(vec, d.frame_scale * arm.fkine(q2)[:2, 0], atol=1e-12)
+    assert d.ax.get_xlabel() == "$x_0$ (m)" and d.ax.get_ylabel() == "$y_0$ (m)"
+    assert d.ax.get_aspect() == 1.0
+    fig, ax = d
+    assert ax is d.ax and fig is d.fig
+
+
+def test_draw_arm_spatial_is_3d_with_equal_box_and_moves():
+    arm = cl.robots.elbow(0.5, 0.4)
+    q = np.radians([30.0, 40.0, -70.0])
+    d = plotting.draw_arm(arm, q, frames=[0, 3])
+    assert d.dims == 3 and d.ax.name == "3d"
+    assert len(d.frames) == 2
+    x, y, z = d.links.get_data_3d()
+    P = arm.transforms(q)[:, :3, 3]
+    np.testing.assert_allclose(np.c_[x, y, z], P)
+    q2 = np.radians([-100.0, 10.0, 20.0])
+    d.update(q2)
+    x, y, z = d.links.get_data_3d()
+    np.testing.assert_allclose(np.c_[x, y, z], arm.transforms(q2)[:, :3, 3])
+    assert d.ax.get_zlabel() == "$z_0$ (m)"
+    np.testing.assert_allclose(d.ax.get_box_aspect() / d.ax.get_box_aspect()[0], [1, 1, 1])
+
+
+def test_draw_arm_rejects_bad_input():
+    arm = cl.robots.planar_rr(0.5, 0.5)
+    with pytest.raises(ValueError, match="q"):
+        plotting.draw_arm(arm)
+    with pytest.raises(ValueError, match="shape"):
+        plotting.draw_arm(np.zeros((3, 5)))
+    with pytest.raises(ValueError, match="frame 7"):
+        plotting.draw_arm(arm, [0, 0], frames=[7])
+    with pytest.raises(ValueError, match="dims"):
+        plotting.draw_arm(arm, [0, 0], dims=4)
+
+
+def test_ellipse_points_have_the_singular_values_as_semi_axes():
+    arm = cl.robots.planar_rr(0.5, 0.5)
+    J = arm.jacobian(np.radians([20.0, 70.0]))
+    pts = plotting.ellipse_points(J, center=(1.0, 2.0), n=2001)
+    r = np.linalg.norm(pts - [1.0, 2.0], axis=1)
+    s = np.linalg.svd(J[:2], compute_uv=False)
+    assert r.max() == pytest.approx(s[0], rel=1e-5)
+    assert r.min() == pytest.approx(s[1], rel=1e-3)
+    # every point is J qdot for a unit qdot: solve back
+    qd = np.linalg.solve(J[:2], (pts - [1.0, 2.0]).T)
+    np.testing.assert_allclose(np.linalg.norm(qd, axis=0), 1.0, atol=1e-9)
+
+
+def test_draw_repeatability_points_and_box_are_the_table_and_bounds():
+    arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
+    J = cl.reduce(arm.jacobian(np.radians([0.0, 116.6, 0.0])), "planar")
+    e = np.radians(0.1)
+    art = plotting.draw_repeatability(J, e)
+    res = cl.repeatability(J, e)
+    np.testing.assert_allclose(art["points"].get_offsets(), 1000 * res.table[:, :2])
+    box = art["box"]
+    np.testing.assert_allclose([box.get_width() / 2, box.get_height() / 2], 1000 * res.bound[:2])
+    assert art["ax"].get_xlabel() == "$e_x$ (mm)"
+
+
+def test_repeatability_maps_colour_scale_in_mm():
+    arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
+    X, Y = np.meshgrid(np.linspace(-1, 1, 41), np.linspace(-0.9, 1.1, 41))
+    m = {b: cl.repeatability_map(arm, X, Y, np.pi / 2, np.radians(0.1), elbow=b) for b in ("down", "up")}
+    fig, axes = plotting.draw_repeatability_maps(X, Y, {("e_x", "down"): m["down"].ex, ("e_x", "up"): m["up"].ex})
+    assert axes.shape == (1, 2)
+    top = max(c.levels.max() for c in axes[0, 0].collections) if axes[0, 0].collections else None
+    assert top == pytest.approx(1000 * np.nanmax([m["down"].ex, m["up"].ex]))
+    cbar_labels = [a.get_ylabel() for a in fig.axes if a not in axes.ravel()]
+    assert any("(mm)" in t for t in cbar_labels)
+
+
+def test_rr_singularity_path_reproduces_example_3_4():
+    th2 = np.radians([-90.0, -60.0, -30.0, -2.0])
+    th1, qd = plotting.rr_singularity_path(th2, 0.5, 0.5, (1.0, 0.0))
+    arm = cl.robots.planar_rr(0.5, 0.5)
+    for t1, t2, row in zip(th1, th2, qd):
+        J = arm.jacobian([t1, t2])[:2]
+        np.testing.assert_allclose(J @ row, [1.0, 0.0], atol=1e-9)
+        assert abs(arm.fkine([t1, t2])[1, 3]) < 1e-12            # tool stays on the x0 axis
+    np.testing.assert_allclose(qd[0], [-np.sqrt(2), 2 * np.sqrt(2)], atol=1e-12)
+    out = plotting.draw_singularity_blowup(th2, qd, logy=True)
+    assert out["ax"].get_yscale() == "log" and len(out["lines"]) == 2
+
+
+# ---------------------------------------------------------------------------------------------
+# widgets
+# ---------------------------------------------------------------------------------------------
+
+def _html_texts(widget):
+    out, stack = [], [widget]
+    while stack:
+        w = stack.pop()
+        if hasattr(w, "children"):
+            stack.extend(w.children)
+        elif hasattr(w, "value") and isinstance(w.value, str):
+            out.append((w, w.value))
+    return out
+
+
+def test_arm_explorer_rr_det_readout_follows_the_pose_and_flags_singularity():
+    ex = widgets.arm_explorer("planar_rr", (0.5, 0.5), q0=np.radians([45.0, -90.0]))
+    assert ex.square and ex.rows == [0, 1]
+    assert "robocourse-detj" in ex.det_html._dom_classes
+    links = ex.drawing.links
+    png0 = ex.png
+    for deg in (-90.0, 10.0, -30.0):
+        ex.update(np.radians([20.0, deg]))
+        det = float(ex.det_text.split("=")[1])
+        assert det == pytest.approx(0.25 * np.sin(np.radians(deg)), abs=6e-5)
+        assert ex.sliders[1].value == pytest.approx(deg)        # sliders show degrees
+    assert ex.drawing.links is links                            # updated in place
+    assert ex.png != png0                                       # the picture was re-rendered
+    assert not ex.near_singular
+    ex.update(np.radians([20.0, 1.0]))
+    assert ex.near_singular and "near a singularity" in ex.status_html.value
+    # the symbolic J is in the chapter's notation
+    assert "S_{12}" in ex.sym_html.value and "C_{1}" in ex.sym_html.value
+
+
+def test_arm_explorer_slider_drag_redraws_like_a_front_end():
+    ex = widgets.arm_explorer("planar_3r", (0.5, 0.5, 0.1), render=False)
+    ex.sliders[1].value = 116.6                                  # what a browser drag does
+    arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
+    q = np.radians([ex.sliders[0].value, 116.6, ex.sliders[2].value])
+    J = cl.reduce(arm.jacobian(q), "planar")
+    np.testing.assert_allclose(ex.J, J)
+    assert float(ex.det_text.split("=")[1]) == pytest.approx(np.linalg.det(J), abs=6e-5)
+    np.testing.assert_allclose(ex.drawing.tool.get_xdata(), [arm.fkine(q)[0, 3]])
+    assert ex.manipulability == pytest.approx(cl.manipulability(J), rel=1e-9)
+
+
+def test_arm_explorer_elbow_det_is_the_corrected_formula():
+    a2, a3 = 0.5, 0.4
+    ex = widgets.arm_explorer("elbow", (a2, a3), render=False)
+    assert ex.dims == 3 and ex.rows == [0, 1, 2]
+    for q in np.radians([[10.0, 30.0, -60.0], [-70.0, 80.0, 40.0]]):
+        ex.update(q)
+        t2, t3 = q[1], q[2]
+        expected = -a2 * a3 * np.sin(t3) * (a2 * np.cos(t2) + a3 * np.cos(t2 + t3))   # errata item 7
+        assert float(ex.det_text.split("=")[1]) == pytest.approx(expected, abs=6e-5)
+    ex.update(np.radians([10.0, 30.0, 0.0]))                   # stretched: theta3 = 0
+    assert ex.near_singular
+
+
+def test_arm_explorer_bad_q_is_a_value_error():
+    ex = widgets.arm_explorer("planar_rr", (0.5, 0.5), render=False, symbolic=False)
+    with pytest.raises(ValueError, match="2 finite joint values"):
+        ex.update([0.1, 0.2, 0.3])
+    with pytest.raises(ValueError, match="unknown robot"):
+        widgets.arm_explorer("no_such_arm")
+
+
+def test_repeatability_explorer_outputs_match_course_lib():
+    ex = widgets.RepeatabilityExplorer(render=False)
+    res = ex.update(x=0.3, y=0.6, phi=np.pi / 2, joint_errors=np.radians([0.1, 0.2, 0.05]), elbow="up")
+    arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
+    q = cl.ik_planar_3r(0.3, 0.6, np.pi / 2, 0.5, 0.5, 0.1, elbow="up")
+    assert q[1] < 0
+    J = cl.reduce(arm.jacobian(q), "planar")
+    np.testing.assert_allclose(res.bound, np.abs(J) @ np.radians([0.1, 0.2, 0.05]), atol=1e-15)
+    np.testing.assert_allclose(ex.rep_art["points"].get_offsets(), 1000 * res.table[:, :2])
+    assert len(ex.rep_art["points"].get_offsets()) == 8
+    assert "e<sub>x</sub> = &plusmn;" in ex.out_html.value
+    assert ex.e_sliders[1].value == pytest.approx(0.2)
+    # out of reach: feedback, no traceback
+    assert ex.update(x=2.0, y=2.0) is None
+    assert "out of reach" in ex.out_html.value
+    with pytest.raises(ValueError, match="elbow"):
+        ex.update(elbow="sideways")
+
+
+def test_singularity_approach_qdot_grows_and_singular_pose_is_reported():
+    ex = widgets.SingularityApproach(render=False)
+    speeds = []
+    for deg in (-90.0, -30.0, -10.0, -2.0):
+        qd = ex.update(np.radians(deg))
+        _, expected = plotting.rr_singularity_path(np.radians(deg))
+        np.testing.assert_allclose(qd, expected[0], rtol=1e-9)
+        speeds.append(np.abs(qd).max())
+        np.testing.assert_allclose(ex.markers[1].get_ydata(), [abs(qd[1])])
+    assert all(b > a for a, b in zip(speeds, speeds[1:]))
+    assert ex.update(0.0) is None
+    assert "singular" in ex.out_html.value
+    assert float(ex.det_text.split("=")[1]) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_widgets_say_the_static_html_cannot_recompute_and_have_stable_text_repr():
+    for ex in (widgets.arm_explorer("planar_rr", (0.5, 0.5), render=False, symbolic=False),
+               widgets.RepeatabilityExplorer(render=False), widgets.SingularityApproach(render=False)):
+        assert any("robocourse-static-note" in v for _, v in _html_texts(ex.widget))
+        bundle = ex._repr_mimebundle_()
+        assert "application/vnd.jupyter.widget-view+json" in bundle
+        assert "0x" not in bundle["text/plain"] and "(" in bundle["text/plain"]
+
+
+def test_widgets_run_headless_in_a_notebook_executed_by_nbclient(tmp_path):
+    """The headless path: display each explorer in a kernel with MPLBACKEND=Agg and no front end,
+    store the widget state (as the HTML build does) and find the det J readout and the images."""
+    nbformat = pytest.importorskip("nbformat")
+    nbclient = pytest.importorskip("nbclient")
+    from nbformat.v4 import new_code_cell, new_notebook
+
+    nb = new_notebook(cells=[
+        new_code_cell("import numpy as np\nimport course_lib as cl\nfrom course_lib import widgets"),
+        new_code_cell("ex = widgets.arm_explorer('planar_rr', (0.5, 0.5), q0=np.radians([45.0, -90.0]))\nex"),
+        new_code_cell("widgets.RepeatabilityExplorer()"),
+        new_code_cell("widgets.SingularityApproach()"),
+        new_code_cell("ex.update(np.radians([10.0, -30.0])); print(ex.det_text)"),
+    ])
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    env_backup = os.environ.get("MPLBACKEND")
+    os.environ["MPLBACKEND"] = "Agg"
+    try:
+        client = nbclient.NotebookClient(nb, timeout=120, kernel_name="python3", store_widget_state=True,
+                                         resources={"metadata": {"path": str(tmp_path)}})
+        client.execute()
+    finally:
+        if env_backup is None:
+            os.environ.pop("MPLBACKEND", None)
+        else:
+            os.environ["MPLBACKEND"] = env_backup
+    views = [o for c in nb.cells[1:4] for o in c.outputs if "application/vnd.jupyter.widget-view+json" in o.get("data", {})]
+    assert len(views) == 3
+    assert nb.cells[4].outputs[0]["text"].strip() == f"det J = {0.25 * np.sin(np.radians(-30.0)):.4f}"
+    state = nb.metadata["widgets"]["application/vnd.jupyter.widget-state+json"]["state"]
+    images = [m for m in state.values() if m["model_name"] == "ImageModel"]
+    assert len(images) == 3 and all(m.get("buffers") for m in images)
+    det_models = [m for m in state.values()
+                  if "robocourse-detj" in m["state"].get("_dom_classes", [])]
+    assert det_models and "det J = -0.1250" in json.dumps([m["state"]["value"] for m in det_models])
