@@ -1,0 +1,566 @@
+"""Unit tests of course_lib.checks: comparison by property, mistake hints, safe answer files.
+
+Correct answers are written out here by hand (as a student would), independently of the
+reference code inside the checks; each mistaken answer is built from a correct one.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import course_lib as cl
+from course_lib import checks
+from course_lib.checks import PARTS, CheckResult, check, dump_answer, load_answer, parts_for, score
+from course_lib.checks import _ref
+
+C, S = sp.cos, sp.sin
+t1, t2, t3, d3 = sp.symbols("theta1 theta2 theta3 d3")
+a1, a2, a3 = sp.symbols("a1 a2 a3")
+DEG = math.pi / 180
+
+
+# ------------------------------------------------------------------ answers written by hand
+def j3r(th=(t1, t2, t3), L=(a1, a2, a3)):
+    x, y, z = th
+    px = L[0] * C(x) + L[1] * C(x + y) + L[2] * C(x + y + z)
+    py = L[0] * S(x) + L[1] * S(x + y) + L[2] * S(x + y + z)
+    lin = sp.Matrix([px, py, 0]).jacobian([x, y, z])
+    return lin.col_join(sp.Matrix([[0, 0, 0], [0, 0, 0], [1, 1, 1]]))
+
+
+def rrp_J():
+    p = sp.Matrix([d3 * C(t1) * S(t2), d3 * S(t1) * S(t2), d3 * C(t2)])
+    lin = p.jacobian([t1, t2, d3])
+    ang = sp.Matrix([[0, -S(t1), 0], [0, C(t1), 0], [1, 0, 0]])
+    return lin.col_join(ang)
+
+
+def rrp_T03():
+    return sp.Matrix([[C(t1) * C(t2), -S(t1), C(t1) * S(t2), d3 * C(t1) * S(t2)],
+                      [S(t1) * C(t2), C(t1), S(t1) * S(t2), d3 * S(t1) * S(t2)],
+                      [-S(t2), 0, C(t2), d3 * C(t2)],
+                      [0, 0, 0, 1]])
+
+
+def rr_J(L=(a1, a2)):
+    return sp.Matrix([[-L[0] * S(t1) - L[1] * S(t1 + t2), -L[1] * S(t1 + t2)],
+                      [L[0] * C(t1) + L[1] * C(t1 + t2), L[1] * C(t1 + t2)]])
+
+
+def tool_J3():
+    phi = t1 + t2 + t3
+    Jb = j3r()[[0, 1, 5], :]
+    R = sp.Matrix([[C(phi), -S(phi)], [S(phi), C(phi)]])
+    return sp.diag(R.T, 1) * Jb, sp.diag(R, 1) * Jb, Jb
+
+
+def num_3r(q, L):
+    return np.array(j3r().subs({t1: q[0], t2: q[1], t3: q[2], a1: L[0], a2: L[1], a3: L[2]}),
+                    dtype=float)
+
+
+# ------------------------------------------------------------------ the registry
+def test_parts_registry_has_plain_fields():
+    assert len({p.exercise for p in PARTS.values()}) >= 8
+    for pid, part in PARTS.items():
+        assert pid == part.id and pid.startswith(part.exercise + ".")
+        assert type(part.points) is float and part.points > 0
+        assert isinstance(part.hidden, bool) and part.title
+    ids = [p.id for p in parts_for("ex02")]
+    assert ids == sorted(ids) and ids[0] == "ex02.a"
+    assert checks.max_points("ex02") == sum(p.points for p in parts_for("ex02"))
+
+
+def test_unknown_part_is_a_failure_not_an_exception():
+    r = score("ex99.z", 1)
+    assert r.status == "fail" and r.points == 0.0 and "unknown part" in r.mistakes
+
+
+# ------------------------------------------------------------------ reference vs library
+@pytest.mark.parametrize("name", ["planar_3r", "rrp", "elbow_wrist"])
+def test_reference_kinematics_agree_with_the_core_library(name):
+    rng = np.random.default_rng(7)
+    q = sp.symbols("theta1:7")
+    if name == "planar_3r":
+        L = (0.7, 0.5, 0.2)
+        arm = cl.robots.planar_3r(*L)
+        rows = [(q[i], 0, L[i], 0) for i in range(3)]
+        qs, types = q[:3], "RRR"
+    elif name == "rrp":
+        arm = cl.robots.rrp_spherical()
+        rows = [(q[0], 0, 0, -sp.pi / 2), (q[1], 0, 0, sp.pi / 2), (0, d3, 0, 0)]
+        qs, types = (q[0], q[1], d3), "RRP"
+    else:
+        arm = cl.robots.elbow_spherical_wrist(0.45, 0.4, 0.1)
+        rows = [(q[0], 0, 0, sp.pi / 2), (q[1], 0, 0.45, 0), (q[2], 0, 0.4, 0),
+                (q[3], 0, 0, -sp.pi / 2), (q[4], 0, 0, sp.pi / 2), (q[5], 0.1, 0, 0)]
+        qs, types = q[:6], "RRRRRR"
+    J = _ref.schilling(rows, list(qs), types)
+    for _ in range(3):
+        qv = rng.uniform(-3, 3, size=len(qs))
+        if types.endswith("P"):
+            qv[-1] = abs(qv[-1]) + 0.2
+        ref = _ref.numeric(J, {s.name: v for s, v in zip(qs, qv)})
+        np.testing.assert_allclose(ref, arm.jacobian(qv), atol=1e-12)
+
+
+# ------------------------------------------------------------------ equivalence
+def test_equivalent_forms_pass():
+    J = j3r()
+    for form in (J, sp.expand_trig(J), sp.simplify(J), J.applyfunc(sp.expand),
+                 np.array(J), J.tolist(), np.array(J.tolist(), dtype=object)):
+        r = score("ex01.b", form)
+        assert r.status == "pass" and r.points == 4.0, r.message
+
+
+@pytest.mark.parametrize("assumptions", [{}, {"real": True}, {"positive": True},
+                                         {"real": True, "nonzero": True}])
+def test_student_symbols_with_any_assumptions(assumptions):
+    th = sp.symbols("theta1:4", **assumptions)
+    L = sp.symbols("a1:4", **assumptions)
+    assert score("ex01.b", j3r(th, L)).status == "pass"
+
+
+def test_symbol_aliases_by_name():
+    for names in (["theta_1", "theta_2", "theta_3"], ["θ1", "θ2", "θ3"], ["q1", "q2", "q3"],
+                  ["th1", "th2", "th3"]):
+        assert score("ex01.b", j3r(sp.symbols(names))).status == "pass", names
+    # q3 is d3 for the RRP arm
+    q1, q2, q3 = sp.symbols("q1:4")
+    assert score("ex02.c", rrp_J().subs({t1: q1, t2: q2, d3: q3})).status == "pass"
+
+
+def test_unknown_symbol_is_named():
+    x = sp.Symbol("x")
+    r = score("ex01.b", j3r().subs(a1, x))
+    assert r.status == "fail" and "unknown symbol" in r.mistakes and " x" in r.message
+
+
+def test_a_wrong_J_with_the_right_determinant_fails():
+    # rotating J by an angle that depends on theta1 keeps det J but changes J: a check that
+    # only looked at det J (or only varied theta2) would pass it
+    R = sp.Matrix([[C(t1), -S(t1)], [S(t1), C(t1)]])
+    wrong = sp.simplify(R * rr_J())
+    assert sp.simplify(wrong.det() - rr_J().det()) == 0
+    assert score("ex05.a", wrong).status == "fail"
+    assert score("ex05.a", rr_J()).status == "pass"
+    # and a J that is right only at theta1 = 0
+    r = score("ex05.a", rr_J().subs(t1, 0))
+    assert r.status == "fail" and "theta1" in r.message
+
+
+def test_trig_identity_determinant():
+    det = a1 * a2 * (S(t1 + t2) * C(t1) - C(t1 + t2) * S(t1))     # = a1 a2 sin(theta2)
+    assert score("ex05.b", det).status == "pass"
+    assert score("ex05.b", a1 * a2 * S(t2)).status == "pass"
+    assert score("ex05.b", a1 * a2 * C(t2)).status == "fail"
+
+
+# ------------------------------------------------------------------ numbers
+@pytest.mark.parametrize("wrap", [float, np.float64, np.float32, lambda x: np.array(x),
+                                  lambda x: np.array([x]), lambda x: [[x]], sp.Float,
+                                  lambda x: sp.Matrix([x])])
+def test_numeric_scalar_answers_in_any_type(wrap):
+    arm = cl.robots.elbow_spherical_wrist(0.45, 0.4, 0.1)
+    det = np.linalg.det(arm.jacobian(np.deg2rad(checks.DATA["ex07"]["q_deg"])))
+    r = score("ex07.d", wrap(det))
+    assert r.status == "pass" and type(r.points) is float and r.points == 2.0
+
+
+def test_score_points_are_plain_floats_even_for_partial_credit():
+    Jw = j3r()
+    Jw[5, :] = sp.Matrix([[0, 0, 0]])
+    r = score("ex01.b", Jw)
+    assert r.status == "fail" and r.points == 2.0 and type(r.points) is float
+    assert type(r.max_points) is float and all(type(t) is str for t in r.mistakes)
+
+
+def test_numbers_within_tolerance():
+    L, q = checks.DATA["ex01"]["a"], np.deg2rad(checks.DATA["ex01"]["q_deg"])
+    Jp = num_3r(q, L)[[0, 1, 5]]
+    assert score("ex01.c", Jp.round(4)).status == "pass"        # rounded to 4 decimals
+    assert score("ex01.c", Jp + 0.01).status == "fail"
+
+
+# ------------------------------------------------------------------ mistake hints
+def _mistake(part, answer, tag, where=None):
+    r = score(part, answer)
+    assert r.status == "fail", r.message
+    assert tag in r.mistakes, (r.mistakes, r.message)
+    if where:
+        assert where in r.message, r.message
+    assert "Traceback" not in r.message
+    return r
+
+
+def test_hint_transposed():
+    _mistake("ex01.b", j3r().T, "transposed")
+    _mistake("ex06.b", sp.Matrix([[1, 2, 3], [4, 5, 6], [7, 8, 9]]) * 0 + _j11().T, "transposed")
+
+
+def _j11():
+    r = a2 * C(t2) + a3 * C(t2 + t3)
+    p = sp.Matrix([r * C(t1), r * S(t1), a2 * S(t2) + a3 * S(t2 + t3)])
+    return p.jacobian([t1, t2, t3])
+
+
+def test_hint_wrong_shape_and_missing_row():
+    r = _mistake("ex01.b", j3r()[:5, :], "missing row", "row 6 (ω_z)")
+    assert "Wrong shape" in r.message
+    _mistake("ex01.b", j3r()[[0, 1, 5], :], "reduced instead of full", "row 3 (v_z)")
+    _mistake("ex02.c", rrp_J().row_join(sp.zeros(6, 1)), "wrong shape")
+    _mistake("ex03.b", np.zeros((7, 3)), "wrong shape")
+
+
+def test_hint_missing_row_of_the_sign_table():
+    J = num_3r(np.deg2rad(checks.DATA["ex03"]["q_deg"]), checks.DATA["ex03"]["a"])[[0, 1, 5]]
+    e = np.deg2rad(checks.DATA["ex03"]["e_deg"])
+    import itertools
+    table = np.array([J @ (np.array(s) * e) for s in itertools.product([1, -1], repeat=3)])
+    assert score("ex03.b", table[::-1]).status == "pass"           # any order
+    assert score("ex03.b", table.T).status == "pass"               # columns as vectors
+    _mistake("ex03.b", np.delete(table, 6, axis=0), "missing row", "[-e1, -e2, +e3]")
+    _mistake("ex03.b", table / DEG, "degrees for radians")
+
+
+def test_hint_sign_of_one_entry_names_the_entry():
+    J = j3r()
+    J[1, 2] = -J[1, 2]
+    r = _mistake("ex01.b", J, "sign of one entry", "row 2 (v_y), column 3 (θ3)")
+    assert r.points == 2.0          # the angular block is still right
+    T = rrp_T03()
+    T[0, 3] = -T[0, 3]
+    _mistake("ex02.b", T, "sign of one entry", "row 1 (1), column 4 (4)")
+
+
+def test_hint_z_i_for_z_i_minus_1():
+    J = rrp_J()
+    # z1 and z2 in the angular columns of joints 1 and 2 instead of z0 and z1
+    J[3:, 0] = sp.Matrix([-S(t1), C(t1), 0])
+    J[3:, 1] = sp.Matrix([C(t1) * S(t2), S(t1) * S(t2), C(t2)])
+    r = _mistake("ex02.c", J, "z_i for z_{i-1}", "row 4 (ω_x)")
+    assert r.points == 2.0          # linear rows right
+    _mistake("ex07.a", _wrist_axes(shift=1), "z_i for z_{i-1}", "column")
+
+
+def _wrist_axes(shift=0):
+    q = sp.symbols("theta1:7")
+    rows = [(q[0], 0, 0, sp.pi / 2), (q[1], 0, a2, 0), (q[2], 0, a3, 0),
+            (q[3], 0, 0, -sp.pi / 2), (q[4], 0, 0, sp.pi / 2), (q[5], sp.Symbol("d6"), 0, 0)]
+    T = _ref.chain(rows)
+    return sp.Matrix.hstack(*[T[i + shift][:3, 2] for i in (3, 4, 5)])
+
+
+def test_hint_prismatic_angular_part_not_zero():
+    J = rrp_J()
+    J[3:, 2] = sp.Matrix([C(t1) * S(t2), S(t1) * S(t2), C(t2)])     # z2, as if revolute
+    _mistake("ex02.c", J, "prismatic angular part not zero", "column 3 (d3)")
+
+
+def test_hint_wrong_frame_and_R_for_RT():
+    tool, wrong_R, base = tool_J3()
+    assert score("ex04.a", tool).status == "pass"
+    _mistake("ex04.a", base, "wrong frame (base vs tool)", "row 1 (v_x3)")
+    _mistake("ex04.a", wrong_R, "R for R^T")
+
+
+def test_hint_tool_velocity_frame_and_degrees():
+    d = checks.DATA["ex04"]
+    q, qd = np.deg2rad(d["q_deg"]), np.deg2rad(d["qdot_deg"])
+    vals = {t1: q[0], t2: q[1], t3: q[2], a1: d["a"][0], a2: d["a"][1], a3: d["a"][2]}
+    tool, _, base = tool_J3()
+    v_tool = np.array(tool.subs(vals), dtype=float) @ qd
+    v_base = np.array(base.subs(vals), dtype=float) @ qd
+    assert score("ex04.b", v_tool).status == "pass"
+    _mistake("ex04.b", v_base, "wrong frame (base vs tool)")
+    _mistake("ex04.b", np.array(tool.subs(vals), dtype=float) @ np.array(d["qdot_deg"]),
+             "degrees for radians")
+
+
+def test_hint_rotated_only_linear_rows():
+    rrp = cl.robots.rrp_spherical()
+    th1, th2, dd = checks.DATA["ex04"]["rrp_q"]
+    q = np.array([th1 * DEG, th2 * DEG, dd])
+    J0, R = rrp.jacobian(q), rrp.fkine(q)[:3, :3]
+    good = np.vstack([R.T @ J0[:3], R.T @ J0[3:]])
+    assert score("ex04.c", good).status == "pass"
+    r = _mistake("ex04.c", np.vstack([R.T @ J0[:3], J0[3:]]), "rotated only the linear rows")
+    assert r.points == 1.0
+
+
+def test_hint_degrees_for_radians():
+    L, qd = checks.DATA["ex01"]["a"], checks.DATA["ex01"]["q_deg"]
+    _mistake("ex01.c", num_3r(qd, L)[[0, 1, 5]], "degrees for radians")     # degrees plugged in
+    _mistake("ex05.c", [0, 180], "degrees for radians")
+    _mistake("ex02.a", [[t1, 0, 0, -90], [t2, 0, 0, 90], [0, d3, 0, 0]], "degrees for radians")
+    d = checks.DATA["ex08"]
+    l1, l2 = d["a"]
+    q0 = np.deg2rad(d["q0_deg"])
+    J = np.array(rr_J((l1, l2)).subs({t1: q0[0], t2: q0[1]}), dtype=float)
+    qdot = np.linalg.solve(J, d["v"])
+    assert score("ex08.a", qdot).status == "pass"
+    _mistake("ex08.a", np.rad2deg(qdot), "degrees for radians")
+    _mistake("ex08.a", J @ d["v"], "J for J^{-1}")
+    _mistake("ex08.b", q0 + qdot, "forgot dt")
+
+
+def test_hint_forgot_a_link_length():
+    r = _mistake("ex01.b", j3r().subs(a3, 0), "forgot a link length", "a3 = 0")
+    assert "all of row 1 (v_x)" in r.message
+    _mistake("ex01.a", sp.Matrix([a1 * C(t1) + a2 * C(t1 + t2), a1 * S(t1) + a2 * S(t1 + t2), 0]),
+             "forgot a link length")
+
+
+def test_hint_chapter_errata():
+    T = rrp_T03()
+    T[2, 0] = S(t2)                           # the chapter's printed entry
+    r = _mistake("ex02.b", T, "chapter's misprinted entry", "row 3 (3), column 1 (1)")
+    assert r.points == 1.0                    # position still right
+    _mistake("ex06.c", a2 * a3 * S(t3) * (a2 * C(t2) + a3 * C(t2 + t3)),
+             "chapter's sign of det J11")
+    assert score("ex06.c", -a2 * a3 * S(t3) * (a2 * C(t2) + a3 * C(t2 + t3))).status == "pass"
+
+
+def test_hint_angular_rows_first_and_absolute_angles():
+    J = j3r()
+    _mistake("ex01.b", J[3:, :].col_join(J[:3, :]), "angular rows first")
+    p_abs = sp.Matrix([a1 * C(t1) + a2 * C(t2) + a3 * C(t3), a1 * S(t1) + a2 * S(t2) + a3 * S(t3), 0])
+    _mistake("ex01.a", p_abs, "absolute angles for relative")
+
+
+def test_hint_elbow_branch_and_damping():
+    d = checks.DATA["ex03"]
+    arm = cl.robots.planar_3r(*d["a"])
+    e = np.deg2rad(d["e_deg"])
+    for elbow, ok in (("down", True), ("up", False)):
+        q = cl.ik_planar_3r(*d["xy"], np.deg2rad(d["phi_deg"]), *d["a"], elbow=elbow)
+        ex = (np.abs(cl.reduce(arm.jacobian(q), "planar")) @ e)[0]
+        if ok:
+            assert score("ex03.e", ex).status == "pass"
+        else:
+            _mistake("ex03.e", ex, "wrong elbow branch")
+    d8 = checks.DATA["ex08"]
+    J = np.array(rr_J(d8["a"]).subs({t1: d8["q_near_deg"][0] * DEG, t2: d8["q_near_deg"][1] * DEG}),
+                 dtype=float)
+    lam, v = d8["damping"], np.array(d8["v"])
+    assert score("ex08.d", np.linalg.solve(J.T @ J + lam ** 2 * np.eye(2), J.T @ v)).status == "pass"
+    _mistake("ex08.d", np.linalg.solve(J.T @ J + lam * np.eye(2), J.T @ v), "λ for λ²")
+    _mistake("ex08.d", np.linalg.solve(J, v), "no damping")
+
+
+def test_sets_labels_and_null_vectors():
+    assert score("ex05.c", [-np.pi, 0]).status == "pass"                # -pi is pi
+    assert score("ex05.c", np.array([0.0, np.pi, 2 * np.pi])).status == "pass"
+    r = score("ex05.c", [0.0])
+    assert r.status == "fail" and r.points == 0.5 and "missing value" in r.mistakes
+    assert "extra value" in score("ex05.c", [0, np.pi, 1.0]).mistakes
+    labels = {"A": "boundary", "B": "boundary", "C": "interior", "D": "none"}
+    assert score("ex06.d", labels).status == "pass"
+    assert score("ex06.d", {**labels, "D": "not singular"}).status == "pass"
+    r = score("ex06.d", {**labels, "C": "boundary"})
+    assert r.points == 1.5 and "C" in r.message and "wrong label" in r.mistakes
+    # any non-zero multiple of a null vector of J22 passes (wrist rates at theta5 = 0)
+    for v in ([1, 0, -1], [-2.5, 0, 2.5]):
+        assert score("ex07.e", v).status == "pass"
+    assert score("ex07.e", [0, 0, 0]).status == "fail"
+    assert score("ex07.e", [1, 0, 1]).status == "fail"
+
+
+def test_hidden_feedback_does_not_reveal_the_answer():
+    r = score("ex02.d", d3 ** 2 * S(t2))            # sign wrong
+    assert r.status == "fail" and r.hidden
+    assert "d3" not in r.message and "sin" not in r.message and "Hidden check" in r.message
+    assert score("ex02.d", -d3 ** 2 * S(t2)).status == "pass"
+
+
+# ------------------------------------------------------------------ blanks and robustness
+@pytest.mark.parametrize("blank", [None, ..., "YOUR ANSWER HERE", "", [None, None]])
+def test_blank_answers_are_not_attempted(blank):
+    for pid in ("ex01.b", "ex03.b", "ex05.c", "ex06.d", "ex07.e", "ex03.f"):
+        r = score(pid, blank)
+        assert r.status == "not_attempted" and r.points == 0.0
+        assert "Not attempted yet" in r.message
+
+
+WEIRD = [object(), lambda q: q, (x for x in range(3)), {1, 2}, {"a": 1}, "x", b"bytes",
+         1j, True, np.array([True]), np.array(["a"]), np.zeros((200, 200)), float("nan"),
+         [float("inf")], [[1, 2], [3]], sp.Eq(t1, 2), sp.Interval(0, 1), sp.zeros(6, 3),
+         np.zeros((6, 3, 2)), [[[1]]], sp.Matrix([[sp.Symbol("zz")]]), sp.Function("f")(t1),
+         sp.Integral(t1, t1), sp.Matrix([[t1 ** 1000]]), 10 ** 400, -1e308 * 10,
+         checks.AnswerError("ZeroDivisionError", "division by zero"), checks.Unsupported("module")]
+
+
+@pytest.mark.parametrize("pid", sorted(PARTS))
+def test_score_never_raises_on_odd_answers(pid):
+    for w in WEIRD:
+        r = score(pid, w)
+        assert isinstance(r, CheckResult) and r.status in ("fail", "not_attempted")
+        assert type(r.points) is float and 0.0 <= r.points < r.max_points
+
+
+answers = st.recursive(
+    st.none() | st.booleans() | st.floats(allow_nan=True) | st.integers() | st.text(max_size=5),
+    lambda inner: st.lists(inner, max_size=4) | st.tuples(inner, inner), max_leaves=12)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(answers, st.sampled_from(["ex01.b", "ex03.b", "ex05.c", "ex06.d", "ex07.e", "ex08.c"]))
+def test_score_never_raises_property(answer, pid):
+    r = score(pid, answer)
+    assert r.status in ("pass", "fail", "not_attempted") and 0.0 <= r.points <= r.max_points
+
+
+def test_answer_that_raised_is_reported_without_traceback():
+    r = score("ex01.b", checks.AnswerError("ZeroDivisionError", "division by zero"))
+    assert r.status == "fail" and "ZeroDivisionError" in r.message and "Traceback" not in r.message
+
+
+# ------------------------------------------------------------------ check() in a notebook
+def test_check_prints_text_and_writes_the_answer(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("ROBOCOURSE_ANSWERS_DIR", str(tmp_path))
+    monkeypatch.delenv("ROBOCOURSE_CHECKS_RAISE", raising=False)
+    J = j3r(sp.symbols("theta1:4", real=True))
+    assert check("ex01.b", lambda: J) is None
+    out = capsys.readouterr().out
+    assert out.startswith("✓ ex01.b") and "4/4 points" in out
+    assert score("ex01.b", load_answer(tmp_path / "ex01.b.json")).status == "pass"
+    check("ex01.a", lambda: undefined_name)  # noqa: F821
+    assert "○ ex01.a" in capsys.readouterr().out
+    assert load_answer(tmp_path / "ex01.a.json") is None
+    check("ex01.c", lambda: 1 / 0)
+    out = capsys.readouterr().out
+    assert "✗ ex01.c" in out and "ZeroDivisionError" in out and "Traceback" not in out
+    assert score("ex01.c", load_answer(tmp_path / "ex01.c.json")).mistakes == ["answer raised an error"]
+
+
+def test_check_raises_under_nbval(monkeypatch, capsys):
+    monkeypatch.setenv("ROBOCOURSE_CHECKS_RAISE", "1")
+    monkeypatch.delenv("ROBOCOURSE_ANSWERS_DIR", raising=False)
+    with pytest.raises(AssertionError, match="not_attempted"):
+        check("ex05.c", lambda: None)
+    with pytest.raises(AssertionError, match="degrees"):
+        check("ex05.c", lambda: [0, 180])
+    check("ex05.c", lambda: [0, np.pi])          # a pass does not raise
+
+
+def test_html_feedback_is_colour_blind_safe_with_text_markers():
+    ok = score("ex05.c", [0, np.pi])._repr_html_()
+    bad = score("ex05.c", [0, 180])._repr_html_()
+    blank = score("ex05.c", None)._repr_html_()
+    assert "✓" in ok and "#009E73" in ok and "Correct" in ok
+    assert "✗" in bad and "#D55E00" in bad and "degrees" in bad
+    assert "○" in blank and "Not attempted yet" in blank
+    evil = score("ex06.d", {"<script>": 1})._repr_html_()
+    assert "<script>" not in evil
+
+
+# ------------------------------------------------------------------ answer files
+ROUNDTRIP = [
+    None, 3, -2.5, np.float64(1.25), np.int64(7), [1, [2, 3.5]], (1, 2), {"A": "boundary"},
+    np.arange(6.0).reshape(2, 3), np.array([1, 2]), np.array([[t1, 1]], dtype=object),
+    sp.Matrix([[sp.sin(t1) * sp.Symbol("a1", positive=True), sp.Rational(1, 3)], [sp.pi / 2, -d3 ** 2]]),
+    sp.atan2(t1, t2) + sp.sqrt(2) * sp.exp(-t3), {0.0, 3.14}, "C", float("nan"), sp.Function("theta1")(sp.Symbol("t")),
+]
+
+
+@pytest.mark.parametrize("answer", ROUNDTRIP, ids=lambda a: type(a).__name__)
+def test_answers_round_trip_through_json(answer, tmp_path):
+    path = dump_answer("ex01.b", answer, tmp_path)
+    back = load_answer(path)
+    if isinstance(answer, np.ndarray) and answer.dtype != object:
+        np.testing.assert_array_equal(back, answer)
+    elif isinstance(answer, sp.MatrixBase):
+        assert sp.simplify(back - answer.subs(sp.Symbol("a1", positive=True), sp.Symbol("a1"))) == sp.zeros(2, 2)
+    elif isinstance(answer, float) and math.isnan(answer):
+        assert math.isnan(back)
+    elif isinstance(answer, np.ndarray):
+        assert back.shape == answer.shape and back[0, 0] == t1
+    elif isinstance(answer, sp.Basic):
+        assert sp.simplify(back - answer) == 0 or back == answer
+    else:
+        assert back == answer
+    assert json.loads(path.read_text())["format"] == "robocourse-answer"
+
+
+def test_score_of_loaded_answer_equals_score_of_live_answer(tmp_path):
+    for pid, ans in (("ex01.b", j3r(sp.symbols("theta1:4", real=True))), ("ex02.c", rrp_J()),
+                     ("ex05.c", [0, 180]), ("ex06.d", {"A": "boundary"})):
+        live = score(pid, ans)
+        loaded = score(pid, load_answer(dump_answer(pid, ans, tmp_path)))
+        assert live.to_dict() == loaded.to_dict()
+
+
+def _write(tmp_path, doc, raw=None):
+    p = tmp_path / "ex01.b.json"
+    p.write_text(raw if raw is not None else json.dumps(doc))
+    return p
+
+
+def _doc(answer):
+    return {"format": "robocourse-answer", "version": 1, "part": "ex01.b", "answer": answer}
+
+
+HOSTILE = [
+    _doc({"t": "op", "op": "__import__", "args": [{"t": "str", "v": "os"}]}),
+    _doc({"t": "op", "op": "eval", "args": []}),
+    _doc({"t": "sym", "name": "__import__('os').system('touch /tmp/pwned')"}),
+    _doc({"t": "sym", "name": "a b"}),
+    _doc({"t": "pickle", "v": "gASVAAAA"}),
+    _doc({"t": "op", "op": "Pow", "args": [{"t": "num", "k": "int", "v": "10"},
+                                           {"t": "num", "k": "int", "v": "1000000000"}]}),
+    _doc({"t": "int", "v": "9" * 5000}),
+    _doc({"t": "ndarray", "shape": [2, 2], "kind": "float", "v": [{"t": "float", "v": 1.0}]}),
+    _doc({"t": "ndarray", "shape": [1], "kind": "float", "v": [{"t": "str", "v": "x"}]}),
+    _doc({"t": "matrix", "rows": 1, "cols": 1, "v": [{"t": "str", "v": "x"}]}),
+    _doc({"t": "matrix", "rows": 10 ** 9, "cols": 10 ** 9, "v": []}),
+    _doc({"t": "list", "v": "notalist"}),
+    _doc({"t": "dict", "v": [[{"t": "list", "v": []}, {"t": "none"}]]}),
+    _doc({"t": "num", "k": "rat", "p": "1", "q": "0"}),
+    _doc({"t": "ufunc", "name": "f", "args": []}),
+    _doc(["not", "a", "node"]),
+    {"format": "something-else", "version": 1, "part": "ex01.b", "answer": {"t": "none"}},
+    {"format": "robocourse-answer", "version": 99, "part": "ex01.b", "answer": {"t": "none"}},
+    {"format": "robocourse-answer", "version": 1, "part": "../../etc/passwd", "answer": {"t": "none"}},
+    [1, 2, 3],
+]
+
+
+@pytest.mark.parametrize("doc", HOSTILE, ids=range(len(HOSTILE)))
+def test_load_answer_rejects_hostile_files(doc, tmp_path):
+    with pytest.raises(ValueError):
+        load_answer(_write(tmp_path, doc))
+    assert not os.path.exists("/tmp/pwned")
+
+
+@pytest.mark.parametrize("raw", ["", "{", "NaN", '{"format": NaN}', "\xff\xfe", "[" * 100000 + "]" * 100000,
+                                 json.dumps(_doc({"t": "float", "v": float("inf")})).replace('"inf"', "Infinity")])
+def test_load_answer_rejects_malformed_text(raw, tmp_path):
+    with pytest.raises(ValueError):
+        load_answer(_write(tmp_path, None, raw=raw))
+
+
+def test_load_answer_rejects_deep_nesting_and_huge_files(tmp_path, monkeypatch):
+    node = {"t": "none"}
+    for _ in range(400):
+        node = {"t": "list", "v": [node]}
+    with pytest.raises(ValueError):
+        load_answer(_write(tmp_path, _doc(node)))
+    from course_lib.checks import _serial
+    monkeypatch.setattr(_serial, "MAX_FILE_BYTES", 100)
+    with pytest.raises(ValueError, match="too large"):
+        load_answer(_write(tmp_path, _doc({"t": "str", "v": "x" * 200})))
+    with pytest.raises(ValueError):
+        load_answer(tmp_path / "does-not-exist.json")
+
+
+def test_dump_answer_rejects_bad_part_ids(tmp_path):
+    for bad in ("../x", "ex01", "ex01.b/../../c", 5):
+        with pytest.raises(ValueError):
+            dump_answer(bad, 1, tmp_path)

@@ -1,0 +1,298 @@
+"""The exercise notebooks: solutions earn full marks, blank exercises run and score zero, the
+generated exercises/ folder matches solutions/, and the nbval plugin turns checks into items.
+
+Executing the notebooks is the slow part of the suite (a kernel per notebook); each is run
+once per session and shared by the tests below.
+"""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+from nbclient import NotebookClient
+
+from course_lib import authoring
+from course_lib.checks import PARTS, load_answer, parts_for, score
+
+ROOT = Path(__file__).resolve().parents[1]
+SOLUTIONS = sorted((ROOT / "solutions").glob("ex*.ipynb"))
+EXERCISES = sorted((ROOT / "exercises").glob("ex*.ipynb"))
+CELL_TIMEOUT = 300
+
+
+def _execute(nb, answers_dir, workdir):
+    """Run a notebook in a fresh kernel with answers written to ``answers_dir``."""
+    env_before = {k: os.environ.get(k) for k in ("ROBOCOURSE_ANSWERS_DIR", "MPLBACKEND",
+                                                  "ROBOCOURSE_CHECKS_RAISE")}
+    os.environ["ROBOCOURSE_ANSWERS_DIR"] = str(answers_dir)
+    os.environ["MPLBACKEND"] = "Agg"
+    os.environ.pop("ROBOCOURSE_CHECKS_RAISE", None)
+    try:
+        client = NotebookClient(nb, timeout=CELL_TIMEOUT, kernel_name="python3",
+                                resources={"metadata": {"path": str(workdir)}})
+        client.execute()
+    finally:
+        for k, v in env_before.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+    return nb
+
+
+def _exercise_id(nb):
+    return nb.metadata["robocourse"]["exercise"]
+
+
+@pytest.fixture(scope="session")
+def executed(tmp_path_factory):
+    """Lazily execute notebooks once per session: (kind, name) -> (nb, answers_dir)."""
+    cache = {}
+
+    def run(kind, path):
+        key = (kind, path.name)
+        if key not in cache:
+            base = tmp_path_factory.mktemp(f"{kind}-{path.stem}")
+            nb = nbformat.read(path, as_version=4)
+            if kind == "blank":
+                nb = authoring.student_version(nb)
+            answers = base / "answers"
+            answers.mkdir()
+            cache[key] = (_execute(nb, answers, base), answers)
+        return cache[key]
+
+    return run
+
+
+def test_there_are_enough_exercises_covering_the_chapter():
+    ids = [nbformat.read(p, as_version=4).metadata["robocourse"]["exercise"] for p in SOLUTIONS]
+    assert len(ids) >= 8
+    assert len(set(ids)) == len(ids)
+    # every exercise has parts, some hidden ones exist across the set
+    assert all(parts_for(i) for i in ids)
+    assert any(p.hidden for p in PARTS.values())
+    assert {p.exercise for p in PARTS.values()} == set(ids)
+
+
+@pytest.mark.parametrize("path", SOLUTIONS, ids=lambda p: p.stem)
+def test_solution_passes_every_check_with_full_marks(path, executed):
+    nb, answers = executed("solution", path)
+    ex = _exercise_id(nb)
+    for part in parts_for(ex):
+        f = answers / f"{part.id}.json"
+        assert f.exists(), f"{part.id}: the solution notebook wrote no answer"
+        result = score(part.id, load_answer(f))
+        assert result.status == "pass", f"{part.id}: {result.message}"
+        assert result.points == part.points and type(result.points) is float
+    # the visible check cells showed a green tick, not a traceback
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            assert not [o for o in cell.outputs if o.output_type == "error"]
+        if cell.metadata.get("robocourse", {}).get("check"):
+            html = "".join(o.get("data", {}).get("text/html", "") for o in cell.outputs)
+            assert "robocourse-pass" in html and "✓" in html, cell.id
+
+
+@pytest.mark.parametrize("path", SOLUTIONS, ids=lambda p: p.stem)
+def test_blank_exercise_runs_and_scores_zero(path, executed):
+    nb, answers = executed("blank", path)
+    ex = _exercise_id(nb)
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            errors = [o for o in cell.outputs if o.output_type == "error"]
+            assert not errors, f"cell {cell.id} raised {errors[0].get('ename')}"
+        if cell.metadata.get("robocourse", {}).get("check"):
+            html = "".join(o.get("data", {}).get("text/html", "") for o in cell.outputs)
+            assert "Not attempted yet" in html and "Traceback" not in html, cell.id
+    for part in parts_for(ex):
+        f = answers / f"{part.id}.json"
+        answer = load_answer(f) if f.exists() else None
+        assert f.exists() != part.hidden, f"{part.id}: hidden checks must not run in exercises"
+        result = score(part.id, answer)
+        assert result.status == "not_attempted" and result.points == 0.0
+
+
+@pytest.mark.parametrize("path", SOLUTIONS, ids=lambda p: p.stem)
+def test_student_version_strips_solutions_and_hidden_checks(path):
+    src = nbformat.read(path, as_version=4)
+    stu = authoring.student_version(src)
+    assert authoring.validate(src, path.name) == []
+    text = authoring.render(stu)
+    assert "BEGIN SOLUTION" not in text and "END SOLUTION" not in text
+    assert "hidden-" not in " ".join(c.id for c in stu.cells)
+    assert stu.metadata == src.metadata
+    src_ids = [c.id for c in src.cells]
+    stu_ids = [c.id for c in stu.cells]
+    assert stu_ids == [i for i in src_ids if i in stu_ids]           # ids kept, order kept
+    by_id = {c.id: c for c in src.cells}
+    for cell in stu.cells:
+        if cell.cell_type == "code":
+            assert cell.outputs == [] and cell.execution_count is None
+        if cell.metadata.get("robocourse", {}).get("check"):
+            assert cell.source == by_id[cell.id].source               # check cells untouched
+    # the solution source is not in the student version
+    for cell in src.cells:
+        m = re.search(r"### BEGIN SOLUTION\n(.*?)### END SOLUTION", cell.source, re.S)
+        if m:
+            given = {ln.split("PLACEHOLDER:", 1)[1].strip() for ln in m.group(1).splitlines()
+                     if "# PLACEHOLDER:" in ln}
+            body = [ln for ln in m.group(1).splitlines()
+                    if ln.strip() and not ln.strip().startswith("#") and len(ln.strip()) > 12
+                    and ln.strip() not in given]
+            for line in body:
+                assert line not in text.replace("\\n", "\n"), line
+
+
+@pytest.mark.parametrize("path", SOLUTIONS, ids=lambda p: p.stem)
+def test_points_in_headings_match_the_parts(path):
+    nb = nbformat.read(path, as_version=4)
+    ex = _exercise_id(nb)
+    found = {}
+    for cell in nb.cells:
+        m = re.match(r"## Part \((\w+)\):.*\((\d+(?:\.\d+)?) points?", cell.source)
+        if cell.cell_type == "markdown" and m:
+            found[f"{ex}.{m.group(1)}"] = float(m.group(2))
+    assert found == {p.id: p.points for p in parts_for(ex)}
+
+
+def test_student_version_placeholder_rules():
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [
+        nbformat.v4.new_code_cell("x = 1\n### BEGIN SOLUTION\na, b = 2, 3\nJ = a * b\n### END SOLUTION\ny = 2"),
+        nbformat.v4.new_code_cell("### BEGIN SOLUTION\n# PLACEHOLDER: J = sp.zeros(2)\nJ = 5\n### END SOLUTION"),
+        nbformat.v4.new_code_cell("v = 3 * w  # SOLUTION"),
+        nbformat.v4.new_markdown_cell("Why?\n### BEGIN SOLUTION\nBecause.\n### END SOLUTION"),
+        nbformat.v4.new_code_cell("secret = 1", metadata={"tags": ["instructor"]}),
+    ]
+    stu = authoring.student_version(nb)
+    assert [c.source for c in stu.cells] == [
+        "x = 1\na = None  # YOUR ANSWER HERE\nb = None  # YOUR ANSWER HERE\n"
+        "J = None  # YOUR ANSWER HERE\ny = 2",
+        "J = sp.zeros(2)",
+        "v = None  # YOUR ANSWER HERE",
+        "Why?\n*Your answer here.*",
+    ]
+    assert nb.cells[0].source.startswith("x = 1\n### BEGIN")        # input untouched
+    with pytest.raises(ValueError, match="no matching END"):
+        authoring.student_source("### BEGIN SOLUTION\nx = 1")
+
+
+def _robocourse(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "course_lib.cli", *args], capture_output=True,
+                          text=True, timeout=300, cwd=cwd)
+
+
+def test_exercises_check_is_clean_on_the_repo():
+    r = _robocourse("exercises", "--check", "--root", str(ROOT))
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "in sync" in r.stdout
+
+
+def test_exercises_check_reports_drift_on_a_modified_copy(tmp_path):
+    course = tmp_path / "course"
+    shutil.copytree(ROOT / "solutions", course / "solutions")
+    shutil.copytree(ROOT / "exercises", course / "exercises")
+    assert _robocourse("exercises", "--check", "--root", str(course)).returncode == 0
+    # edit the task text of one part in the source
+    src = course / "solutions" / SOLUTIONS[0].name
+    nb = nbformat.read(src, as_version=4)
+    cell = next(c for c in nb.cells if c.id.endswith("-a-task"))
+    cell.source += "\n\nOne more sentence."
+    nbformat.write(nb, src)
+    # and delete another generated notebook
+    (course / "exercises" / SOLUTIONS[1].name).unlink()
+    r = _robocourse("exercises", "--check", "--root", str(course))
+    assert r.returncode == 1
+    assert f"exercises/{SOLUTIONS[0].name}" in r.stdout and cell.id in r.stdout
+    assert f"exercises/{SOLUTIONS[1].name}: missing" in r.stdout
+    # regenerating fixes it, byte for byte deterministic
+    assert _robocourse("exercises", "--root", str(course)).returncode == 0
+    first = {p.name: p.read_bytes() for p in (course / "exercises").glob("*.ipynb")}
+    assert _robocourse("exercises", "--root", str(course)).returncode == 0
+    assert first == {p.name: p.read_bytes() for p in (course / "exercises").glob("*.ipynb")}
+    assert _robocourse("exercises", "--check", "--root", str(course)).returncode == 0
+
+
+def test_exercises_check_rejects_a_solution_without_its_check_cell(tmp_path):
+    course = tmp_path / "course"
+    shutil.copytree(ROOT / "solutions", course / "solutions")
+    shutil.copytree(ROOT / "exercises", course / "exercises")
+    src = course / "solutions" / SOLUTIONS[2].name
+    nb = nbformat.read(src, as_version=4)
+    nb.cells = [c for c in nb.cells if not c.id.startswith("check-")][:]
+    nbformat.write(nb, src)
+    r = _robocourse("exercises", "--check", "--root", str(course))
+    assert r.returncode == 1 and "has no check cell" in r.stderr
+
+
+def test_exercise_files_equal_the_generated_text():
+    want = authoring.generate(ROOT)
+    assert sorted(want) == [p.name for p in EXERCISES]
+    for p in EXERCISES:
+        assert p.read_text(encoding="utf-8") == want[p.name]
+
+
+# ------------------------------------------------------------------------- nbval plugin
+def _nbval(path, tmp_path):
+    env = dict(os.environ, MPLBACKEND="Agg")
+    env.pop("ROBOCOURSE_CHECKS_RAISE", None)
+    env.pop("ROBOCOURSE_ANSWERS_DIR", None)
+    return subprocess.run([sys.executable, "-m", "pytest", "--nbval-lax", "--nbval-current-env",
+                           "-p", "no:cacheprovider", "-q", "--rootdir", str(tmp_path),
+                           "--nbval-cell-timeout=300", str(path)],
+                          capture_output=True, text=True, timeout=900, cwd=tmp_path, env=env)
+
+
+def test_nbval_lax_shows_each_check_as_a_test_item(tmp_path):
+    path = next(p for p in SOLUTIONS if p.name.startswith("ex09"))
+    n_checks = len([c for c in nbformat.read(path, as_version=4).cells
+                    if c.metadata.get("robocourse", {}).get("check")])
+    n_visible = len([p for p in parts_for("ex09") if not p.hidden])
+    # the solution: every cell passes
+    sol = tmp_path / "solution.ipynb"
+    shutil.copy(path, sol)
+    r = _nbval(sol, tmp_path)
+    assert r.returncode == 0, r.stdout[-3000:]
+    # the blank exercise: exactly the check cells fail, each as its own item
+    blank = tmp_path / "blank.ipynb"
+    shutil.copy(ROOT / "exercises" / path.name, blank)
+    r = _nbval(blank, tmp_path)
+    assert r.returncode == 1
+    m = re.search(r"(\d+) failed", r.stdout)
+    assert m and int(m.group(1)) == n_visible, r.stdout[-3000:]
+    assert "not_attempted" in r.stdout
+    assert n_checks > n_visible     # the solution also ran its hidden checks
+
+
+def test_plugin_sets_the_variable_only_under_nbval(monkeypatch):
+    from course_lib import pytest_plugin
+
+    class Config:
+        def __init__(self, **opts):
+            self.opts = opts
+
+        def getoption(self, name):
+            if name not in self.opts:
+                raise ValueError(name)
+            return self.opts[name]
+
+    monkeypatch.delenv("ROBOCOURSE_CHECKS_RAISE", raising=False)
+    plain = Config()
+    pytest_plugin.pytest_configure(plain)
+    assert "ROBOCOURSE_CHECKS_RAISE" not in os.environ
+    pytest_plugin.pytest_unconfigure(plain)
+    off = Config(nbval=False, nbval_lax=False)
+    pytest_plugin.pytest_configure(off)
+    assert "ROBOCOURSE_CHECKS_RAISE" not in os.environ
+    for opt in ("nbval", "nbval_lax"):
+        cfg = Config(**{opt: True})
+        pytest_plugin.pytest_configure(cfg)
+        assert os.environ["ROBOCOURSE_CHECKS_RAISE"] == "1"
+        pytest_plugin.pytest_unconfigure(cfg)
+        assert "ROBOCOURSE_CHECKS_RAISE" not in os.environ
