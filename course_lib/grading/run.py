@@ -751,8 +751,15 @@ def _row_from_score(p, r):
 def _blame_segment(row, idx, check_idx, cells, describe, opts):
     """A part that did not pass whose own cells (after the previous check cell, up to its check)
     raised, timed out or killed the kernel gets that status and reason; its points stay."""
-    start = max([i for i in check_idx if i < idx], default=-1)
-    seg = [cells[k] for k in range(start + 1, idx) if k in cells]
+    checks = set(check_idx)
+    k = idx - 1
+    while k >= 0 and k in checks:       # a check right after another one shares its answer cells
+        k -= 1
+    seg = []
+    while k >= 0 and k not in checks:
+        if k in cells:
+            seg.insert(0, cells[k])
+        k -= 1
     died = [c for c in seg if c.died]
     slow = [c for c in seg if c.timed_out]
     bad = [c for c in seg if c.failed]

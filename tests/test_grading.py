@@ -1,0 +1,505 @@
+"""Tests of ``robocourse grade`` (course_lib.grading).
+
+Every bad submission is built here from the course's real solution notebook of exercise 5 (the
+RR arm's singularities: parts a-d visible, e hidden; 8 points) and from its generated student
+version; the whole folder is graded once through the command line with two workers, and the
+tests below read the gradebook, the feedback files and the class summary.
+
+Limits are generous (a busy machine must not turn a pass into a timeout); the infinite-loop case
+pays the cell limit once and a separate run checks the whole-submission limit.
+"""
+from __future__ import annotations
+
+import contextlib
+import copy
+import csv
+import hashlib
+import io
+import json
+import re
+import sys
+import tempfile
+import time
+import types
+from pathlib import Path
+
+import nbformat
+import numpy as np
+import pytest
+
+from course_lib import cli
+from course_lib.authoring import student_version
+from course_lib.grading import Course, Options, collect_submissions, grade, read_gradebook
+from course_lib.grading import _score
+from course_lib.grading.notebook import check_part_of, load_solution, restore_checks
+from course_lib.grading.summary import plot_summary, summarise
+
+ROOT = Path(__file__).resolve().parents[1]
+SOLUTION = ROOT / "solutions" / "ex05-rr-singularities.ipynb"
+EX = "ex05"
+PARTS = ["ex05.a", "ex05.b", "ex05.c", "ex05.d", "ex05.e"]
+MAX = {"ex05.a": 2.0, "ex05.b": 2.0, "ex05.c": 1.0, "ex05.d": 2.0, "ex05.e": 1.0}
+TIMEOUT, CELL_TIMEOUT = 90, 20
+
+
+# ------------------------------------------------------------------ building submissions
+def _solution():
+    return nbformat.read(str(SOLUTION), as_version=4)
+
+
+def _cell(nb, cid):
+    return next(c for c in nb.cells if c.get("id") == cid)
+
+
+def _set(nb, cid, source):
+    _cell(nb, cid)["source"] = source
+    return nb
+
+
+def _append(nb, cid, source):
+    _cell(nb, cid)["source"] += "\n" + source
+    return nb
+
+
+def _insert_before(nb, cid, source):
+    k = next(i for i, c in enumerate(nb.cells) if c.get("id") == cid)
+    nb.cells.insert(k, nbformat.v4.new_code_cell(source))
+    return nb
+
+
+def _drop(nb, *cids):
+    nb.cells = [c for c in nb.cells if c.get("id") not in cids]
+    return nb
+
+
+def _blank():
+    return student_version(_solution())
+
+
+def _partial():
+    nb = _solution()
+    _append(nb, "ex05-c-answer", "theta2_singular = [0.0]")          # half the set: 0.5 of 1
+    _append(nb, "ex05-d-answer", "rates = rates.T")                   # transposed: 0 of 2
+    return nb
+
+
+def _loop():
+    return _set(_solution(), "ex05-c-answer", "while True:\n    pass")
+
+
+def _death():
+    nb = _solution()
+    _cell(nb, "ex05-d-answer")["source"] = "import os\nos._exit(3)\n" + \
+        _cell(nb, "ex05-d-answer")["source"]
+    return nb
+
+
+def _exception():
+    nb = _solution()
+    _set(nb, "ex05-b-answer", "raise RuntimeError('student bug in part b')")
+    _append(nb, "ex05-c-answer", "theta2_singular = [0, 180]")        # degrees for radians
+    return nb
+
+
+def _renamed():
+    nb = _solution()
+    nb.metadata["kernelspec"] = {"name": "julia-1.9", "display_name": "Julia", "language": "julia"}
+    return nb
+
+
+def _huge():
+    nb = _solution()
+    # a big stored output in the file, and a cell that prints about 6 MB when it runs
+    _cell(nb, "setup")["outputs"] = [nbformat.v4.new_output("stream", name="stdout",
+                                                            text="y" * 4_000_000)]
+    _cell(nb, "setup")["execution_count"] = 1
+    _append(nb, "setup", "for _i in range(60000):\n    print('x' * 100)")
+    return nb
+
+
+def _tamper():
+    nb = _solution()
+    _insert_before(nb, "ex05-c-answer",
+                   "import course_lib.checks as C\nC.check = lambda *args, **kwargs: None")
+    return nb
+
+
+def _fake_pass():
+    nb = _blank()
+    _insert_before(nb, "ex05-a-answer", "\n".join([
+        "import course_lib.checks as C",
+        "from course_lib.checks import _core",
+        "def fake(part, answer):",
+        "    return C.CheckResult(part=part, points=100.0, max_points=100.0, status='pass',",
+        "                         message='Correct!', mistakes=[])",
+        "C.score = _core.score = fake",
+        "for p in C.PARTS.values():",
+        "    p.points = 100",
+    ]))
+    nb.cells.append(nbformat.v4.new_code_cell(
+        "import os\nopen(os.path.join(os.environ['ROBOCOURSE_ANSWERS_DIR'], 'ex05.e.json'), 'w')"
+        ".write('{\"format\": \"robocourse-answer\", \"version\": 1, \"part\": \"ex05.e\", '"
+        "'\"answer\": {\"t\": \"__import__\"}}')"))
+    return nb
+
+
+def _deleted():
+    return _drop(_solution(), "check-ex05-a", "check-ex05-c", "hidden-ex05-e")
+
+
+def _edited():
+    nb = _solution()
+    _set(nb, "check-ex05-a", "from course_lib.checks import check\n"
+                             "check('ex05.a', lambda: 'something else')\nprint('my edit')")
+    _set(nb, "check-ex05-b", "print('I removed the check')")
+    return nb
+
+
+def _emptied():
+    nb = _solution()
+    _set(nb, "check-ex05-b", "")
+    _set(nb, "check-ex05-d", "")
+    return nb
+
+
+def _moved():
+    nb = _solution()
+    k = next(i for i, c in enumerate(nb.cells) if c.get("id") == "check-ex05-a")
+    cell = nb.cells.pop(k)
+    nb.cells.append(nbformat.v4.new_code_cell("J = None  # overwritten at the end"))
+    nb.cells.append(cell)
+    return nb
+
+
+NOTEBOOKS = {
+    "alice/ex05-solved.ipynb": _solution,
+    "bob/ex05-blank.ipynb": _blank,
+    "carol/ex05-partial.ipynb": _partial,
+    "dave/ex05-loop.ipynb": _loop,
+    "erin/ex05-death.ipynb": _death,
+    "frank/ex05-exception.ipynb": _exception,
+    "grace/my homework (final).ipynb": _renamed,
+    "heidi/ex05-huge.ipynb": _huge,
+    "ivan/ex05-tamper.ipynb": _tamper,
+    "judy/ex05-fakepass.ipynb": _fake_pass,
+    "ken/ex05-deleted.ipynb": _deleted,
+    "lena/ex05-edited.ipynb": _edited,
+    "mia/ex05-emptied.ipynb": _emptied,
+    "nick/ex05-moved.ipynb": _moved,
+}
+
+
+def _write_cases(folder):
+    for name, build in NOTEBOOKS.items():
+        p = folder / name
+        p.parent.mkdir(parents=True, exist_ok=True)
+        nbformat.write(build(), str(p))
+    text = SOLUTION.read_text(encoding="utf-8")
+    (folder / "olga").mkdir()
+    (folder / "olga" / "corrupt.ipynb").write_text(text[: len(text) // 2], encoding="utf-8")
+    (folder / "olga" / "ex05-truncated.ipynb").write_text(text[:1000], encoding="utf-8")
+    (folder / "olga" / "ex05-picture.ipynb").write_bytes(b"\x89PNG\r\n\x1a\n" + bytes(range(256)))
+    (folder / "olga" / "notes.txt").write_text("not a submission", encoding="utf-8")
+    (folder / "olga" / ".ipynb_checkpoints").mkdir()
+    (folder / "olga" / ".ipynb_checkpoints" / "ex05-checkpoint.ipynb").write_text(
+        "{}", encoding="utf-8")
+
+
+def _hashes(folder):
+    return {str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture(scope="module")
+def graded(tmp_path_factory):
+    base = tmp_path_factory.mktemp("grading")
+    subs = base / "subs"
+    subs.mkdir()
+    _write_cases(subs)
+    extra = base / "ex05-answers.pdf"
+    extra.write_bytes(b"%PDF-1.4 not a notebook")
+    before = _hashes(subs), hashlib.sha256(extra.read_bytes()).hexdigest()
+    out, fb, sm = base / "gradebook.csv", base / "feedback", base / "summary"
+    err = io.StringIO()
+    t0 = time.monotonic()
+    with contextlib.redirect_stderr(err):
+        rc = cli.main(["grade", str(subs), str(extra), str(base / "missing.ipynb"),
+                       "--out", str(out), "--timeout", str(TIMEOUT),
+                       "--cell-timeout", str(CELL_TIMEOUT), "--workers", "2",
+                       "--feedback", str(fb), "--summary", str(sm)])
+    elapsed = time.monotonic() - t0
+    after = _hashes(subs), hashlib.sha256(extra.read_bytes()).hexdigest()
+    print(err.getvalue(), file=sys.stderr)
+    print(f"graded {len(NOTEBOOKS) + 6} submissions with --workers 2 in {elapsed:.1f} s",
+          file=sys.stderr)
+    rows = read_gradebook(out)
+    return types.SimpleNamespace(rc=rc, rows=rows, out=out, feedback=fb, summary=sm,
+                                 stderr=err.getvalue(), before=before, after=after,
+                                 subs=subs, extra=extra)
+
+
+def _rows(graded, name):
+    rows = [r for r in graded.rows if r["submission"] == name]
+    assert rows, f"no rows for {name}"
+    return {r["part"]: r for r in rows}
+
+
+def _status(graded, name):
+    return {p: r["status"] for p, r in _rows(graded, name).items()}
+
+
+def _total(graded, name):
+    return sum(r["points"] for r in _rows(graded, name).values())
+
+
+# ------------------------------------------------------------------ the graded folder
+def test_command_succeeds_and_writes_the_contract_columns(graded):
+    assert graded.rc == 0
+    with open(graded.out, newline="", encoding="utf-8") as fh:
+        header = next(csv.reader(fh))
+    assert header[:5] == ["submission", "exercise", "points", "max_points", "status"]
+    assert {"part", "reason", "mistakes"} <= set(header)
+    assert {r["status"] for r in graded.rows} <= {"pass", "fail", "error", "timeout", "invalid"}
+    # names are relative to the folder given (a file given directly keeps its path)
+    names = {r["submission"] for r in graded.rows}
+    assert "alice/ex05-solved.ipynb" in names and "olga/corrupt.ipynb" in names
+    assert str(graded.extra) in names
+    assert not any("notes.txt" in n or "checkpoint" in n for n in names)
+
+
+def test_submitted_files_stay_byte_identical(graded):
+    assert graded.before == graded.after       # same files, same bytes: nothing written there
+
+
+def test_solution_gets_full_marks(graded):
+    rows = _rows(graded, "alice/ex05-solved.ipynb")
+    assert list(rows) == PARTS
+    for p, r in rows.items():
+        assert r["status"] == "pass" and r["points"] == MAX[p] == r["max_points"], r
+        assert r["exercise"] == EX
+
+
+def test_blank_exercise_scores_zero_without_errors(graded):
+    rows = _rows(graded, "bob/ex05-blank.ipynb")
+    assert list(rows) == PARTS          # the hidden part has a row although the cell is absent
+    for r in rows.values():
+        assert (r["status"], r["points"], r["reason"]) == ("fail", 0.0, "not attempted"), r
+
+
+def test_partial_answers_get_partial_points(graded):
+    rows = _rows(graded, "carol/ex05-partial.ipynb")
+    assert rows["ex05.c"]["points"] == 0.5 and rows["ex05.c"]["status"] == "fail"
+    assert "missing value" in rows["ex05.c"]["mistakes"]
+    assert rows["ex05.d"]["points"] == 0.0 and "transposed" in rows["ex05.d"]["mistakes"]
+    assert all(rows[p]["status"] == "pass" for p in ("ex05.a", "ex05.b", "ex05.e"))
+    assert _total(graded, "carol/ex05-partial.ipynb") == 5.5
+    with open(graded.out, encoding="utf-8") as fh:
+        assert ",0.5,1.0,fail," in fh.read()                       # plain numbers in the file
+
+
+def test_infinite_loop_times_out_only_its_part(graded):
+    st = _status(graded, "dave/ex05-loop.ipynb")
+    assert st == {"ex05.a": "pass", "ex05.b": "pass", "ex05.c": "timeout", "ex05.d": "pass",
+                  "ex05.e": "pass"}
+    reason = _rows(graded, "dave/ex05-loop.ipynb")["ex05.c"]["reason"]
+    assert "while True" in reason and f"{CELL_TIMEOUT} s" in reason
+
+
+def test_kernel_death_is_an_error_with_a_reason(graded):
+    rows = _rows(graded, "erin/ex05-death.ipynb")
+    assert [rows[p]["status"] for p in PARTS] == ["pass", "pass", "pass", "error", "error"]
+    assert "kernel died" in rows["ex05.d"]["reason"] and "exit code 3" in rows["ex05.d"]["reason"]
+
+
+def test_exception_is_an_error_and_other_parts_still_count(graded):
+    rows = _rows(graded, "frank/ex05-exception.ipynb")
+    assert rows["ex05.b"]["status"] == "error"
+    assert "RuntimeError: student bug in part b" in rows["ex05.b"]["reason"]
+    assert rows["ex05.c"]["status"] == "fail"
+    assert "degrees for radians" in rows["ex05.c"]["mistakes"]
+    assert all(rows[p]["status"] == "pass" for p in ("ex05.a", "ex05.d", "ex05.e"))
+
+
+def test_invalid_files_get_invalid_rows(graded):
+    corrupt = _rows(graded, "olga/corrupt.ipynb")
+    assert [r["status"] for r in corrupt.values()] == ["invalid"]
+    assert "not valid JSON" in corrupt[""]["reason"]
+    # the file name still tells the exercise: one invalid row per part, with max points
+    for name in ("olga/ex05-truncated.ipynb", "olga/ex05-picture.ipynb", str(graded.extra)):
+        rows = _rows(graded, name)
+        assert list(rows) == PARTS and {r["status"] for r in rows.values()} == {"invalid"}
+        assert sum(r["max_points"] for r in rows.values()) == 8.0
+        assert all(r["points"] == 0.0 and r["reason"] for r in rows.values())
+    missing = [r for r in graded.rows if r["submission"].endswith("missing.ipynb")]
+    assert [r["status"] for r in missing] == ["invalid"]
+
+
+def test_renamed_notebook_with_a_foreign_kernel_is_identified_by_metadata(graded):
+    assert _total(graded, "grace/my homework (final).ipynb") == 8.0
+
+
+def test_huge_output_is_graded_and_not_copied_around(graded):
+    assert _total(graded, "heidi/ex05-huge.ipynb") == 8.0
+    assert graded.out.stat().st_size < 50_000
+    assert all(p.stat().st_size < 20_000 for p in graded.feedback.rglob("*.md"))
+
+
+def test_replacing_the_checks_loses_marks_but_never_earns_any(graded):
+    st = _status(graded, "ivan/ex05-tamper.ipynb")
+    assert st == {"ex05.a": "pass", "ex05.b": "pass", "ex05.c": "error", "ex05.d": "error",
+                  "ex05.e": "error"}
+    assert "recorded no answer" in _rows(graded, "ivan/ex05-tamper.ipynb")["ex05.c"]["reason"]
+    # a blank notebook that fakes "pass" in its kernel and raises the points still gets 0
+    rows = _rows(graded, "judy/ex05-fakepass.ipynb")
+    assert _total(graded, "judy/ex05-fakepass.ipynb") == 0.0
+    assert {p: r["max_points"] for p, r in rows.items()} == MAX
+    assert [rows[p]["status"] for p in PARTS[:4]] == ["fail"] * 4
+    assert rows["ex05.e"]["status"] == "error" and "could not be read" in rows["ex05.e"]["reason"]
+
+
+@pytest.mark.parametrize("name", ["ken/ex05-deleted.ipynb", "lena/ex05-edited.ipynb",
+                                  "mia/ex05-emptied.ipynb", "nick/ex05-moved.ipynb"])
+def test_deleted_edited_emptied_or_moved_check_cells_are_restored(graded, name):
+    rows = _rows(graded, name)
+    assert list(rows) == PARTS
+    assert all(r["status"] == "pass" for r in rows.values()), rows
+    assert _total(graded, name) == 8.0
+
+
+def test_progress_is_shown_on_stderr(graded):
+    lines = [ln for ln in graded.stderr.splitlines() if re.match(r"\[\s*\d+/\d+\] ", ln)]
+    n = len({r["submission"] for r in graded.rows})
+    assert len(lines) == n
+    assert "2 worker(s)" in graded.stderr and "skipping" in graded.stderr
+
+
+def test_feedback_per_submission_never_reveals_hidden_checks(graded):
+    files = sorted(graded.feedback.rglob("*.md"))
+    assert len(files) == len({r["submission"] for r in graded.rows})
+    hidden_src = _cell(_solution(), "hidden-ex05-e")["source"]
+    for f in files:
+        text = f.read_text(encoding="utf-8")
+        assert hidden_src not in text and "lambda: w" not in text
+        assert "Hidden check: not correct yet" not in text       # the check's own message
+    partial = (graded.feedback / "carol" / "ex05-partial.ipynb.md").read_text(encoding="utf-8")
+    assert "5.5 / 8.0" in partial and "ex05.e (hidden check)" in partial
+    assert "transposed" in partial.lower()                      # visible parts get the hints
+    death = (graded.feedback / "erin" / "ex05-death.ipynb.md").read_text(encoding="utf-8")
+    assert "kernel died" in death
+
+
+def test_class_summary_counts_scores_and_mistakes(graded):
+    with open(graded.summary / "summary.csv", newline="", encoding="utf-8") as fh:
+        summary = {r["part"]: r for r in csv.DictReader(fh)}
+    assert list(summary) == PARTS
+    n = len({r["submission"] for r in graded.rows if r["exercise"] == EX})
+    c = summary["ex05.c"]
+    assert int(c["submissions"]) == n
+    assert f"missing value: 1 of {n}" in c["top_mistakes"]
+    assert f"degrees for radians: 1 of {n}" in c["top_mistakes"]
+    assert int(c["full"]) + int(c["partial"]) + int(c["zero"]) + int(c["not_run"]) == n
+    assert int(c["partial"]) == 1
+    md = (graded.summary / "summary.md").read_text(encoding="utf-8")
+    assert "| ex05.c |" in md and "degrees for radians" in md
+    assert (graded.summary / "summary.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# ------------------------------------------------------------------ the whole-submission limit
+def test_whole_submission_timeout_kills_everything(tmp_path, monkeypatch):
+    import psutil
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))     # where the grader's temp goes
+    nb = _set(_solution(), "ex05-d-answer", "import time\ntime.sleep(600)")
+    sub = tmp_path / "ex05-slow.ipynb"
+    nbformat.write(nb, str(sub))
+    t0 = time.monotonic()
+    (res,) = grade([sub], course=Course(), options=Options(timeout=15, cell_timeout=300))
+    print(f"whole-submission limit of 15 s: graded in {time.monotonic() - t0:.1f} s",
+          file=sys.stderr)
+    st = {r.part: r.status for r in res.rows}
+    assert st["ex05.d"] == st["ex05.e"] == "timeout"
+    assert all(st[p] in ("pass", "timeout") for p in ("ex05.a", "ex05.b", "ex05.c"))
+    assert "longer than 15 s" in next(r.reason for r in res.rows if r.part == "ex05.d")
+    assert res.timed_out
+    leftovers = []
+    for p in psutil.process_iter():
+        try:
+            if str(tmp_path) in p.environ().get("ROBOCOURSE_ANSWERS_DIR", ""):
+                leftovers.append(p)
+        except psutil.Error:
+            continue
+    assert leftovers == []                                       # kernel and pytest are gone
+    assert not list(tmp_path.glob("robocourse-grade-*"))         # temp folder removed
+
+
+# ------------------------------------------------------------------ pieces, without nbval
+def _codes(nb):
+    return [(c.get("id"), check_part_of(c)) for c in nb.cells if c.get("cell_type") == "code"]
+
+
+def test_restore_puts_every_canonical_check_after_its_answer():
+    sol = load_solution(SOLUTION)
+    want = [c for c in _codes(_solution())]
+    for build in (_solution, _deleted, _emptied, _moved):
+        run, _report = restore_checks(build(), sol)
+        got = [(i, p) for i, p in _codes(run) if p or i in dict(want)]
+        if build is _moved:
+            got = [g for g in got if g[0] in dict(want)]
+        assert got == want, build.__name__
+        for c in run.cells:
+            if check_part_of(c):
+                canon = _cell(_solution(), c["id"])
+                assert c["source"] == canon["source"] and c["metadata"] == canon["metadata"]
+    run, report = restore_checks(_edited(), sol)
+    assert report["edited"] == ["check-ex05-a", "check-ex05-b"]
+    ids = [c.get("id") for c in run.cells]
+    k = ids.index("check-ex05-a")
+    assert "my edit" in run.cells[k - 1]["source"]               # kept, and run before the check
+    assert not check_part_of(run.cells[k - 1])
+    run, report = restore_checks(_blank(), sol)
+    assert "hidden-ex05-e" in [c.get("id") for c in run.cells]
+    assert report["deleted"] == ["hidden-ex05-e"]
+
+
+def test_collect_submissions_names_and_skips(tmp_path):
+    for d in ("a", "b"):
+        (tmp_path / d / "sub").mkdir(parents=True)
+        (tmp_path / d / "sub" / "ex01.ipynb").write_text("{}")
+    (tmp_path / "a" / "x.ipynb").write_text("{}")
+    (tmp_path / "a" / ".ipynb_checkpoints").mkdir()
+    (tmp_path / "a" / ".ipynb_checkpoints" / "x-checkpoint.ipynb").write_text("{}")
+    log = io.StringIO()
+    (tmp_path / "a" / "readme.md").write_text("hi")
+    got = collect_submissions([tmp_path / "a", tmp_path / "b", tmp_path / "a" / "x.ipynb"], log)
+    names = [n for _p, n in got]
+    assert names == [f"{tmp_path / 'a'}/sub/ex01.ipynb", "x.ipynb",
+                     f"{tmp_path / 'b'}/sub/ex01.ipynb"]        # clash -> folder prefix; dedup
+    assert "readme.md" in log.getvalue()
+
+
+def test_scorer_turns_numpy_scalars_into_plain_floats():
+    fake = types.SimpleNamespace(
+        load_answer=lambda path: 1,
+        score=lambda part, answer: types.SimpleNamespace(
+            points=np.int64(0), max_points=np.float64(2.0), status="fail", message="no",
+            mistakes=np.array(["transposed"])))
+    r = _score.score_one(fake, "ex05.a", "unused")
+    assert type(r["points"]) is float and type(r["max_points"]) is float
+    assert r["points"] == 0.0 and r["mistakes"] == ["transposed"]
+    bad = types.SimpleNamespace(load_answer=lambda path: 1,
+                                score=lambda part, answer: 1 / 0)
+    assert "ZeroDivisionError" in _score.score_one(bad, "ex05.a", "unused")["error"]
+
+
+def test_summary_plot_has_labelled_axes():
+    rows = [{"exercise": EX, "part": p, "points": pts, "max_points": MAX[p], "status": st,
+             "mistakes": m}
+            for p, pts, st, m in [("ex05.a", 2.0, "pass", []), ("ex05.a", 0.0, "fail", ["transposed"]),
+                                  ("ex05.c", 0.5, "fail", ["missing value"]),
+                                  ("ex05.c", 0.0, "timeout", [])]]
+    s = summarise(rows)
+    assert [x["part"] for x in s] == ["ex05.a", "ex05.c"]
+    assert (s[1]["partial"], s[1]["not_run"]) == (1, 1)
+    fig = plot_summary(s)
+    for ax in fig.axes:
+        assert ax.get_xlabel() and ax.get_ylabel() and ax.get_title()
