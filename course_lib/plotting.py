@@ -417,8 +417,10 @@ def draw_repeatability_map(x, y, err, ax=None, *, title=None, cmap="viridis", un
         x, y = np.meshgrid(x, y)
     finite = E[np.isfinite(E)]
     top = vmax if vmax is not None else (float(finite.max()) if finite.size else 1.0)
-    levels = np.linspace(0.0, top, 21)
-    m = ax.contourf(x, y, E, levels=levels, cmap=cmap, extend="max")
+    from matplotlib.ticker import MaxNLocator
+
+    levels = MaxNLocator(nbins=20).tick_values(0.0, top)      # round contour levels
+    m = ax.contourf(x, y, E, levels=levels, cmap=cmap)
     if workspace is not None:
         cx, cy, r = workspace
         t = np.linspace(0, 2 * np.pi, 241)

@@ -205,9 +205,9 @@ def build():
                                        title="Figure 3.1: planar 3R arm (a = 0.5, 0.5, 0.1 m)")
         P = plotting.arm_points(arm, q_fig)
         for i, (x, y, _) in enumerate(P[:-1]):
-            drawing.ax.annotate(rf"joint {i + 1}", (x, y), xytext=(-42, 8), textcoords="offset points",
+            drawing.ax.annotate(rf"joint {i + 1}", (x, y), xytext=(10, -12), textcoords="offset points",
                                 fontsize=8)
-        drawing.ax.annotate(r"tool, $\phi = \theta_1+\theta_2+\theta_3$", P[-1, :2], xytext=(-60, 14),
+        drawing.ax.annotate(r"tool, $\phi = \theta_1+\theta_2+\theta_3$", P[-1, :2], xytext=(-130, 10),
                             textcoords="offset points", fontsize=8)
         drawing.ax.set_xlim(-0.3, 1.0)
         drawing.ax.set_ylim(-0.1, 1.1)
