@@ -619,5 +619,7 @@ def _sym_homogeneous(frame):
 
 
 def _simplify_entry(e):
+    if e.atoms(sp.Float):  # trigsimp on float coefficients is slow and gains nothing
+        return sp.expand(e)
     e = sp.trigsimp(sp.expand(e))
     return sp.factor_terms(e)

@@ -47,9 +47,11 @@ def manipulability(J):
     if arr.ndim not in (2, 3):
         raise ValueError(f"J must be (m, n) or a batch (N, m, n), got shape {arr.shape}")
     check_finite(arr, "J")
-    JJt = arr @ np.swapaxes(arr, -1, -2)
-    d = np.linalg.det(JJt)
-    out = np.sqrt(np.clip(d, 0.0, None))
+    m, n = arr.shape[-2:]
+    if m > n:  # J J^T is m x m of rank <= n < m
+        out = np.zeros(arr.shape[:-2])
+    else:  # the product of the singular values: no squared round-off at a singularity
+        out = np.prod(np.linalg.svd(arr, compute_uv=False), axis=-1)
     return float(out) if arr.ndim == 2 else out
 
 

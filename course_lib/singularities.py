@@ -55,8 +55,52 @@ def _block_det(M):
 
 
 def _tidy_factor(f):
-    g = sp.trigsimp(f)
+    g = _known_trigsimp(f)
+    if g is None:
+        g = sp.trigsimp(f)
     return sp.factor_terms(g)
+
+
+def _is_trig_product(term):
+    """True for a product with two or more trig factors, or a power of one (s1*c2, s1**2)."""
+    count = 0
+    for factor in sp.Mul.make_args(term):
+        base, exp = factor.as_base_exp()
+        if isinstance(base, (sp.sin, sp.cos)):
+            if exp != 1:
+                return True
+            count += 1
+    return count > 1
+
+
+def _known_trigsimp(f):
+    """What ``trigsimp(f)`` gives, for the factors of an expanded determinant, without the
+    cost of trigsimp's search (about 0.1 s a factor); None where that is not known.
+
+    * no trig function, or one sin/cos of a symbol: trigsimp leaves it as it is;
+    * ``sin(x)**2 + cos(x)**2`` (factor_list leaves these in an expanded det): 1;
+    * a sum of products of sines and cosines that sympy's TR10i (the inverse of
+      ``expand_trig`` for sums of angles) turns into terms with one trig factor each, such
+      as ``a2*C2 + a3*(C2 C3 - S2 S3)`` -> ``a2*C2 + a3*C23``: trigsimp reaches the same
+      form (futrig applies TR10i among its rules; checked for every arm of the catalogue).
+    """
+    if not f.has(sp.sin, sp.cos):
+        return f
+    if isinstance(f, (sp.sin, sp.cos)) and f.args[0].is_Symbol:
+        return f
+    if f.is_Add and len(f.args) == 2:
+        u, v = f.args
+        if (u.is_Pow and v.is_Pow and u.exp == 2 and v.exp == 2
+                and {type(u.base), type(v.base)} == {sp.sin, sp.cos}
+                and u.base.args == v.base.args):
+            return sp.Integer(1)
+    if f.is_Add and not f.has(sp.tan, sp.cot, sp.sec, sp.csc):
+        from sympy.simplify.fu import TR10i
+
+        g = TR10i(f)
+        if g != f and not any(_is_trig_product(t) for t in sp.Add.make_args(g)):
+            return g
+    return None
 
 
 def det_factors(M, joints=None):
@@ -80,7 +124,8 @@ def det_factors(M, joints=None):
     joint_set = _joint_set(joints)
     has_floats = bool(M.atoms(sp.Float))
     if has_floats:  # exact arithmetic, then back to floats, so no 1e-19 residue survives
-        M = M.applyfunc(lambda e: sp.nsimplify(e, rational=True))
+        # nsimplify(rational=True) converts each Float on its own: do each distinct one once
+        M = M.xreplace({x: sp.nsimplify(x, rational=True) for x in M.atoms(sp.Float)})
     raw = _block_det(M)
     expanded = sp.expand(sp.expand_trig(raw))
     if expanded == 0:
@@ -132,7 +177,7 @@ def wrist_decoupling(arm):
         raise ValueError(f"{sym.name} has no wrist centre (arm.wrist_centre is None)")
     J = sym.jacobian(point=sym.wrist_centre)
     J11, J12, J21, J22 = J[:3, :3], J[:3, 3:], J[3:, :3], J[3:, 3:]
-    if not J12.applyfunc(sp.simplify).is_zero_matrix:
+    if not (J12.is_zero_matrix or J12.applyfunc(sp.simplify).is_zero_matrix):
         raise ValueError(
             f"J12 is not zero at frame {sym.wrist_centre}: the wrist axes z3, z4, z5 do not meet at that point"
         )
@@ -194,7 +239,7 @@ def classify_singularity(arm, q, tol=1e-6, point=None):
     reach = 0.0
     for (theta, d, a, _, _), qj, row in zip(arm._numeric_rows, q, arm.rows):
         reach += abs(a) + abs(qj if row.joint == "P" else d)
-    eps = 1e-3 * max(reach, 1e-3)
+    eps = 1e-3 * max(reach, 0.1)  # about a millimetre for a course-sized arm
     rng = np.random.default_rng(12345)
     starts = [q + rng.normal(0, 0.2, arm.n) for _ in range(6)]
     starts += [rng.uniform(-np.pi, np.pi, arm.n) for _ in range(10)]
