@@ -359,16 +359,23 @@ def planar_axis_directions(arm, q, ax=None, title=None):
                         color=OKABE_ITO["vermillion"], lw=1.5, zorder=4)
                 ax.plot([o[0] - 0.7 * r, o[0] + 0.7 * r], [o[1] + 0.7 * r, o[1] - 0.7 * r],
                         color=OKABE_ITO["vermillion"], lw=1.5, zorder=4)
-            ax.text(o[0] + 1.4 * r, o[1] + 1.4 * r, f"joint {i + 1}: $t_{i + 1} = {s:+d}$",
-                    fontsize=9, color=OKABE_ITO["vermillion"])
+            up = 1 if i % 2 else -1        # alternate above / below the chain
+            ax.text(o[0], o[1] + up * 2.2 * r, f"joint {i + 1}: $t_{i + 1} = {s:+d}$", ha="center",
+                    va="bottom" if up > 0 else "top", fontsize=9, color=OKABE_ITO["vermillion"],
+                    bbox=dict(fc="white", ec="none", alpha=0.8, pad=1))
         else:
             ax.annotate("", xy=(o[0] + 4 * r * z[0], o[1] + 4 * r * z[1]), xytext=(o[0], o[1]),
                         arrowprops=dict(arrowstyle="->", color=OKABE_ITO["green"], lw=2))
-            ax.text(o[0] + 1.4 * r, o[1] - 2.4 * r, f"joint {i + 1} (prismatic): $t_{i + 1} = 0$",
-                    fontsize=9, color=OKABE_ITO["green"])
+            tip = o[:2] + 4.6 * r * z[:2]
+            ax.text(tip[0], tip[1], f"joint {i + 1} (prismatic): $t_{i + 1} = 0$", fontsize=9,
+                    color=OKABE_ITO["green"], ha="left" if z[0] >= 0 else "right",
+                    va="bottom" if z[1] >= 0 else "top",
+                    bbox=dict(fc="white", ec="none", alpha=0.8, pad=1))
     ax.set_aspect("equal")
-    ax.set_xlim(-1.25 * span, 1.5 * span)
-    ax.set_ylim(-1.25 * span, 1.25 * span)
+    lo, hi = pts[:, :2].min(axis=0), pts[:, :2].max(axis=0)
+    pad = 0.3 * max(float(np.max(hi - lo)), 1e-3)
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
     ax.set_xlabel("$x_0$ (m)")
     ax.set_ylabel("$y_0$ (m)")
     ax.grid(True, alpha=0.3)

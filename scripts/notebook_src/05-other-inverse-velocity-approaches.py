@@ -195,7 +195,7 @@ def build():
 
         Now drive the RR arm of Example 3.4 ($a_1 = a_2 = 0.5$ m) from
         $\theta = (45^\circ, -90^\circ)$ along the $x_0$ axis at $v_x = 1$ m/s. After
-        $(1 - \sqrt2/2)/1 \approx 0.29$ s the desired point is at full stretch, and after that
+        $(a_1 + a_2 - \sqrt2/2)/v_x$ seconds (printed below) the desired point is at full stretch, and after that
         it is out of reach. Plain resolved rate follows (3.24) wherever it leads. Damped least squares,
         $\dot q = J^T(JJ^T + \lambda^2 I)^{-1}\dot{\mathbf x}_d$, keeps the joint speeds bounded
         by giving up some tracking.

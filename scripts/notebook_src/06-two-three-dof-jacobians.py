@@ -198,6 +198,14 @@ def build():
         det_rpr = sp.simplify(J_rpr.det())
         display(cl.show(det_rpr, lhs=r"\det J"))
         print("singular when one of these is zero:", joint_factors(det_rpr, s_rpr.q))
+        rpr_num = rpr.subs(a3=0.2)
+        fig, ax = figures.planar_axis_directions(rpr_num, np.array([np.radians(-30.0), 0.45, np.radians(80.0)]),
+                                                 title="planar RPR arm: the slide has $t_2 = 0$")
+        plt.show()
+        """),
+        md(r"""
+        **The planar RPR arm** ($a_3 = 0.2$ m, $d_2 = 0.45$ m; axes in m, equal scale): the
+        prismatic joint's axis (green arrow) lies in the plane.
         """),
         md(r"""
         The RPR arm is singular only when the slide is retracted to $d_2 = 0$: then the tool

@@ -1,0 +1,258 @@
+"""Notebooks 04-06: the numbers they print agree with course_lib, computed here afresh.
+
+These tests read the *stored* outputs of the notebooks (what a student sees before running
+anything) and recompute the key results with course_lib, so a stale notebook, a changed
+library or a typed-in number fails here. nbval (``pytest --nbval``) separately checks that
+re-executing the notebooks reproduces the stored outputs.
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+
+import course_lib as cl
+
+nbformat = pytest.importorskip("nbformat")
+
+ROOT = Path(__file__).resolve().parent.parent
+NB = {
+    "04": ROOT / "notebooks" / "04-inverse-jacobian-singularities.ipynb",
+    "05": ROOT / "notebooks" / "05-other-inverse-velocity-approaches.ipynb",
+    "06": ROOT / "notebooks" / "06-two-three-dof-jacobians.ipynb",
+}
+
+
+@pytest.fixture(scope="module")
+def nbs():
+    return {k: nbformat.read(str(p), as_version=4) for k, p in NB.items()}
+
+
+def cell_with(nb, marker):
+    """The one code cell whose source contains ``marker``."""
+    found = [c for c in nb.cells if c.cell_type == "code" and marker in c.source]
+    assert len(found) == 1, f"expected one code cell containing {marker!r}, found {len(found)}"
+    return found[0]
+
+
+def stdout(cell):
+    return "".join(o.get("text", "") for o in cell.outputs if o.output_type == "stream")
+
+
+def latex_outputs(cell):
+    return [o.data["text/latex"] for o in cell.outputs
+            if o.output_type in ("display_data", "execute_result") and "text/latex" in o.data]
+
+
+def lines_after(text, prefix):
+    out = [ln for ln in text.splitlines() if ln.startswith(prefix)]
+    assert out, f"no output line starts with {prefix!r}:\n{text}"
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# structure shared by the three notebooks
+
+@pytest.mark.parametrize("key", sorted(NB))
+def test_imports_course_lib_by_name_and_no_path_tricks(nbs, key):
+    code = "\n".join(c.source for c in nbs[key].cells if c.cell_type == "code")
+    assert re.search(r"^import course_lib as cl$", code, re.M), "notebook must `import course_lib as cl`"
+    assert "sys.path" not in code and "PYTHONPATH" not in code, "no sys.path tricks in notebooks"
+
+
+@pytest.mark.parametrize("key", sorted(NB))
+def test_stored_with_outputs_and_no_errors(nbs, key):
+    nb = nbs[key]
+    assert nb.metadata["kernelspec"]["name"] == "python3"
+    for c in nb.cells:
+        if c.cell_type != "code":
+            continue
+        assert c.execution_count is not None, f"unexecuted cell: {c.source[:60]!r}"
+        assert not [o for o in c.outputs if o.output_type == "error"], f"error output in {c.source[:60]!r}"
+    text = [c.source for c in nb.cells if c.cell_type == "markdown"]
+    assert text[0].startswith("# ") and "## Learning goals" in text[0]
+    assert text[-1].startswith("## Summary")
+
+
+@pytest.mark.parametrize("key", sorted(NB))
+def test_no_computed_number_typed_into_the_prose(nbs, key):
+    """Every number with 3+ decimals that a cell prints must not also be typed in markdown."""
+    nb = nbs[key]
+    printed = set()
+    for c in nb.cells:
+        if c.cell_type == "code":
+            printed |= set(re.findall(r"(?<![\d.])-?\d+\.\d{3,}", stdout(c)))
+    prose = "\n".join(c.source for c in nb.cells if c.cell_type == "markdown")
+    typed = {x for x in printed if re.search(rf"(?<![\d.]){re.escape(x)}(?!\d)", prose)}
+    assert not typed, f"numbers computed by the notebook but typed into its prose: {sorted(typed)}"
+
+
+@pytest.mark.parametrize("key", sorted(NB))
+def test_equations_use_tags_not_myst_labels(nbs, key):
+    prose = "\n".join(c.source for c in nbs[key].cells if c.cell_type == "markdown")
+    assert not re.search(r"\$\$\s*\(3\.\d+\)", prose), "use \\tag{3.x} (NOTES_CONVENTIONS.md)"
+    if key == "04":  # section 3.5 numbers (3.23)-(3.36); every one is shown with its number
+        tags = set(re.findall(r"\\tag\{(3\.\d+)\}", prose))
+        assert tags == {f"3.{i}" for i in range(23, 37)}, sorted(tags)
+
+
+# --------------------------------------------------------------------------------------------
+# notebook 04
+
+def test_example_3_4_table_matches_joint_velocities(nbs):
+    text = stdout(cell_with(nbs["04"], "theta1_table ="))
+    rows = [ln for ln in text.splitlines() if re.match(r"^\s+-?\d+\.\d\s+-?\d+\.\d\s+\|", ln)]
+    assert len(rows) == 6, text
+    arm = cl.robots.planar_rr(0.5, 0.5)
+    theta1_seen = []
+    for ln in rows:
+        nums = [float(x) for x in re.findall(r"-?\d+\.\d+", ln)]
+        t1, t2, x, y, qd1, qd2, r1, r2 = nums
+        theta1_seen.append(t1)
+        q = np.radians([t1, t2])
+        J = cl.reduce(arm.jacobian(q), "xy")
+        expect = cl.joint_velocities(J, [1.0, 0.0])
+        assert t2 == -2 * t1
+        np.testing.assert_allclose([qd1, qd2], expect, atol=6e-6)
+        np.testing.assert_allclose([r1, r2], np.round(expect, 1), atol=1e-9)
+        np.testing.assert_allclose([x, y], arm.fkine(q)[:2, 3], atol=6e-5)
+    assert theta1_seen == [45.0, 30.0, 15.0, 10.0, 5.0, 1.0]  # the chapter's poses
+
+
+def test_example_3_4_determinant_and_classification(nbs):
+    nb = nbs["04"]
+    det, _ = cl.det_factors(cl.reduce(cl.robots.planar_rr().symbolic().jacobian(), "xy"))
+    tex = latex_outputs(cell_with(nb, "det_rr, factors_rr = cl.det_factors(J_rr)"))
+    assert tex and cl.tex(det) in tex[0]
+    text = stdout(cell_with(nb, "rr_class = {}"))
+    for line in text.splitlines():
+        name = "a1 = a2 = 0.5 m" if line.startswith("a1 = a2") else "a1 = 0.5 m, a2 = 0.3 m"
+        arm = cl.robots.planar_rr(0.5, 0.5) if name.startswith("a1 = a2") else cl.robots.planar_rr(0.5, 0.3)
+        t2 = {"stretched": 0.0, "folded": 180.0, "regular": 90.0}[line[25:].split()[0]]
+        got = line.rsplit("-> ", 1)[1]
+        assert got == str(cl.classify_singularity(arm, np.radians([20.0, t2])))
+    # errata 6: the folded pose with equal links is interior
+    assert "folded (theta2 = 180 deg)   tool 0.000 m from the base -> interior" in text
+
+
+def test_elbow_det_j11_has_the_corrected_sign(nbs):
+    s = cl.robots.elbow().symbolic()
+    det, factors = cl.det_factors(cl.reduce(s.jacobian(), "position"))
+    a2, a3 = sp.symbols("a2 a3")
+    th = s.q
+    corrected = -a2 * a3 * sp.sin(th[2]) * (a2 * sp.cos(th[1]) + a3 * sp.cos(th[1] + th[2]))
+    assert sp.simplify(det - corrected) == 0
+    tex = latex_outputs(cell_with(nbs["04"], "det_e, factors_e = cl.det_factors(J11)"))
+    assert tex and cl.tex(det) in tex[0]
+
+
+def test_wrist_decoupling_outputs(nbs):
+    nb = nbs["04"]
+    blocks = cl.wrist_decoupling(cl.robots.elbow_spherical_wrist().symbolic())
+    tex = latex_outputs(cell_with(nb, "blocks = cl.wrist_decoupling(s6)"))
+    assert any(cl.tex(blocks["det_J22"]) in t for t in tex)
+    assert sp.simplify(blocks["det_J22"] + sp.sin(sp.Symbol("theta5"))) == 0
+    table = stdout(cell_with(nb, "def refer_to(arm, q, k):"))
+    rows = [ln.split() for ln in table.splitlines()[1:]]
+    assert len(rows) == 5
+    for k, ok12, det_tool, prod, same in rows:
+        assert ok12 == "True" and same == "True"
+        assert abs(float(det_tool) - float(prod)) <= 1e-6
+    # the offset wrist is the counter-example: the two numbers differ
+    off = stdout(cell_with(nb, "offset_wrist = cl.SerialArm.from_dh"))
+    d1 = float(lines_after(off, "det J (tool point)")[0].split("=")[1])
+    d2 = float(lines_after(off, "det J11 * det J22")[0].split("=")[1])
+    assert abs(d1 - d2) > 1e-4
+
+
+def test_wrist_singularity_cell(nbs):
+    text = stdout(cell_with(nbs["04"], "q_wrist = np.radians("))
+    arm6 = cl.robots.elbow_spherical_wrist(0.4, 0.3, 0.1)
+    q = np.radians([30.0, 50.0, -80.0, 40.0, 0.0, 20.0])
+    assert f"classified as: {cl.classify_singularity(arm6, q)}" in text
+    assert f"rank of J: {np.linalg.matrix_rank(arm6.jacobian(q), tol=1e-9)}" in text
+
+
+# --------------------------------------------------------------------------------------------
+# notebook 05
+
+def test_resolved_rate_drift_numbers(nbs):
+    text = stdout(cell_with(nbs["05"], "for dt in (0.02, 0.005, 0.001):"))
+    arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
+    q0 = np.radians([0.0, 116.6, 0.0])
+    v = np.array([0.3, 0.0, 0.0])
+    lines = lines_after(text, "dt =")
+    assert len(lines) == 3
+    for line in lines:
+        dt_ms = float(re.search(r"dt =\s+([\d.]+) ms", line).group(1))
+        final_mm = float(re.search(r"final position error ([\d.]+) mm", line).group(1))
+        dt = dt_ms / 1000
+        traj = cl.resolved_rate(arm, q0, v, dt=dt, steps=int(round(1.0 / dt)), rows="planar")
+        x0 = traj.x[0]
+        err = np.linalg.norm(traj.x[-1, :2] - (x0[:2] + v[:2] * traj.t[-1]))
+        assert abs(err * 1000 - final_mm) <= 6e-5
+
+
+def test_damping_table(nbs):
+    text = stdout(cell_with(nbs["05"], "rr_runs = {}"))
+    rr = cl.robots.planar_rr(0.5, 0.5)
+    q0 = np.radians([45.0, -90.0])
+    for lam in (0.01, 0.05):
+        line = lines_after(text, f"damped, lambda = {lam:g} m")[0]
+        max_speed = float(line.split()[5])
+        traj = cl.resolved_rate(rr, q0, [1.0, 0.0], dt=0.001, steps=400, damping=lam, rows="xy")
+        assert abs(np.abs(traj.qdot).max() - max_speed) <= 0.006
+    # damping bounds the speeds: larger lambda, lower peak
+    peaks = [float(lines_after(text, f"damped, lambda = {lam:g} m")[0].split()[5]) for lam in (0.01, 0.05)]
+    assert peaks[1] < peaks[0]
+
+
+def test_timing_cell_is_excluded_from_comparison(nbs):
+    cell = cell_with(nbs["05"], "def per_call(f, number):")
+    assert cell.source.startswith("# NBVAL_IGNORE_OUTPUT")
+    verdict = stdout(cell_with(nbs["05"], "budget = 1e-3"))
+    lines = [ln for ln in verdict.splitlines() if ln.strip()]
+    assert lines and all(ln.endswith((": True", ": False")) for ln in lines), verdict
+    assert not re.search(r"\d\.\d+\s*(ns|us|µs|ms|s)\b", verdict), "no measured timings in a compared cell"
+    assert lines[0].endswith("True"), "one J + solve cycle should fit in 1 ms"
+
+
+# --------------------------------------------------------------------------------------------
+# notebook 06
+
+def test_into_the_page_joint_gives_minus_one(nbs):
+    text = stdout(cell_with(nbs["06"], "flipped = cl.SerialArm.from_dh"))
+    flipped = cl.SerialArm.from_dh([
+        {"joint": "R", "d": 0, "a": 0.5, "alpha": cl.pi},
+        {"joint": "R", "d": 0, "a": 0.4, "alpha": cl.pi},
+        {"joint": "R", "d": 0, "a": 0.2, "alpha": 0},
+    ])
+    wz = cl.reduce(flipped.jacobian([0.3, -0.7, 1.1]), "planar")[2]
+    t = [int(v) for v in np.round(wz)]
+    assert t == [1, -1, 1]
+    assert f"t_i = z_{{i-1}} . z0: {t}" in text
+
+
+def test_rrp_and_scara_determinants(nbs):
+    nb = nbs["06"]
+    s_rrp = cl.robots.rrp_spherical().symbolic()
+    det_rrp = sp.factor(sp.simplify(cl.reduce(s_rrp.jacobian(), "position").det()))
+    assert sp.simplify(det_rrp + s_rrp.q[2] ** 2 * sp.sin(s_rrp.q[1])) == 0
+    assert cl.tex(det_rrp) in latex_outputs(cell_with(nb, "s_rrp = cl.robots.rrp_spherical()"))[0]
+
+    s_sc = cl.robots.scara().symbolic()
+    det_sc, _ = cl.det_factors(cl.reduce(s_sc.jacobian(), ["vx", "vy", "vz", "wz"]))
+    a1, a2 = sp.symbols("a1 a2")
+    assert sp.simplify(det_sc - a1 * a2 * sp.sin(s_sc.q[1])) == 0
+    tex = latex_outputs(cell_with(nb, "scara = cl.robots.scara()"))
+    assert any(cl.tex(det_sc) in t for t in tex)
+
+
+def test_reductions_checked_against_finite_differences(nbs):
+    text = stdout(cell_with(nbs["06"], "scara_num = cl.robots.scara("))
+    lines = lines_after(text, "")
+    assert len([ln for ln in lines if ln.strip()]) == 6
+    assert all(ln.endswith("matches finite differences: True") for ln in lines if ln.strip())
