@@ -237,7 +237,7 @@ def test_hint_sign_of_one_entry_names_the_entry():
     assert r.points == 2.0          # the angular block is still right
     T = rrp_T03()
     T[0, 3] = -T[0, 3]
-    _mistake("ex02.b", T, "sign of one entry", "row 1 (1), column 4 (4)")
+    _mistake("ex02.b", T, "sign of one entry", "row 1, column 4")
 
 
 def test_hint_z_i_for_z_i_minus_1():
@@ -321,7 +321,7 @@ def test_hint_forgot_a_link_length():
 def test_hint_chapter_errata():
     T = rrp_T03()
     T[2, 0] = S(t2)                           # the chapter's printed entry
-    r = _mistake("ex02.b", T, "chapter's misprinted entry", "row 3 (3), column 1 (1)")
+    r = _mistake("ex02.b", T, "chapter's misprinted entry", "row 3, column 1")
     assert r.points == 1.0                    # position still right
     _mistake("ex06.c", a2 * a3 * S(t3) * (a2 * C(t2) + a3 * C(t2 + t3)),
              "chapter's sign of det J11")
@@ -564,3 +564,20 @@ def test_dump_answer_rejects_bad_part_ids(tmp_path):
     for bad in ("../x", "ex01", "ex01.b/../../c", 5):
         with pytest.raises(ValueError):
             dump_answer(bad, 1, tmp_path)
+
+
+def test_lists_of_column_vectors_and_sympy_arrays():
+    cols = [_wrist_axes()[:, j] for j in range(3)]
+    assert score("ex07.a", cols).status == "pass"                      # [z3, z4, z5]
+    assert score("ex07.a", [c.T for c in cols]).status == "fail"        # rows: transposed
+    assert "transposed" in score("ex07.a", [c.T for c in cols]).mistakes
+    assert score("ex07.a", sp.Array(_wrist_axes().tolist())).status == "pass"
+    assert score("ex05.b", sp.Array([a1 * a2 * S(t2)])).status == "pass"
+
+
+def test_unexplained_symbolic_error_shows_values_at_a_sample():
+    J = rr_J()
+    J[0, 1] = a2 * C(t1 + t2)
+    r = score("ex05.a", J)
+    assert r.status == "fail" and r.mistakes == ["wrong value"]
+    assert "For example at a1 = " in r.message and "row 1 (v_x), column 2 (θ2) evaluates to" in r.message

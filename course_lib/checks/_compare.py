@@ -198,9 +198,40 @@ class MatrixCheck:
             return self._wrong_shape(got)
         vals = self._eval(got)
         ok = self._close(vals, self.exp_vals)
+        if not ok.all() and got.symbolic:
+            ok = self._symbolic_fallback(got, vals, ok)
         if ok.all():
             return Outcome(1.0, True, self._pass_lines(got))
         return self._diagnose(got, vals, ok)
+
+    def _symbolic_fallback(self, got, vals, ok):
+        """Entries whose numeric value is undefined at some sample (e.g. a division by a
+        cosine that vanished) are compared symbolically: simplify/trigsimp of the difference."""
+        ok = ok.copy()
+        finite = np.all(np.isfinite(vals), axis=0)
+        for idx in zip(*np.nonzero(~ok & ~finite)) if ok.ndim else ([()] if not ok and not finite else []):
+            diff = got.entries[idx] - self.expected.entries[idx]
+            try:
+                if sp.count_ops(diff) < 400 and sp.simplify(sp.trigsimp(diff)) == 0:
+                    ok[idx] = True
+            except Exception:  # noqa: BLE001
+                pass
+        return ok
+
+    def _sample_hint(self, got, vals, ok):
+        """Where a symbolic answer differs: its value and the expected one at one sample."""
+        bad = list(zip(*np.nonzero(~ok))) if ok.ndim else [()]
+        if not bad:
+            return None
+        idx = bad[0]
+        for k in range(self.k):
+            g, e = vals[(k,) + tuple(idx)], self.exp_vals[(k,) + tuple(idx)]
+            if np.isfinite(g) and abs(g - e) > self.atol * self.scale:
+                at = ", ".join(f"{n} = {self.env[n][k]:.3f}" for n in sorted(self.ranges))
+                where = self.loc(idx) if idx != () else "your answer"
+                return (f"For example at {at}: {where} evaluates to {_fmt_num(g)}, but should "
+                        f"be {_fmt_num(e)}.")
+        return None
 
     def _pass_lines(self, got):
         if self.symbolic_required and self.expected.symbolic:
@@ -271,6 +302,10 @@ class MatrixCheck:
                 break
         if not tags:
             self._generic(got, vals, ok, lines, tags)
+        if got.symbolic and self.expected.symbolic and not self.hidden and not tags:
+            hint = self._sample_hint(got, vals, ok)
+            if hint:
+                lines.append(hint)
         # where
         if bad and bad != [()]:
             lines.append(self.where(bad, ok.shape))

@@ -176,6 +176,18 @@ def to_value(answer, joint_vars=(), known=None):
     if callable(answer) and not isinstance(answer, (sp.Basic, np.ndarray)):
         raise AnswerProblem("your answer is a function: call it and give its value",
                             "function instead of a value")
+    if isinstance(answer, sp.NDimArray):
+        answer = answer.tolist() if answer.rank() > 0 else answer[()]
+    if (isinstance(answer, (list, tuple)) and answer
+            and all(isinstance(x, sp.MatrixBase) for x in answer)):
+        # a list of vectors: sympy column vectors are columns ([z3, z4, z5]), row vectors rows
+        if all(x.cols == 1 for x in answer) and len({x.rows for x in answer}) == 1:
+            answer = sp.Matrix.hstack(*answer)
+        elif all(x.rows == 1 for x in answer) and len({x.cols for x in answer}) == 1:
+            answer = sp.Matrix.vstack(*answer)
+        else:
+            raise AnswerProblem("your answer is a list of matrices of different shapes",
+                                "wrong shape")
     if isinstance(answer, sp.MatrixBase):
         shape = (answer.rows, answer.cols)
     elif isinstance(answer, np.ndarray):

@@ -87,13 +87,13 @@ class CheckResult:
     # ------------------------------------------------------------------ display
     _STYLE = {
         # Okabe-Ito colours (safe for colour-blind readers) plus a text marker
-        "pass": ("✓", "Correct", "#009E73", "#e6f5ef"),
-        "fail": ("✗", "Not yet right", "#D55E00", "#fbeee6"),
-        "not_attempted": ("○", "Not attempted yet", "#5f5f5f", "#f2f2f2"),
+        "pass": ("✓", "Correct", "#009E73", "#e6f5ef", "#00664a"),
+        "fail": ("✗", "Not yet right", "#D55E00", "#fbeee6", "#9c3d00"),
+        "not_attempted": ("○", "Not attempted yet", "#7a7a7a", "#f2f2f2", "#4a4a4a"),
     }
 
     def __str__(self):
-        mark, word, _, _ = self._STYLE.get(self.status, self._STYLE["fail"])
+        mark, word = self._STYLE.get(self.status, self._STYLE["fail"])[:2]
         head = f"{mark} {self.part}"
         if self.title:
             head += f" ({self.title})"
@@ -104,7 +104,8 @@ class CheckResult:
     __repr__ = __str__
 
     def _repr_html_(self):
-        mark, word, colour, bg = self._STYLE.get(self.status, self._STYLE["fail"])
+        # border and marker in the Okabe-Ito colour; text in a darker shade for contrast
+        mark, word, colour, bg, ink = self._STYLE.get(self.status, self._STYLE["fail"])
         title = f" <span style='font-weight:normal'>({html.escape(self.title)})</span>" if self.title else ""
         lines = [html.escape(x) for x in self.message.splitlines() if x.strip()]
         items = "".join(f"<li>{x}</li>" for x in lines)
@@ -112,9 +113,9 @@ class CheckResult:
             f"<div class='robocourse-check robocourse-{self.status}' role='status' "
             f"style='border-left:6px solid {colour};background:{bg};color:#1a1a1a;"
             f"padding:6px 12px;margin:4px 0;font-family:sans-serif;font-size:14px'>"
-            f"<div style='font-weight:bold'><span style='color:{colour};font-size:16px' "
+            f"<div style='font-weight:bold'><span style='color:{ink};font-size:16px' "
             f"aria-hidden='true'>{mark}</span> {html.escape(self.part)}{title}: "
-            f"<span style='color:{colour}'>{word}</span> &middot; "
+            f"<span style='color:{ink}'>{word}</span> &middot; "
             f"{_fmt_pts(self.points)}/{_fmt_pts(self.max_points)} points</div>"
             + (f"<ul style='margin:4px 0 0 0;padding-left:20px'>{items}</ul>" if items else "")
             + "</div>")

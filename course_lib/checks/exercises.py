@@ -214,7 +214,6 @@ def _T03_misprint():
 
 _part("ex02.b", 3, "forward kinematics 0T3", lambda: MatrixCheck(
     _T03(), RRP_RANGES, joint_vars=("theta1", "theta2", "d3"),
-    row_names=["1", "2", "3", "4"], col_names=["1", "2", "3", "4"],
     blocks=[("rotation", (slice(0, 3), slice(0, 3)), 2), ("position", (slice(0, 3), 3), 1)],
     mistakes=[Mistake("chapter's misprinted entry", "Entry (3, 1) is the chapter's misprint "
                       "S θ2: the correct entry is -S θ2 (as printed, the rotation part is not "
