@@ -368,3 +368,102 @@ def test_condition_number_is_ratio_of_singular_values(n, seed):
     J = np.random.default_rng(seed).normal(size=(n, n))
     s = np.linalg.svd(J, compute_uv=False)
     assert cl.condition_number(J) == pytest.approx(s[0] / s[-1], rel=1e-8)
+
+
+# --------------------------------------------------------------------------- more frames and inputs
+@FAST
+@given(arm_and_q(), st.data())
+def test_frame_k_jacobian(case, data):
+    rows, jt, q = case
+    arm = build(rows)
+    f = data.draw(st.integers(0, len(rows)), label="frame")
+    R = arm.transforms(q)[f][:3, :3]
+    np.testing.assert_allclose(arm.jacobian(q, frame=f), blockdiag_RT(R) @ arm.jacobian(q), atol=1e-12)
+    np.testing.assert_allclose(arm.jacobian(q, frame=0), arm.jacobian(q), atol=0)
+    np.testing.assert_allclose(arm.jacobian(q, frame=len(rows)), arm.jacobian(q, frame="tool"), atol=1e-14)
+
+
+@FAST
+@given(arm_and_q(), st.data())
+def test_position_is_origin_of_frame(case, data):
+    rows, jt, q = case
+    arm = build(rows)
+    k = data.draw(st.integers(0, len(rows)), label="k")
+    np.testing.assert_allclose(arm.position(q, point=k), ref_transforms(rows, q)[k][:3, 3], atol=1e-12)
+
+
+def test_integer_and_list_configurations_equal_float_arrays():
+    arm = cl.robots.puma560()
+    qi = np.array([0, 1, -1, 0, 1, 2])
+    np.testing.assert_allclose(arm.fkine(qi), arm.fkine(qi.astype(float)), atol=0)
+    np.testing.assert_allclose(arm.jacobian(qi.tolist()), arm.jacobian(qi.astype(float)), atol=0)
+    np.testing.assert_allclose(arm.jacobian(np.stack([qi, qi])), np.stack([arm.jacobian(qi * 1.0)] * 2), atol=1e-14)
+    np.testing.assert_allclose(arm.fkine(qi.astype(np.float32)), arm.fkine(qi.astype(float)), atol=1e-6)
+
+
+def test_one_joint_arm_accepts_a_scalar():
+    arm = cl.SerialArm.from_dh([{"joint": "R", "d": 0.0, "a": 2.0, "alpha": 0.0}])
+    np.testing.assert_allclose(arm.fkine(0.5)[:2, 3], [2 * np.cos(0.5), 2 * np.sin(0.5)], atol=1e-14)
+
+
+@pytest.mark.parametrize("factory", [lambda: cl.robots.puma560(), lambda: cl.robots.stanford(0.154, 0.263)],
+                         ids=["puma560", "stanford"])
+def test_wrist_decoupling_symbolic_matches_numeric(factory):
+    arm = factory()
+    sym = arm.symbolic()
+    dec = cl.wrist_decoupling(sym)
+    rng = np.random.default_rng(2)
+    for _ in range(3):
+        q = rng.uniform(-np.pi, np.pi, 6)
+        if arm.joint_types[2] == "P":
+            q[2] = rng.uniform(0.2, 1.0)
+        J = arm.jacobian(q, point=arm.wrist_centre)
+        for key, block in (("J11", J[:3, :3]), ("J12", J[:3, 3:]), ("J21", J[3:, :3]), ("J22", J[3:, 3:])):
+            np.testing.assert_allclose(_eval(sym, dec[key], q), block, atol=1e-9, err_msg=key)
+        assert float(_eval(sym, sp.Matrix([dec["det_J22"]]), q)[0, 0]) == pytest.approx(np.linalg.det(J[3:, 3:]), abs=1e-9)
+        assert float(_eval(sym, sp.Matrix([dec["det_J11"]]), q)[0, 0]) == pytest.approx(np.linalg.det(J[:3, :3]), abs=1e-9)
+    # the wrist factor is +-sin(theta5)
+    t5 = sp.Symbol("theta5")
+    assert sp.simplify(dec["det_J22"] ** 2 - sp.sin(t5) ** 2) == 0
+
+
+@FAST
+@given(st.integers(1, 5), st.integers(1, 6), st.integers(0, 2**31 - 1))
+def test_repeatability_is_the_enumeration(rows_, n, seed):
+    rng = np.random.default_rng(seed)
+    J = rng.normal(size=(rows_, n))
+    e = rng.uniform(0, 0.01, size=n)
+    rep = cl.repeatability(J, e)
+    signs = np.asarray(rep.signs)
+    np.testing.assert_array_equal(signs, [list(s) for s in __import__("itertools").product([1, -1], repeat=n)])
+    np.testing.assert_allclose(np.asarray(rep.table), (J @ (signs * e).T).T, atol=1e-15)
+    np.testing.assert_allclose(np.asarray(rep.bound), np.abs(np.asarray(rep.table)).max(axis=0), rtol=1e-12, atol=1e-18)
+    np.testing.assert_allclose(np.asarray(rep.bound), np.abs(J) @ e, rtol=1e-12, atol=1e-18)
+    # the sign of a joint error does not change the bound
+    flip = e * np.where(rng.random(n) < 0.5, -1, 1)
+    np.testing.assert_allclose(np.asarray(cl.repeatability(J, flip).bound), np.asarray(rep.bound), rtol=1e-12)
+
+
+_CATALOGUE = [
+    ("planar_rr", dict(a1=0.7, a2=0.4)),
+    ("planar_3r", dict(a1=0.5, a2=0.4, a3=0.1)),
+    ("elbow", dict(a2=0.4, a3=0.3)),
+    ("elbow_spherical_wrist", dict(a2=0.4, a3=0.3, d6=0.1)),
+    ("scara", dict(a1=0.5, a2=0.4)),
+    ("stanford", dict(d2=0.154, d6=0.263)),
+]
+
+
+@pytest.mark.parametrize("name,lengths", _CATALOGUE, ids=[c[0] for c in _CATALOGUE])
+def test_catalogue_symbolic_lengths_evaluate_to_the_numeric_arm(name, lengths):
+    factory = getattr(cl.robots, name)
+    sym = factory().symbolic()
+    num = factory(**lengths)
+    assert sym.n == num.n and sym.joint_types == num.joint_types
+    rng = np.random.default_rng(4)
+    Js, Ts = sym.jacobian(), sym.fkine()
+    subs = {sp.Symbol(k): v for k, v in lengths.items()}
+    for _ in range(3):
+        q = rng.uniform(-2, 2, num.n)
+        np.testing.assert_allclose(_eval(sym, Js.subs(subs), q), num.jacobian(q), atol=1e-12)
+        np.testing.assert_allclose(_eval(sym, Ts.subs(subs), q), num.fkine(q), atol=1e-12)
