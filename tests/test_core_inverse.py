@@ -171,3 +171,25 @@ def test_ikine_round_trip():
     T = arm3.fkine(res.q)
     np.testing.assert_allclose(T[:2, 3], [0.4, 0.5], atol=1e-8)
     assert np.arctan2(T[1, 0], T[0, 0]) == pytest.approx(0.3, abs=1e-8)
+
+
+def test_resolved_rate_more_than_one_turn():
+    """Joint values beyond 2*pi produced by the integration itself are not 'degrees'."""
+    arm = cl.robots.planar_rr(0.5, 0.5)
+
+    def v(t, q):  # the tool circles the base at 1 rad/s
+        p = arm.fkine(cl.wrap_angle(q))[:3, 3]
+        return np.array([-p[1], p[0]])
+
+    traj = cl.resolved_rate(arm, [0.0, 1.0], v, dt=0.01, steps=800, rows="xy")
+    q_end = np.asarray(traj.q)[-1]
+    # 8 s at 1 rad/s: q1 = 8 rad (possibly reported wrapped), elbow unchanged
+    assert np.angle(np.exp(1j * (q_end[0] - 8.0))) == pytest.approx(0.0, abs=0.05)
+    assert q_end[1] == pytest.approx(1.0, abs=0.05)
+
+
+def test_resolved_rate_through_the_singularity_is_a_singularity_error():
+    """Example 3.4 driven straight on: the stretched pose is reached at x = 1 m."""
+    arm = cl.robots.planar_rr(0.5, 0.5)
+    with pytest.raises(cl.SingularityError):
+        cl.resolved_rate(arm, np.radians([45.0, -90.0]), [1.0, 0.0], dt=0.01, steps=100, rows="xy")
