@@ -50,7 +50,7 @@ def _widgets():
     return ipywidgets
 
 
-def _figure(figsize, ncols=1, three_d=(False,), dpi=80):
+def _figure(figsize, ncols=1, three_d=(False,), dpi=90):
     """An Agg figure (no pyplot) with ``ncols`` axes; 3D where ``three_d[i]``."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -62,6 +62,20 @@ def _figure(figsize, ncols=1, three_d=(False,), dpi=80):
         proj = "3d" if (three_d[i] if i < len(three_d) else False) else None
         axes.append(fig.add_subplot(1, ncols, i + 1, projection=proj))
     return fig, axes
+
+
+def _signed(v, digits=3):
+    """'+1.234' / '-1.234', with values that round to zero shown as '0.000' (no '-0.000')."""
+    if abs(v) < 0.5 * 10 ** -digits:
+        return f"{0.0:.{digits}f}"
+    return f"{v:+.{digits}f}"
+
+
+def _image_widget(fig):
+    """An ipywidgets.Image shown at the figure's own pixel size (not stretched, so it stays sharp)."""
+    W = _widgets()
+    w_px = int(round(fig.get_figwidth() * fig.dpi))
+    return W.Image(format="png", layout=W.Layout(width=f"{w_px}px", max_width="100%", height="auto"))
 
 
 def _png(fig):
@@ -215,7 +229,7 @@ class ArmExplorer(_Explorer):
                                   readout_format=".2f", style={"description_width": "70px"})
             s.observe(self._on_slider, names="value")
             self.sliders.append(s)
-        self.image = W.Image(format="png")
+        self.image = _image_widget(self.fig)
         self.sym_html = W.HTMLMath(
             value=(f"$${lhs} = J(q)\\,\\dot q,\\qquad J(q) = {tex_sym}$$" if tex_sym else ""))
         self.num_html = W.HTMLMath(value="")
@@ -386,7 +400,7 @@ class RepeatabilityExplorer(_Explorer):
                                              description="elbow", style=style)
         for w in (*self.e_sliders, self.x_slider, self.y_slider, self.phi_slider, self.elbow_buttons):
             w.observe(self._on_change, names="value")
-        self.image = W.Image(format="png")
+        self.image = _image_widget(self.fig)
         self.out_html = W.HTML(value="")
         self.out_html.add_class("robocourse-repeatability")
         self.widget = W.VBox([
@@ -468,8 +482,8 @@ class RepeatabilityExplorer(_Explorer):
         rows = "".join(
             "<tr><td>" + " ".join(("+" if s > 0 else "&minus;") + f"e<sub>{j + 1}</sub>"
                                   for j, s in enumerate(sg))
-            + "</td>" + "".join(f"<td>{v:+.3f}</td>" for v in (1000 * t[0], 1000 * t[1]))
-            + f"<td>{math.degrees(t[2]):+.3f}</td></tr>"
+            + "</td>" + "".join(f"<td>{_signed(v)}</td>" for v in (1000 * t[0], 1000 * t[1]))
+            + f"<td>{_signed(math.degrees(t[2]))}</td></tr>"
             for sg, t in zip(signs, table))
         self.out_html.value = (
             f"<div>q = ({', '.join(f'{math.degrees(v):.1f}' for v in q)}) deg</div>"
@@ -522,7 +536,7 @@ class SingularityApproach(_Explorer):
         n_steps = int(round((closest_deg + 90.0) / 0.5))
         self.play = W.Play(value=0, min=0, max=n_steps, step=1, interval=80, description="play")
         self.play.observe(self._on_play, names="value")
-        self.image = W.Image(format="png")
+        self.image = _image_widget(self.fig)
         self.out_html = W.HTML(value="")
         self.out_html.add_class("robocourse-qdot")
         self.det_html = W.HTML(value="")

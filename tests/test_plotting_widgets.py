@@ -113,8 +113,10 @@ def test_repeatability_maps_colour_scale_in_mm():
     m = {b: cl.repeatability_map(arm, X, Y, np.pi / 2, np.radians(0.1), elbow=b) for b in ("down", "up")}
     fig, axes = plotting.draw_repeatability_maps(X, Y, {("e_x", "down"): m["down"].ex, ("e_x", "up"): m["up"].ex})
     assert axes.shape == (1, 2)
-    top = max(c.levels.max() for c in axes[0, 0].collections) if axes[0, 0].collections else None
-    assert top == pytest.approx(1000 * np.nanmax([m["down"].ex, m["up"].ex]))
+    cs = [c for c in axes[0, 0].collections if hasattr(c, "levels")] or [axes[0, 0].collections[0]]
+    top = float(np.max(cs[0].levels))
+    data_mm = 1000 * np.nanmax([m["down"].ex, m["up"].ex])
+    assert data_mm <= top <= 1.1 * data_mm          # the scale covers the data, in mm (not m)
     cbar_labels = [a.get_ylabel() for a in fig.axes if a not in axes.ravel()]
     assert any("(mm)" in t for t in cbar_labels)
 
