@@ -1,0 +1,254 @@
+"""Live check in JupyterLab: open the first chapter notebook with the arm explorer, run it,
+move a joint slider and see det J change.
+
+A real ``jupyter lab`` server is started on 127.0.0.1 (free port, token, temporary config
+and runtime folders, a copy of the notebooks so the repository is never written) and
+driven by Debian's chromium through Playwright; requests that leave the server are blocked
+and counted. The server is stopped by its PID in a ``finally``.
+"""
+from __future__ import annotations
+
+import json
+import os
+import secrets
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+from test_browser import CHROMIUM, CHROMIUM_ARGS, browser_missing
+from test_notes import NOTEBOOKS, REPO
+
+ARTIFACTS = REPO / "test-artifacts" / "lab"
+
+
+def _explorer_notebook():
+    for nb in NOTEBOOKS:
+        cells = json.loads(nb.read_text(encoding="utf-8"))["cells"]
+        if any("arm_explorer(" in "".join(c["source"]) for c in cells if c["cell_type"] == "code"):
+            return nb
+    return None
+
+
+def _lab_missing():
+    try:
+        import jupyterlab  # noqa: F401
+    except ImportError:
+        return "jupyterlab is not installed"
+    return None
+
+
+pytestmark = pytest.mark.skipif(
+    browser_missing() is not None or _lab_missing() is not None,
+    reason=str(browser_missing() or _lab_missing()),
+)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _get(url, timeout=2.0):
+    with urllib.request.urlopen(url, timeout=timeout) as resp:
+        return resp.status, resp.read()
+
+
+def _wait_for_server(proc, base, token, log, deadline=90.0):
+    end = time.monotonic() + deadline
+    while time.monotonic() < end:
+        if proc.poll() is not None:
+            raise AssertionError(f"jupyter lab exited with {proc.returncode}:\n{log.read_text()[-3000:]}")
+        try:
+            status, _ = _get(f"{base}/api/status?token={token}")
+            if status == 200:
+                return
+        except (urllib.error.URLError, ConnectionError, TimeoutError, OSError):
+            pass
+        time.sleep(0.25)
+    raise AssertionError(f"jupyter lab did not answer within {deadline} s:\n{log.read_text()[-3000:]}")
+
+
+def _stop(proc, base, token):
+    """Shut the kernels down through the API, then stop the server by its PID."""
+    try:
+        _, body = _get(f"{base}/api/kernels?token={token}")
+        for kernel in json.loads(body):
+            req = urllib.request.Request(f"{base}/api/kernels/{kernel['id']}?token={token}",
+                                         method="DELETE")
+            urllib.request.urlopen(req, timeout=5).close()
+    except (urllib.error.URLError, OSError, ValueError):
+        pass
+    if proc.poll() is None:
+        os.kill(proc.pid, signal.SIGTERM)
+        try:
+            proc.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            os.kill(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=5)
+
+
+def _wait_for_idle_kernel(page, deadline=90.0, settle=1.0):
+    """Accept the kernel dialog if Lab asks, then wait until a kernel is connected."""
+    end = time.monotonic() + deadline
+    quiet_since = None
+    while time.monotonic() < end:
+        dialog = page.locator(".jp-Dialog .jp-Dialog-button.jp-mod-accept")
+        if dialog.count() and dialog.first.is_visible():
+            dialog.first.click()  # "Select" the notebook's own kernel (Python 3)
+            quiet_since = None
+        elif page.locator(".jp-Notebook-ExecutionIndicator[data-status]").count() and \
+                "No Kernel" not in page.locator(".jp-KernelName").first.inner_text():
+            quiet_since = quiet_since or time.monotonic()
+            if time.monotonic() - quiet_since >= settle:
+                return
+        page.wait_for_timeout(250)
+    raise AssertionError("the notebook's kernel did not start")
+
+
+def _wait_until_run_all_done(page, quiet=2.0, deadline=180.0):
+    """Run All has finished when the kernel has stayed idle for ``quiet`` seconds."""
+    end = time.monotonic() + deadline
+    since = None
+    while time.monotonic() < end:
+        if page.locator('.jp-Notebook-ExecutionIndicator[data-status="idle"]').count():
+            since = since or time.monotonic()
+            if time.monotonic() - since >= quiet:
+                return
+        else:
+            since = None
+        page.wait_for_timeout(200)
+    raise AssertionError("Run All did not finish")
+
+
+def _settled_text(page, locator, quiet=1.5, deadline=30.0):
+    """The locator's text once it has stopped changing (widget updates arrive in bursts)."""
+    end = time.monotonic() + deadline
+    last, since = locator.inner_text(), time.monotonic()
+    while time.monotonic() < end:
+        page.wait_for_timeout(200)
+        now = locator.inner_text()
+        if now != last:
+            last, since = now, time.monotonic()
+        elif time.monotonic() - since >= quiet:
+            return now
+    return last
+
+
+def _check_det_against_course_lib(box, readouts, shown):
+    """The planar 3R explorer's det J must be course_lib's det J at the slider angles."""
+    import re as _re
+
+    import numpy as np
+
+    title = box.locator(".widget-html-content b").first.inner_text()
+    if "planar 3R" not in title or len(readouts) != 3:
+        return
+    import course_lib as cl
+
+    q = np.radians([float(r) for r in readouts])
+    J = cl.reduce(cl.robots.planar_3r(0.5, 0.5, 0.1).jacobian(q), "planar")
+    value = float(_re.search(r"det J = (-?[0-9.]+)", shown).group(1))
+    assert abs(value - np.linalg.det(J)) < 1e-3, (readouts, shown, np.linalg.det(J))
+
+
+def test_arm_explorer_slider_changes_det_j_in_jupyterlab(tmp_path):
+    from playwright.sync_api import sync_playwright
+
+    nb = _explorer_notebook()
+    assert nb is not None, "no chapter notebook calls widgets.arm_explorer(...)"
+    root = tmp_path / "course"
+    shutil.copytree(REPO / "notebooks", root / "notebooks")
+    for sub in ("config", "runtime", "data", "ipython", "workspaces"):
+        (tmp_path / sub).mkdir()
+    env = dict(os.environ)
+    env.pop("MPLBACKEND", None)  # as a student has it: the inline backend in Lab
+    env.update(JUPYTER_CONFIG_DIR=str(tmp_path / "config"),
+               JUPYTER_RUNTIME_DIR=str(tmp_path / "runtime"),
+               IPYTHONDIR=str(tmp_path / "ipython"),
+               JUPYTERLAB_WORKSPACES_DIR=str(tmp_path / "workspaces"),
+               JUPYTER_PLATFORM_DIRS="1")
+    settings = tmp_path / "config" / "lab" / "user-settings" / "@jupyterlab"
+    for rel, value in {"notebook-extension/tracker": {"autoStartDefaultKernel": True},
+                       "apputils-extension/notification": {"fetchNews": "false"}}.items():
+        path = settings / f"{rel}.jupyterlab-settings"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(value))
+    env["JUPYTERLAB_SETTINGS_DIR"] = str(tmp_path / "config" / "lab" / "user-settings")
+    port, token = _free_port(), secrets.token_hex(16)
+    base = f"http://127.0.0.1:{port}"
+    log = tmp_path / "lab.log"
+    cmd = [sys.executable, "-m", "jupyterlab", "--no-browser", "--ip=127.0.0.1", f"--port={port}",
+           f"--IdentityProvider.token={token}", "--allow-root", f"--ServerApp.root_dir={root}",
+           "--LabApp.news_url=None", "--ServerApp.port_retries=0"]
+    blocked: list[str] = []
+    errors: list[str] = []
+    with open(log, "w") as log_file:
+        proc = subprocess.Popen(cmd, cwd=root, env=env, stdout=log_file, stderr=subprocess.STDOUT)
+    try:
+        _wait_for_server(proc, base, token, log)
+        with sync_playwright() as pw:
+            browser = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+            try:
+                context = browser.new_context(viewport={"width": 1400, "height": 1000})
+
+                def route(r):
+                    if r.request.url.startswith(base + "/"):
+                        r.continue_()
+                    else:
+                        blocked.append(r.request.url)
+                        r.abort()
+
+                context.route("**/*", route)
+                page = context.new_page()
+                page.on("pageerror", lambda exc: errors.append(str(exc)))
+                try:
+                    page.goto(f"{base}/lab/tree/notebooks/{nb.name}?token={token}")
+                    page.wait_for_selector(".jp-NotebookPanel .jp-Cell", timeout=60_000)
+                    _wait_for_idle_kernel(page)
+                    page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
+                    page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
+                    _wait_for_idle_kernel(page, settle=2.0)  # in case Lab asks for a kernel now
+                    box = page.locator(".jp-OutputArea-output:has(.robocourse-detj)").first
+                    box.wait_for(state="visible", timeout=120_000)
+                    _wait_until_run_all_done(page)
+                    box.scroll_into_view_if_needed()
+                    detj = box.locator(".robocourse-detj").first
+                    before = _settled_text(page, detj)
+                    assert "det" in before, before
+                    handles = box.locator(".widget-slider .noUi-handle")
+                    assert handles.count() >= 2, "the arm explorer has fewer than two joint sliders"
+                    handle = handles.nth(1)  # theta2: det J of the planar arms depends on it
+                    hb = handle.bounding_box()
+                    x, y = hb["x"] + hb["width"] / 2, hb["y"] + hb["height"] / 2
+                    page.mouse.move(x, y)
+                    page.mouse.down()
+                    page.mouse.move(x - 25, y, steps=5)
+                    page.mouse.up()
+                    page.wait_for_function("([e, old]) => e.innerText !== old",
+                                           arg=[detj.element_handle(), before], timeout=30_000)
+                    after = _settled_text(page, detj)
+                    readouts = box.locator(".widget-slider .widget-readout").all_inner_texts()
+                    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+                    box.screenshot(path=str(ARTIFACTS / "arm_explorer_after_drag.png"))
+                    assert "det" in after and after != before, (before, after)
+                    _check_det_against_course_lib(box, readouts, after)
+                    assert errors == [], errors
+                    assert blocked == [], f"JupyterLab tried to reach outside 127.0.0.1: {blocked}"
+                except Exception:
+                    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+                    page.screenshot(path=str(ARTIFACTS / "failure.png"))
+                    raise
+            finally:
+                browser.close()
+    finally:
+        _stop(proc, base, token)
+    assert proc.poll() is not None, "the Jupyter server is still running"
