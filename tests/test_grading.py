@@ -101,19 +101,14 @@ def _exception():
     return nb
 
 
-def _renamed():
+def _renamed_huge():
+    """A renamed file with a kernel we do not have, big stored outputs and big printed ones."""
     nb = _solution()
     nb.metadata["kernelspec"] = {"name": "julia-1.9", "display_name": "Julia", "language": "julia"}
-    return nb
-
-
-def _huge():
-    nb = _solution()
-    # a big stored output in the file, and a cell that prints about 6 MB when it runs
     _cell(nb, "setup")["outputs"] = [nbformat.v4.new_output("stream", name="stdout",
                                                             text="y" * 4_000_000)]
     _cell(nb, "setup")["execution_count"] = 1
-    _append(nb, "setup", "for _i in range(60000):\n    print('x' * 100)")
+    _append(nb, "setup", "for _i in range(60000):\n    print('x' * 100)")   # about 6 MB
     return nb
 
 
@@ -147,6 +142,13 @@ def _deleted():
     return _drop(_solution(), "check-ex05-a", "check-ex05-c", "hidden-ex05-e")
 
 
+def _deleted_emptied():
+    nb = _drop(_solution(), "check-ex05-a", "hidden-ex05-e")
+    _set(nb, "check-ex05-b", "")
+    _set(nb, "check-ex05-d", "   \n")
+    return nb
+
+
 def _edited():
     nb = _solution()
     _set(nb, "check-ex05-a", "from course_lib.checks import check\n"
@@ -155,20 +157,17 @@ def _edited():
     return nb
 
 
-def _emptied():
-    nb = _solution()
-    _set(nb, "check-ex05-b", "")
-    _set(nb, "check-ex05-d", "")
-    return nb
-
-
-def _moved():
-    nb = _solution()
-    k = next(i for i, c in enumerate(nb.cells) if c.get("id") == "check-ex05-a")
+def _moved(nb=None):
+    nb = nb if nb is not None else _solution()
+    k = next(i for i, c in enumerate(nb.cells) if c.get("id") == "check-ex05-c")
     cell = nb.cells.pop(k)
-    nb.cells.append(nbformat.v4.new_code_cell("J = None  # overwritten at the end"))
+    nb.cells.append(nbformat.v4.new_code_cell("theta2_singular = None  # overwritten at the end"))
     nb.cells.append(cell)
     return nb
+
+
+def _edited_moved():
+    return _moved(_edited())
 
 
 NOTEBOOKS = {
@@ -178,14 +177,11 @@ NOTEBOOKS = {
     "dave/ex05-loop.ipynb": _loop,
     "erin/ex05-death.ipynb": _death,
     "frank/ex05-exception.ipynb": _exception,
-    "grace/my homework (final).ipynb": _renamed,
-    "heidi/ex05-huge.ipynb": _huge,
+    "grace/my homework (final).ipynb": _renamed_huge,
     "ivan/ex05-tamper.ipynb": _tamper,
     "judy/ex05-fakepass.ipynb": _fake_pass,
-    "ken/ex05-deleted.ipynb": _deleted,
-    "lena/ex05-edited.ipynb": _edited,
-    "mia/ex05-emptied.ipynb": _emptied,
-    "nick/ex05-moved.ipynb": _moved,
+    "ken/ex05-deleted-emptied.ipynb": _deleted_emptied,
+    "lena/ex05-edited-moved.ipynb": _edited_moved,
 }
 
 
@@ -230,9 +226,9 @@ def graded(tmp_path_factory):
     elapsed = time.monotonic() - t0
     after = _hashes(subs), hashlib.sha256(extra.read_bytes()).hexdigest()
     print(err.getvalue(), file=sys.stderr)
-    print(f"graded {len(NOTEBOOKS) + 6} submissions with --workers 2 in {elapsed:.1f} s",
-          file=sys.stderr)
     rows = read_gradebook(out)
+    print(f"graded {len({r['submission'] for r in rows})} submissions with --workers 2 in "
+          f"{elapsed:.1f} s", file=sys.stderr)
     return types.SimpleNamespace(rc=rc, rows=rows, out=out, feedback=fb, summary=sm,
                                  stderr=err.getvalue(), before=before, after=after,
                                  subs=subs, extra=extra)
@@ -334,12 +330,10 @@ def test_invalid_files_get_invalid_rows(graded):
     assert [r["status"] for r in missing] == ["invalid"]
 
 
-def test_renamed_notebook_with_a_foreign_kernel_is_identified_by_metadata(graded):
+def test_renamed_notebook_with_a_foreign_kernel_and_huge_outputs(graded):
     assert _total(graded, "grace/my homework (final).ipynb") == 8.0
-
-
-def test_huge_output_is_graded_and_not_copied_around(graded):
-    assert _total(graded, "heidi/ex05-huge.ipynb") == 8.0
+    assert graded.out.stat().st_size < 50_000                    # outputs are not copied around
+    assert all(p.stat().st_size < 20_000 for p in graded.feedback.rglob("*.md"))
     assert graded.out.stat().st_size < 50_000
     assert all(p.stat().st_size < 20_000 for p in graded.feedback.rglob("*.md"))
 
@@ -357,8 +351,8 @@ def test_replacing_the_checks_loses_marks_but_never_earns_any(graded):
     assert rows["ex05.e"]["status"] == "error" and "could not be read" in rows["ex05.e"]["reason"]
 
 
-@pytest.mark.parametrize("name", ["ken/ex05-deleted.ipynb", "lena/ex05-edited.ipynb",
-                                  "mia/ex05-emptied.ipynb", "nick/ex05-moved.ipynb"])
+@pytest.mark.parametrize("name", ["ken/ex05-deleted-emptied.ipynb",
+                                  "lena/ex05-edited-moved.ipynb"])
 def test_deleted_edited_emptied_or_moved_check_cells_are_restored(graded, name):
     rows = _rows(graded, name)
     assert list(rows) == PARTS
@@ -440,11 +434,10 @@ def _codes(nb):
 def test_restore_puts_every_canonical_check_after_its_answer():
     sol = load_solution(SOLUTION)
     want = [c for c in _codes(_solution())]
-    for build in (_solution, _deleted, _emptied, _moved):
+    for build in (_solution, _deleted, _deleted_emptied, _moved, _edited_moved):
         run, _report = restore_checks(build(), sol)
         got = [(i, p) for i, p in _codes(run) if p or i in dict(want)]
-        if build is _moved:
-            got = [g for g in got if g[0] in dict(want)]
+        got = [g for g in got if g[0] in dict(want)]
         assert got == want, build.__name__
         for c in run.cells:
             if check_part_of(c):

@@ -92,6 +92,7 @@ def plot_summary(summary, path=None, top=10):
     """Two panels: the share of submissions per part with full / partial / zero marks or not
     run (stacked bars), and the most frequent mistake tags (counts). Returns the figure."""
     from matplotlib.figure import Figure   # no pyplot: no global state, no GUI backend
+    from matplotlib.ticker import MaxNLocator
 
     parts = [s["part"] for s in summary]
     mistakes = []
@@ -111,16 +112,23 @@ def plot_summary(summary, path=None, top=10):
                 edgecolor="white", linewidth=0.5)
         left = [a + b for a, b in zip(left, vals)]
     ax.set_yticks(y, parts)
-    ax.invert_yaxis()
+    ax.set_ylim(len(parts) - 0.5, -0.5)
+    for k in range(1, len(summary)):          # a thin line between exercises
+        if summary[k]["exercise"] != summary[k - 1]["exercise"]:
+            ax.axhline(k - 0.5, color="black", linewidth=0.6)
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("submissions (count)")
     ax.set_ylabel("exercise part")
     ax.set_title("Score distribution per part")
-    ax.legend(loc="lower right", fontsize="small", framealpha=0.9)
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside upper center", ncols=4,
+               fontsize="small", frameon=False)
     if mistakes:
         y2 = list(range(len(mistakes)))
         ax2.barh(y2, [m[0] for m in mistakes], color="#0072B2")
         ax2.set_yticks(y2, [m[1] for m in mistakes])
-        ax2.invert_yaxis()
+        ax2.set_ylim(len(mistakes) - 0.5, -0.5)
+        ax2.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax2.set_xlim(0, max(m[0] for m in mistakes) * 1.25)
         for yy, (c, _label, n) in zip(y2, mistakes):
             ax2.annotate(f"{c} of {n}", (c, yy), xytext=(3, 0), textcoords="offset points",
                          va="center", fontsize="small")
