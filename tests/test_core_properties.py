@@ -165,7 +165,7 @@ def test_batch_equals_stacked_single_calls(case, data):
     Ts = arm.transforms(Q)
     assert Ts.shape == (N, n + 1, 4, 4)
     np.testing.assert_allclose(Ts, np.stack([arm.transforms(q) for q in Q]), atol=1e-11)
-    for kw in ({}, {"point": k}, {"frame": "tool"}, {"frame": "tool", "point": k}):
+    for kw in ({}, {"point": k}, {"frame": "tool"}, {"frame": "tool", "point": k}, {"frame": k}):
         J = arm.jacobian(Q, **kw)
         assert J.shape == (N, 6, n), kw
         np.testing.assert_allclose(J, np.stack([arm.jacobian(q, **kw) for q in Q]), atol=1e-11, err_msg=str(kw))

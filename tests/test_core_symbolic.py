@@ -124,3 +124,38 @@ def test_show_displays_lhs_and_expression():
     obj = cl.show(Sn(th1 + th2), lhs="y")
     latex = obj._repr_latex_()
     assert "y" in latex and "S_{12}" in latex
+
+
+def test_elbow_J11_is_in_textbook_form_3_33():
+    s1, c1, s2, c2 = Sn(th1), C(th1), Sn(th2), C(th2)
+    s23, c23 = Sn(th2 + th3), C(th2 + th3)
+    book = sp.Matrix(
+        [
+            [-a2 * s1 * c2 - a3 * s1 * c23, -a2 * c1 * s2 - a3 * c1 * s23, -a3 * c1 * s23],
+            [a2 * c1 * c2 + a3 * c1 * c23, -a2 * s1 * s2 - a3 * s1 * s23, -a3 * s1 * s23],
+            [0, a2 * c2 + a3 * c23, a3 * c23],
+        ]
+    )
+    _no_bigger_than(cl.robots.elbow().symbolic().jacobian()[:3, :3], book)
+
+
+def test_rrp_jacobian_is_in_textbook_form():
+    c1, s1, c2, s2 = C(th1), Sn(th1), C(th2), Sn(th2)
+    book = sp.Matrix(
+        [
+            [-d3 * s1 * s2, d3 * c1 * c2, c1 * s2],
+            [d3 * c1 * s2, d3 * s1 * c2, s1 * s2],
+            [0, -d3 * s2, c2],
+            [0, -s1, 0],
+            [0, c1, 0],
+            [1, 0, 0],
+        ]
+    )
+    _no_bigger_than(cl.robots.rrp_spherical().symbolic().jacobian(), book)
+
+
+def test_det_factors_are_in_textbook_form():
+    det, factors = cl.det_factors(cl.robots.elbow().symbolic().jacobian()[:3, :3])
+    book = -a2 * a3 * Sn(th3) * (a2 * C(th2) + a3 * C(th2 + th3))
+    assert sp.count_ops(det) <= sp.count_ops(book)
+    assert all(sp.count_ops(f) <= sp.count_ops(a2 * C(th2) + a3 * C(th2 + th3)) for f in factors)
