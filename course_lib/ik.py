@@ -304,19 +304,36 @@ def resolved_rate(arm, q0, v, dt, steps, damping=None, rows=None):
     if steps < 1:
         raise ValueError("steps must be at least 1")
     rows = _task_rows(arm, rows, v)
-    qs, qdots, xs = [q.copy()], [], [_task_x(arm, arm.fkine(q), rows)]
+    revolute = np.array([t == "R" for t in arm.joint_types])
+
+    def wrapped(qq):  # joints may turn more than once; the kinematics only needs the angle
+        out = qq.copy()
+        out[revolute] = wrap_angle(out[revolute])
+        return out
+
+    qs, qdots, xs = [q.copy()], [], [_task_x(arm, arm.fkine(wrapped(q)), rows)]
+    prev_det = None
     for i in range(steps):
         t = i * dt
         vi = _task_velocity(v(t, q) if callable(v) else v, rows)
-        J = reduce(arm.jacobian(q), rows)
+        J = reduce(arm.jacobian(wrapped(q)), rows)
         try:
-            qdot = joint_velocities(J, vi, damping=damping, q=q)
+            qdot = joint_velocities(J, vi, damping=damping, q=wrapped(q))
         except SingularityError as exc:
             raise SingularityError(f"step {i} (t = {t:.4g} s): {exc}", det=exc.det, cond=exc.cond, q=q) from None
+        if damping is None and J.shape[0] == J.shape[1]:
+            det = float(np.linalg.det(J))
+            if prev_det is not None and det * prev_det < 0:
+                raise SingularityError(
+                    f"the motion crossed a singularity between steps {i - 1} and {i} (t = {t:.4g} s): "
+                    f"det J changed sign from {prev_det:.3g} to {det:.3g}; use damping=... or a smaller dt",
+                    det=det, cond=None, q=q,
+                )
+            prev_det = det
         q = q + qdot * dt
         qs.append(q.copy())
         qdots.append(qdot)
-        xs.append(_task_x(arm, arm.fkine(q), rows))
+        xs.append(_task_x(arm, arm.fkine(wrapped(q)), rows))
     return Trajectory(t=np.arange(steps + 1) * dt, q=np.array(qs), qdot=np.array(qdots), x=np.array(xs))
 
 
