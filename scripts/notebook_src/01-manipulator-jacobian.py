@@ -193,11 +193,8 @@ def build():
 
         The arm of Figure 3.1 has three revolute joints with parallel vertical axes, links
         $a_1, a_2, a_3$, and its tool frame's $x_3$ axis points along the tool's approach
-        direction. Leaving the lengths as symbols gives the general result.
-
-        **Figure 3.1, redrawn from the model** (lengths of Example 3.2, one pose; the frames'
-        $x$, $y$ axes are drawn in vermillion and green, and $\phi = \theta_1+\theta_2+\theta_3$
-        is the tool's orientation):
+        direction. Leaving the lengths as symbols gives the general result. First the arm
+        itself, redrawn from its DH model:
         """),
         code(r"""
         q_fig = np.radians([25.0, 50.0, 30.0])
@@ -214,6 +211,11 @@ def build():
         plt.show()
         """),
         md(r"""
+        **Figure 3.1.** The planar 3R arm (lengths of Example 3.2, one pose), drawn from the
+        model: links through the frame origins, joints as circles, the tool point as a square.
+        The $x$ and $y$ axes of frames {0} to {3} are drawn in vermillion and green; $x_3$ points
+        along the tool's approach direction, at the angle $\phi = \theta_1+\theta_2+\theta_3$.
+
         **Step 1: the forward kinematics.** The symbolic arm multiplies the three DH matrices
         $A_1A_2A_3$ and simplifies with the angle-sum identities, which is where the compact
         notation $C_{12} = \cos(\theta_1+\theta_2)$, $S_{123} = \sin(\theta_1+\theta_2+\theta_3)$
