@@ -11,9 +11,11 @@ import itertools
 import numpy as np
 import pytest
 import sympy as sp
+from hypothesis import given
+from hypothesis import strategies as st
 
 import course_lib as cl
-from core_helpers import S, sym_equal
+from core_helpers import FAST, S, sym_equal
 
 th1, th2, th3, th4, th5, th6 = (S(f"theta{i}") for i in range(1, 7))
 d3 = S("d3")
@@ -463,3 +465,48 @@ def test_classify_more_catalogue_cases(arm, q, expected):
 )
 def test_classify_nonsingular_is_none(arm, q):
     assert cl.classify_singularity(arm, q) is None
+
+
+@FAST
+@given(
+    st.floats(0.2, 1.0), st.floats(0.2, 1.0), st.floats(0.0, 0.3),
+    st.floats(0.05, 0.95), st.floats(-np.pi, np.pi), st.floats(-np.pi, np.pi),
+    st.sampled_from(["down", "up"]),
+)
+def test_ik_planar_3r_random_lengths_round_trip(a1_, a2_, a3_, frac, psi, phi, elbow):
+    """Wrist points on a circle between the inner and outer reach, any tool angle."""
+    lo, hi = abs(a1_ - a2_), a1_ + a2_
+    r = lo + frac * (hi - lo)
+    x = r * np.cos(psi) + a3_ * np.cos(phi)
+    y = r * np.sin(psi) + a3_ * np.sin(phi)
+    q = np.asarray(cl.ik_planar_3r(x, y, phi, a1_, a2_, a3_, elbow=elbow))
+    assert q.shape == (3,)
+    T = cl.robots.planar_3r(a1_, a2_, a3_).fkine(q)
+    assert T[0, 3] == pytest.approx(x, abs=1e-9) and T[1, 3] == pytest.approx(y, abs=1e-9)
+    assert np.angle(np.exp(1j * (np.arctan2(T[1, 0], T[0, 0]) - phi))) == pytest.approx(0.0, abs=1e-9)
+    assert (q[1] > 0) if elbow == "down" else (q[1] < 0)
+    # outside the annulus: NaN
+    for rr in (hi * 1.01 + 1e-3, lo * 0.99 - 1e-3):
+        if rr <= 0:
+            continue
+        qq = cl.ik_planar_3r(rr * np.cos(psi) + a3_ * np.cos(phi), rr * np.sin(psi) + a3_ * np.sin(phi), phi,
+                             a1_, a2_, a3_, elbow=elbow)
+        assert np.all(np.isnan(qq))
+
+
+@FAST
+@given(st.floats(-np.pi, np.pi), st.floats(0.05, 0.95), st.floats(-np.pi, np.pi),
+       st.tuples(st.floats(0, 0.01), st.floats(0, 0.01), st.floats(0, 0.01)))
+def test_repeatability_map_unequal_errors_closed_form(psi, frac, phi, errs):
+    """Row by row: e_x = e1 |y| + e2 |y - a1 S1| + e3 a3 |S123|, e_y likewise with x and C."""
+    arm = cl.robots.planar_3r(0.5, 0.4, 0.1)
+    r = 0.1 + frac * 0.8
+    x, y = r * np.cos(psi) + 0.1 * np.cos(phi), r * np.sin(psi) + 0.1 * np.sin(phi)
+    m = cl.repeatability_map(arm, np.array([x]), np.array([y]), phi, list(errs), elbow="down")
+    t1 = cl.ik_planar_3r(x, y, phi, 0.5, 0.4, 0.1)[0]
+    e1, e2, e3 = errs
+    ex = e1 * abs(y) + e2 * abs(y - 0.5 * np.sin(t1)) + e3 * 0.1 * abs(np.sin(phi))
+    ey = e1 * abs(x) + e2 * abs(x - 0.5 * np.cos(t1)) + e3 * 0.1 * abs(np.cos(phi))
+    assert np.asarray(m.ex)[0] == pytest.approx(ex, rel=1e-9, abs=1e-15)
+    assert np.asarray(m.ey)[0] == pytest.approx(ey, rel=1e-9, abs=1e-15)
+    assert np.asarray(m.erz)[0] == pytest.approx(e1 + e2 + e3, rel=1e-12, abs=1e-15)

@@ -193,3 +193,22 @@ def test_resolved_rate_through_the_singularity_is_a_singularity_error():
     arm = cl.robots.planar_rr(0.5, 0.5)
     with pytest.raises(cl.SingularityError):
         cl.resolved_rate(arm, np.radians([45.0, -90.0]), [1.0, 0.0], dt=0.01, steps=100, rows="xy")
+
+
+@pytest.mark.parametrize(
+    "factory",
+    [lambda: cl.robots.puma560(), lambda: cl.robots.elbow_spherical_wrist(0.4, 0.3, 0.1),
+     lambda: cl.robots.stanford(0.154, 0.263)],
+    ids=["puma560", "elbow+wrist", "stanford"],
+)
+def test_ikine_reaches_random_poses_from_the_default_start(factory):
+    arm = factory()
+    rng = np.random.default_rng(21)
+    for _ in range(6):
+        q = rng.uniform(-np.pi, np.pi, arm.n)
+        if arm.joint_types[2] == "P":
+            q[2] = rng.uniform(0.1, 1.0)
+        T = arm.fkine(q)
+        res = arm.ikine(T)
+        assert res.success, (q, res)
+        np.testing.assert_allclose(arm.fkine(res.q), T, atol=1e-7)
