@@ -510,3 +510,22 @@ def test_repeatability_map_unequal_errors_closed_form(psi, frac, phi, errs):
     assert np.asarray(m.ex)[0] == pytest.approx(ex, rel=1e-9, abs=1e-15)
     assert np.asarray(m.ey)[0] == pytest.approx(ey, rel=1e-9, abs=1e-15)
     assert np.asarray(m.erz)[0] == pytest.approx(e1 + e2 + e3, rel=1e-12, abs=1e-15)
+
+
+def test_ex3_3_planar_frame_change_3_19():
+    """3J = 3R0 0J on the reduced [vx, vy, wz] Jacobian, as the chapter computes it."""
+    arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
+    rng = np.random.default_rng(8)
+    for _ in range(5):
+        q = rng.uniform(-np.pi, np.pi, 3)
+        R03 = arm.fkine(q)[:3, :3]
+        J0 = cl.reduce(arm.jacobian(q), "planar")
+        J3 = cl.reduce(arm.jacobian(q, frame="tool"), "planar")
+        np.testing.assert_allclose(cl.change_frame(J0, R03.T), J3, atol=1e-12)
+        np.testing.assert_allclose(cl.change_frame(J0, R03[:2, :2].T), J3, atol=1e-12)
+    # symbolic, with the chapter's 3R0
+    sym = cl.robots.planar_3r().symbolic()
+    c, s = C(th1 + th2 + th3), Sn(th1 + th2 + th3)
+    R30 = sp.Matrix([[c, s, 0], [-s, c, 0], [0, 0, 1]])
+    J3s = cl.change_frame(cl.reduce(sym.jacobian(), "planar"), R30)
+    assert sym_equal(J3s, cl.reduce(sym.jacobian(frame="tool"), "planar"))
