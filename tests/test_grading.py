@@ -98,6 +98,8 @@ def _exception():
     nb = _solution()
     _set(nb, "ex05-b-answer", "raise RuntimeError('student bug in part b')")
     _append(nb, "ex05-c-answer", "theta2_singular = [0, 180]")        # degrees for radians
+    # a memory hog (3.2 GB, over the run's limit) gets a MemoryError, not the machine
+    _insert_before(nb, "ex05-d-answer", "hog = np.ones(400_000_000)")
     return nb
 
 
@@ -222,6 +224,7 @@ def graded(tmp_path_factory):
         rc = cli.main(["grade", str(subs), str(extra), str(base / "missing.ipynb"),
                        "--out", str(out), "--timeout", str(TIMEOUT),
                        "--cell-timeout", str(CELL_TIMEOUT), "--workers", "2",
+                       "--memory-limit", "2500",
                        "--feedback", str(fb), "--summary", str(sm)])
     elapsed = time.monotonic() - t0
     after = _hashes(subs), hashlib.sha256(extra.read_bytes()).hexdigest()
@@ -314,6 +317,8 @@ def test_exception_is_an_error_and_other_parts_still_count(graded):
     assert rows["ex05.c"]["status"] == "fail"
     assert "degrees for radians" in rows["ex05.c"]["mistakes"]
     assert all(rows[p]["status"] == "pass" for p in ("ex05.a", "ex05.d", "ex05.e"))
+    feedback = (graded.feedback / "frank" / "ex05-exception.ipynb.md").read_text(encoding="utf-8")
+    assert "RuntimeError: student bug in part b" in feedback and "MemoryError" in feedback
 
 
 def test_invalid_files_get_invalid_rows(graded):

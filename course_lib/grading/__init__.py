@@ -195,6 +195,9 @@ def add_arguments(parser):
                         help="time limit for one cell (default 60 s)")
     parser.add_argument("--score-timeout", type=float, default=60.0, metavar="S",
                         help="time limit for scoring one answer (default 60 s)")
+    parser.add_argument("--memory-limit", type=float, default=4096.0, metavar="MB",
+                        help="address-space limit of one run, kernel included (default 4096 "
+                             "MB; 0 for none)")
     parser.add_argument("--workers", type=int, default=1, metavar="N",
                         help="grade N submissions at once (default 1)")
     parser.add_argument("--feedback", metavar="DIR", default=None,
@@ -219,6 +222,9 @@ def run(args):
             print(f"robocourse grade: --{name.replace('_', '-')} must be positive",
                   file=sys.stderr)
             return 2
+    if args.memory_limit < 0:
+        print("robocourse grade: --memory-limit must be 0 (none) or positive", file=sys.stderr)
+        return 2
     if args.workers < 1:
         print("robocourse grade: --workers must be at least 1", file=sys.stderr)
         return 2
@@ -232,7 +238,8 @@ def run(args):
     summary = None if args.no_summary else Path(args.summary or
                                                 out.parent / f"{out.stem}-summary")
     options = Options(timeout=args.timeout, cell_timeout=args.cell_timeout,
-                      score_timeout=args.score_timeout, keep_temp=args.keep_temp)
+                      score_timeout=args.score_timeout, keep_temp=args.keep_temp,
+                      memory_limit_mb=args.memory_limit)
     progress = None if args.quiet else sys.stderr
     results = grade(args.paths, out, course=course, options=options, workers=args.workers,
                     feedback=feedback, summary=summary, progress=progress)

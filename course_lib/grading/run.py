@@ -41,17 +41,22 @@ _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 HOOKS_FILE = Path(__file__).resolve().with_name("_nbval_hooks.py")
 SCORER_FILE = Path(__file__).resolve().with_name("_score.py")
 
-#: how the nbval run starts: ``pytest.main`` with our hooks loaded from their file (importing
-#: them as ``course_lib.grading._nbval_hooks`` would import all of course_lib first), and without
+#: how the nbval run starts: with an address-space limit (inherited by the kernel, so a memory
+#: hog gets a MemoryError instead of taking the machine down), ``pytest.main`` with our hooks
+#: loaded from their file (importing them as ``course_lib.grading._nbval_hooks`` would import
+#: all of course_lib first), and without
 #: ``rfc3987_syntax``, an optional jsonschema helper that nbformat pulls in and that takes
 #: seconds to import (it builds a grammar)
 _PYTEST_BOOT = (
-    "import sys, importlib.util\n"
+    "import sys, importlib.util, resource\n"
+    "limit = int(sys.argv[2])\n"
+    "if limit > 0:\n"
+    "    resource.setrlimit(resource.RLIMIT_AS, (limit, limit))\n"
     "sys.modules.setdefault('rfc3987_syntax', None)\n"
     "spec = importlib.util.spec_from_file_location('robocourse_grade_hooks', sys.argv[1])\n"
     "hooks = importlib.util.module_from_spec(spec); spec.loader.exec_module(hooks)\n"
     "import pytest\n"
-    "sys.exit(pytest.main(sys.argv[2:], plugins=[hooks]))\n"
+    "sys.exit(pytest.main(sys.argv[3:], plugins=[hooks]))\n"
 )
 _SCORER_BOOT = (
     "import sys, importlib.util\n"
@@ -72,6 +77,7 @@ class Options:
     python: str = sys.executable    #: the interpreter that runs pytest and the kernel
     keep_temp: bool = False         #: keep each submission's temporary folder (debugging)
     max_bytes: int = MAX_NOTEBOOK_BYTES
+    memory_limit_mb: float = 4096.0 #: address-space limit of the run (pytest and kernel); 0: none
 
 
 @dataclass
@@ -433,7 +439,8 @@ def run_nbval(nb, tmp, course, opts):
     ini.write_text("[pytest]\naddopts =\n", encoding="utf-8")
     junit, log, out = meta / "junit.xml", meta / "cells.jsonl", meta / "pytest.log"
     token = uuid.uuid4().hex
-    cmd = [opts.python, "-c", _PYTEST_BOOT, str(HOOKS_FILE), "-c", str(ini), "--rootdir", str(work),
+    limit = int(opts.memory_limit_mb * 2**20) if opts.memory_limit_mb else 0
+    cmd = [opts.python, "-c", _PYTEST_BOOT, str(HOOKS_FILE), str(limit), "-c", str(ini), "--rootdir", str(work),
            "-p", "nbval.plugin", "-p", "no:cacheprovider", "-p", "no:stepwise", "--color=no",
            "-q", "--nbval-lax", "--nbval-current-env", f"--nbval-cell-timeout={opts.cell_timeout:g}",
            f"--junitxml={junit}", nb_path.name]
