@@ -529,3 +529,17 @@ def test_ex3_3_planar_frame_change_3_19():
     R30 = sp.Matrix([[c, s, 0], [-s, c, 0], [0, 0, 1]])
     J3s = cl.change_frame(cl.reduce(sym.jacobian(), "planar"), R30)
     assert sym_equal(J3s, cl.reduce(sym.jacobian(frame="tool"), "planar"))
+
+
+def test_det_factors_keep_prismatic_joint_variables():
+    """d3 = 0 (the tool at the base) is a singular configuration of the RRP and Stanford arms."""
+    det, factors = cl.det_factors(cl.reduce(cl.robots.rrp_spherical().symbolic().jacobian(), "position"))
+    assert sym_equal(det, -(d3**2) * Sn(th2))
+    assert any(f.has(d3) and not f.has(th2) for f in factors), factors
+    det, factors = cl.det_factors(cl.robots.stanford().symbolic().jacobian(point=3))
+    assert sym_equal(det, d3**2 * Sn(th2) * Sn(th5))
+    assert _has_factor(factors, Sn(th2)) and _has_factor(factors, Sn(th5))
+    assert any(f.has(d3) and not f.has(th2) for f in factors), factors
+    # link lengths are not configurations: they are not listed
+    _, factors = cl.det_factors(cl.reduce(cl.robots.planar_rr().symbolic().jacobian(), "xy"))
+    assert not any(f.free_symbols <= {a1, a2} for f in factors), factors
