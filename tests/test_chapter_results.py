@@ -330,6 +330,8 @@ def test_ex3_4_joint_velocity_table(angles, one_dp, five_dp):
     np.testing.assert_allclose(np.round(qdot, 1), one_dp, atol=1e-9)
     if five_dp is not None:
         np.testing.assert_allclose(np.round(qdot, 5), five_dp, atol=1e-9)
+    # the arm's own method picks the [vx, vy] rows for a 2-vector v
+    np.testing.assert_allclose(arm.joint_velocities(q, [1.0, 0.0]), qdot, atol=1e-12)
     # the tool starts on the x0 axis
     assert arm.fkine(q)[1, 3] == pytest.approx(0.0, abs=1e-12)
 
