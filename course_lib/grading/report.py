@@ -108,12 +108,13 @@ def feedback_markdown(res):
         if r.hidden:
             continue
         lines += [f"## {r.part}: {_num(r.points)} / {_num(r.max_points)}", ""]
-        if r.status in ("pass", "fail") and r.message:
+        if r.message:
             lines += [r.message.strip(), ""]
         elif r.status in ("pass", "fail"):
             lines += ["Correct." if r.status == "pass" else "Not correct yet.", ""]
-        else:
-            lines += [f"Not graded ({r.status}): {r.reason}.", ""]
+        if r.status in ("error", "timeout", "invalid"):
+            word = {"error": "Error", "timeout": "Out of time", "invalid": "Invalid"}[r.status]
+            lines += [f"**{word}:** {r.reason.rstrip('.')}.", ""]
         if r.mistakes and r.status == "fail":
             lines += ["Detected: " + ", ".join(r.mistakes) + ".", ""]
     if any(r.hidden for r in res.rows):
