@@ -11,7 +11,7 @@ import itertools
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import course_lib as cl
@@ -545,3 +545,25 @@ def test_det_factors_keep_prismatic_joint_variables():
     # link lengths are not configurations: they are not listed
     _, factors = cl.det_factors(cl.reduce(cl.robots.planar_rr().symbolic().jacobian(), "xy"))
     assert not any(f.free_symbols <= {a1, a2} for f in factors), factors
+
+
+_FEW = settings(max_examples=8, deadline=None, derandomize=True)
+
+
+@_FEW
+@given(st.floats(0.2, 1.0), st.floats(0.2, 1.0), st.floats(-np.pi, np.pi), st.sampled_from([0.0, np.pi]))
+def test_classify_rr_random_lengths(a1_, a2_, t1, t2):
+    arm = cl.robots.planar_rr(a1_, a2_)
+    expected = "interior" if (t2 == np.pi and abs(a1_ - a2_) < 1e-9) else "boundary"
+    assert cl.classify_singularity(arm, [t1, t2]) == expected
+    assert cl.classify_singularity(arm, [t1, t2 + 0.3]) is None
+
+
+@_FEW
+@given(st.floats(0.2, 1.0), st.floats(0.2, 1.0), st.floats(-np.pi, np.pi), st.floats(0.3, 2.8))
+def test_classify_elbow_wrist_on_z0_is_interior(a2_, a3_, t1, t3):
+    t2 = np.arctan2(a2_ + a3_ * np.cos(t3), a3_ * np.sin(t3))  # a2 C2 + a3 C23 = 0
+    arm = cl.robots.elbow(a2_, a3_)
+    assert np.hypot(*arm.fkine([t1, t2, t3])[:2, 3]) == pytest.approx(0.0, abs=1e-12)
+    assert cl.classify_singularity(arm, [t1, t2, t3]) == "interior"
+    assert cl.classify_singularity(arm, [t1, t2, 0.0]) == "boundary"
