@@ -197,7 +197,7 @@ def test_resolved_rate_drift_numbers(nbs):
 
 
 def test_damping_table(nbs):
-    text = stdout(cell_with(nbs["05"], "rr_runs = {}"))
+    text = stdout(cell_with(nbs["05"], "rr_runs = {\"no damping"))
     rr = cl.robots.planar_rr(0.5, 0.5)
     q0 = np.radians([45.0, -90.0])
     for lam in (0.01, 0.05):
@@ -205,6 +205,15 @@ def test_damping_table(nbs):
         max_speed = float(line.split()[5])
         traj = cl.resolved_rate(rr, q0, [1.0, 0.0], dt=0.001, steps=400, damping=lam, rows="xy")
         assert abs(np.abs(traj.qdot).max() - max_speed) <= 0.006
+    # without damping cl.resolved_rate gives up at the singularity (det J changes sign)
+    stop = stdout(cell_with(nbs["05"], "last completed step"))
+    assert "stopped with SingularityError" in stop
+    try:
+        cl.resolved_rate(rr, q0, [1.0, 0.0], dt=0.001, steps=400, rows="xy")
+        raised = False
+    except cl.SingularityError:
+        raised = True
+    assert raised
     # damping bounds the speeds: larger lambda, lower peak
     peaks = [float(lines_after(text, f"damped, lambda = {lam:g} m")[0].split()[5]) for lam in (0.01, 0.05)]
     assert peaks[1] < peaks[0]

@@ -211,23 +211,35 @@ def build():
         print(f"desired point reaches full stretch at t = {t_reach:.4f} s")
 
         try:
-            undamped = cl.resolved_rate(rr, q0_rr, v_rr, dt=dt_rr, steps=steps_rr, rows="xy")
-            print("undamped run completed; SingularityError raised: False")
-            print(f"closest approach to the singularity: min |theta2| = {np.degrees(np.abs(undamped.q[:, 1]).min()):.3f} deg")
+            cl.resolved_rate(rr, q0_rr, v_rr, dt=dt_rr, steps=steps_rr, rows="xy")
+            print("undamped run completed without SingularityError")
         except cl.SingularityError as err:
-            undamped = None
             print(f"undamped run stopped with SingularityError at theta2 = {np.degrees(err.q[1]):.3f} deg")
+
+        # the longest undamped run that does complete (bisection on the number of steps)
+        ok, bad = 0, steps_rr
+        while bad - ok > 1:
+            mid = (ok + bad) // 2
+            try:
+                cl.resolved_rate(rr, q0_rr, v_rr, dt=dt_rr, steps=mid, rows="xy")
+                ok = mid
+            except cl.SingularityError:
+                bad = mid
+        undamped = cl.resolved_rate(rr, q0_rr, v_rr, dt=dt_rr, steps=ok, rows="xy")
+        print(f"last completed step: t = {undamped.t[-2]:.3f} -> {undamped.t[-1]:.3f} s, theta2 = "
+              f"{np.degrees(undamped.q[-2, 1]):.3f} -> {np.degrees(undamped.q[-1, 1]):.3f} deg, "
+              f"with joint speeds {tidy(undamped.qdot[-1], 2)} rad/s")
         """),
         md(r"""
-        With a 1 ms step the Euler integration never lands exactly on the singular pose, so
-        `cl.resolved_rate` never sees a singular $J$ and does not stop (a step landing closer
-        would raise `cl.SingularityError`). That does not make the result usable, as the
-        numbers and the plot show:
+        The undamped controller approaches the stretched pose commanding ever larger joint
+        speeds, until one Euler step carries $\theta_2$ across zero (the last step printed
+        above). The arm has jumped from one elbow branch to the other, $\det J$ has changed sign
+        between two ticks, and `cl.resolved_rate` stops with `cl.SingularityError`: no joint
+        velocity can do what is asked. A controller has to do something else here, and damping is the
+        usual choice:
         """),
         code(r"""
-        rr_runs = {}
-        if undamped is not None:
-            rr_runs["no damping"] = undamped
+        rr_runs = {"no damping (until it stops)": undamped}
         for lam in (0.01, 0.05):
             rr_runs[f"damped, lambda = {lam:g} m"] = cl.resolved_rate(rr, q0_rr, v_rr, dt=dt_rr, steps=steps_rr,
                                                                      damping=lam, rows="xy")
@@ -254,12 +266,11 @@ def build():
         md(r"""
         **Joint speeds and tracking error near the singularity** (dotted line: the moment the
         desired point reaches full stretch). Without damping the joint speeds grow like
-        $1/\sin\theta_2$ as the arm stretches, and once the target is out of reach the undamped
-        controller keeps demanding impossible motions: the arm flips back and forth through the
-        singular pose with spikes of hundreds of rad/s, which no motor could follow. With damping
-        the speeds peak at a finite value and fall back: the larger $\lambda$, the lower the
-        peak and the earlier the tool starts to lag the target. Once the target is out of reach
-        every method must fail to track; the damped arm simply stays stretched toward it.
+        $1/\sin\theta_2$ as the arm stretches, until the controller has to give up at the
+        singularity. With damping the speeds peak at a finite value and fall back: the larger
+        $\lambda$, the lower the peak and the earlier the tool starts to lag the target. Once the
+        target is out of reach every method must fail to track; the damped arm simply stays
+        stretched toward it.
 
         The choice of $\lambda$ is a trade: small damping tracks well until very close to the
         singularity but allows large joint speeds there; large damping is gentle on the motors
@@ -367,8 +378,8 @@ def build():
         - **Integrate-then-IK** turns the velocity command into poses and solves the inverse
           kinematics each tick. It does not drift, but needs an IK solver that is fast and
           stays on one branch (closed form for the 3R arm; warm-started numerical IK otherwise).
-        - Near a **singularity** undamped resolved rate demands unbounded joint speeds and must
-          stop. **Damped least squares** bounds the speeds and trades them for tracking error,
+        - Near a **singularity** undamped resolved rate demands unbounded joint speeds and has
+          to stop where $\det J$ changes sign. **Damped least squares** bounds the speeds and trades them for tracking error,
           more so the larger $\lambda$.
         - One resolved-rate cycle for six joints costs far less than a millisecond on a
           present-day computer (measured above; machine-dependent), so the chapter's concern
