@@ -142,3 +142,38 @@ def test_repeatability_wrong_error_count():
 def test_manipulability_nan():
     with pytest.raises(ValueError, match="NaN"):
         cl.manipulability(np.array([[np.nan, 0.0], [0.0, 1.0]]))
+
+
+# --------------------------------------------------------------------------- IK, maps, motion
+def test_ik_planar_3r_bad_branch_and_nan():
+    with pytest.raises(ValueError, match="(?i)elbow"):
+        cl.ik_planar_3r(0.5, 0.5, 0.0, 0.5, 0.5, 0.1, elbow="left")
+    with pytest.raises(ValueError, match="NaN"):
+        cl.ik_planar_3r(np.nan, 0.5, 0.0, 0.5, 0.5, 0.1)
+
+
+def test_repeatability_map_needs_a_planar_3r_arm():
+    with pytest.raises(ValueError, match="(?i)planar"):
+        cl.repeatability_map(cl.robots.elbow(1.0, 1.0), 0.5, 0.5, 0.0, 0.001)
+
+
+def test_resolved_rate_bad_step():
+    arm = cl.robots.planar_rr(0.5, 0.5)
+    with pytest.raises(ValueError, match="(?i)dt"):
+        cl.resolved_rate(arm, [0.3, 1.0], [0.1, 0.0], dt=0.0, steps=10)
+    with pytest.raises(ValueError, match="(?i)joint"):
+        cl.resolved_rate(arm, [0.3], [0.1, 0.0], dt=0.01, steps=10)
+
+
+def test_ikine_bad_target():
+    with pytest.raises(ValueError, match="(?i)target"):
+        cl.robots.puma560().ikine(np.eye(3))
+    with pytest.raises(ValueError, match="NaN"):
+        cl.robots.puma560().ikine(np.full(3, np.nan))
+
+
+def test_classify_singularity_bad_q():
+    with pytest.raises(ValueError, match="(?i)joint"):
+        cl.classify_singularity(cl.robots.planar_rr(1, 1), [0.1])
+    with pytest.raises(ValueError, match="(?i)degree"):
+        cl.classify_singularity(cl.robots.planar_rr(1, 1), [0.1, 180])
