@@ -16,6 +16,7 @@ FAST = settings(
     max_examples=40,
     deadline=None,
     derandomize=True,
+    database=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
 )
 #: for the symbolic comparisons (sympy simplification per example costs ~0.1-1 s)
@@ -23,6 +24,7 @@ SYMBOLIC = settings(
     max_examples=6,
     deadline=None,
     derandomize=True,
+    database=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
 )
 

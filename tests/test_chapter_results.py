@@ -547,7 +547,7 @@ def test_det_factors_keep_prismatic_joint_variables():
     assert not any(f.free_symbols <= {a1, a2} for f in factors), factors
 
 
-_FEW = settings(max_examples=8, deadline=None, derandomize=True)
+_FEW = settings(max_examples=8, deadline=None, derandomize=True, database=None)
 
 
 @_FEW
