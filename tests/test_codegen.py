@@ -127,3 +127,58 @@ def test_generated_code_is_the_traced_chain():
     assert "for " not in src and "while " not in src
     called = {tok.split("(")[0].split()[-1] for tok in src.split("=")[1:] if "(" in tok}
     assert called <= {"_sin", "_cos", "_snap", ""}
+
+
+# --------------------------------------------------------------------------- symbolic shortcuts
+def _old_entry(e):
+    """The frame-change simplification before course_lib._trigfast: trigsimp on every entry."""
+    import sympy as sp
+
+    if e.atoms(sp.Float):
+        return sp.expand(e)
+    return sp.factor_terms(sp.trigsimp(sp.expand(e)))
+
+
+@pytest.mark.parametrize("robot, frame", [("planar_rr", "tool"), ("planar_3r", 1), ("rrp_spherical", 1)])
+def test_frame_change_shortcut_gives_trigsimps_form(robot, frame):
+    import sympy as sp
+
+    sym = getattr(cl.robots, robot)().symbolic()
+    R = sym.R(sym.arm._frame(frame))
+    raw = sp.diag(R.T, R.T) * sym.jacobian(simplify=False)
+    assert sym.jacobian(frame=frame) == raw.applyfunc(_old_entry)
+
+
+def test_planar_3r_tool_frame_in_textbook_form():
+    import sympy as sp
+
+    a1, a2, a3, t2, t3 = sp.symbols("a1 a2 a3 theta2 theta3")
+    J = cl.robots.planar_3r().symbolic().jacobian(frame="tool")
+    assert J[:2, :] == sp.Matrix([[a1 * sp.sin(t2 + t3) + a2 * sp.sin(t3), a2 * sp.sin(t3), 0],
+                                  [a1 * sp.cos(t2 + t3) + a2 * sp.cos(t3) + a3, a2 * sp.cos(t3) + a3, a3]])
+
+
+def test_trigfast_leaves_what_it_cannot_finish_to_trigsimp():
+    import sympy as sp
+
+    from course_lib._trigfast import compact
+
+    t1, t2 = sp.symbols("theta1 theta2")
+    assert compact(sp.sin(t1) * sp.cos(t2)) is None  # a genuine product: not the shortcut's job
+    assert compact(sp.tan(t1) * sp.cos(t1)) is None
+    assert compact(2 * sp.sin(t1) ** 2 + sp.cos(t1) ** 2) is None  # squares that do not cancel
+    assert compact(sp.sin(t1) ** 2 + sp.cos(t1) ** 2) == 1
+
+
+@pytest.mark.parametrize("robot, point", [("elbow", 3), ("elbow_spherical_wrist", 3), ("stanford", 3)])
+def test_det_factors_shortcut_gives_trigsimps_form(robot, point, monkeypatch):
+    from course_lib import singularities
+
+    J = getattr(cl.robots, robot)().symbolic().jacobian(point=point)
+    blocks = [J[:3, :3]] + ([J[3:, 3:]] if J.cols == 6 else [])
+    for M in blocks:
+        fast = cl.det_factors(M)
+        with monkeypatch.context() as m:
+            m.setattr(singularities, "_known_trigsimp", lambda f: None)
+            slow = cl.det_factors(M)
+        assert fast == slow and str(fast) == str(slow)

@@ -1,0 +1,411 @@
+"""robocourse speed benchmarks: our figures against the field's, measured in the same run.
+
+    .venv/bin/python benchmarks/run.py            # every row (a few minutes)
+    .venv/bin/python benchmarks/run.py --quick    # skip notebooks and grading (about a minute)
+    .venv/bin/python benchmarks/run.py --markdown # the table as Markdown (for BENCHMARKS.md)
+
+Anchors (the optional ``bench`` extra: ``pip install -e .[bench]``): pinocchio (``pin``) and
+the Robotics Toolbox for Python (``roboticstoolbox-python``). A missing anchor is skipped and
+the table says so. Times are the best of several repeats (wall clock, ``time.perf_counter``),
+so a busy machine inflates every figure, ours and the anchors' alike: compare within a run.
+Symbolic rows clear sympy's cache before every repeat (the first-call cost is what a student
+pays). Nothing here is a test: the test suite has no timed tests.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+import course_lib as cl  # noqa: E402
+
+ROWS = []
+
+
+def row(work, ours, anchor, target, verdict):
+    ROWS.append((work, ours, anchor, target, verdict))
+    print(f"  {work}: {ours} | {anchor} | {target} | {verdict}", file=sys.stderr, flush=True)
+
+
+def best(fn, number=1, repeat=5):
+    """Best time per call (s) over ``repeat`` runs of ``number`` calls."""
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        for _ in range(number):
+            fn()
+        times.append((time.perf_counter() - t) / number)
+    return min(times)
+
+
+def fmt_t(s):
+    if s < 1e-3:
+        return f"{s * 1e6:.1f} us"
+    if s < 1:
+        return f"{s * 1e3:.1f} ms"
+    return f"{s:.2f} s"
+
+
+def verdict(ok, text):
+    return f"{text} {'OK' if ok else 'MISSED'}"
+
+
+def fresh_sympy():
+    import sympy
+
+    sympy.core.cache.clear_cache()
+
+
+# ------------------------------------------------------------------------------------ anchors
+def pinocchio_model(arm):
+    """A pinocchio model of a revolute DH arm: joint i placed by the fixed part
+    Tz(d) Tx(a) Rx(alpha) of DH row i-1, a JointModelRZ, and a tool frame after row n."""
+    import pinocchio as pin
+
+    def fixed(r):
+        c, s = math.cos(float(r.alpha)), math.sin(float(r.alpha))
+        R = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+        return pin.SE3(R, np.array([float(r.a), 0.0, float(r.d)]))
+
+    if set(arm.joint_types) != {"R"} or any(float(r.offset) for r in arm.rows):
+        raise ValueError("the pinocchio anchor is built for revolute arms without offsets")
+    model = pin.Model()
+    parent = 0
+    for i, r in enumerate(arm.rows):
+        placement = pin.SE3.Identity() if i == 0 else fixed(arm.rows[i - 1])
+        parent = model.addJoint(parent, pin.JointModelRZ(), placement, f"joint{i + 1}")
+    frame = model.addFrame(pin.Frame("tool", parent, fixed(arm.rows[-1]), pin.FrameType.OP_FRAME))
+    data = model.createData()
+
+    def jac(q):
+        return pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)
+
+    return jac
+
+
+def rtb_ets(arm):
+    import roboticstoolbox as rtb
+
+    links = [rtb.RevoluteDH(d=float(r.d), a=float(r.a), alpha=float(r.alpha)) for r in arm.rows]
+    return rtb.DHRobot(links, name=arm.name).ets()
+
+
+def have(module):
+    try:
+        __import__(module)
+        return True
+    except Exception:  # noqa: BLE001 - an anchor that fails to import is "not installed"
+        return False
+
+
+HAVE_PIN = have("pinocchio")
+HAVE_RTB = have("roboticstoolbox")
+
+
+# ------------------------------------------------------------------------------------ rows
+def bench_numeric(n_batch):
+    arm = cl.robots.puma560()
+    rng = np.random.default_rng(0)
+    Q = rng.uniform(-math.pi, math.pi, (n_batch, 6))
+    arm.jacobian(Q[:4])
+    arm.jacobian(Q[0])
+    ours_batch = best(lambda: arm.jacobian(Q), repeat=7)
+
+    pin_jac = pinocchio_model(arm) if HAVE_PIN else None
+    ets = rtb_ets(arm) if HAVE_RTB else None
+    anchors_one = []
+    if pin_jac is not None:
+        err = max(np.abs(pin_jac(q) - arm.jacobian(q)).max() for q in Q[:200])
+        if err > 1e-12:
+            raise SystemExit(f"pinocchio model disagrees with ours (max |dJ| = {err:.2e})")
+
+        def loop():
+            for q in Q:
+                pin_jac(q)
+
+        pin_loop = best(loop, repeat=3)
+        row(f"6-DOF J (PUMA 560), {n_batch:,} configurations, batch API",
+            f"{fmt_t(ours_batch)} ({n_batch / ours_batch / 1e6:.2f} M/s)",
+            f"pinocchio per-call loop {fmt_t(pin_loop)} ({n_batch / pin_loop / 1e6:.2f} M/s); "
+            f"J agree to {err:.0e}",
+            ">= 2x pinocchio's loop",
+            verdict(pin_loop / ours_batch >= 2, f"{pin_loop / ours_batch:.1f}x"))
+        pin_one = best(lambda: pin_jac(Q[1]), number=2000, repeat=15)
+        anchors_one.append(f"pinocchio {fmt_t(pin_one)}")
+    else:
+        row(f"6-DOF J (PUMA 560), {n_batch:,} configurations, batch API",
+            f"{fmt_t(ours_batch)} ({n_batch / ours_batch / 1e6:.2f} M/s)",
+            "pinocchio not installed: skipped", ">= 2x pinocchio's loop", "no anchor")
+    if ets is not None:
+        err = max(np.abs(ets.jacob0(q) - arm.jacobian(q)).max() for q in Q[:200])
+        rtb_one = best(lambda: ets.jacob0(Q[1]), number=500, repeat=10)
+        anchors_one.append(f"Robotics Toolbox jacob0 (ETS) {fmt_t(rtb_one)} (agree to {err:.0e})")
+    else:
+        anchors_one.append("Robotics Toolbox not installed: skipped")
+    q1 = Q[1]
+    ours_one = best(lambda: arm.jacobian(q1), number=2000, repeat=15)
+    row("6-DOF J (PUMA 560), one configuration", fmt_t(ours_one), "; ".join(anchors_one),
+        "<= 15 us", verdict(ours_one <= 15e-6, fmt_t(ours_one)))
+    return ours_one
+
+
+RTB_SYMBOLIC = textwrap.dedent(
+    """
+    import time, sympy as sp
+    t = time.perf_counter()
+    import roboticstoolbox as rtb
+    a2, a3 = sp.symbols("a2 a3")
+    q = sp.symbols("theta1:4")
+    robot = rtb.DHRobot([rtb.RevoluteDH(alpha=sp.pi / 2), rtb.RevoluteDH(a=a2),
+                         rtb.RevoluteDH(a=a3)], symbolic=True)
+    t = time.perf_counter()
+    J = sp.Matrix(robot.jacob0(q))
+    d = sp.simplify(sp.Matrix(J[:3, :3]).det())
+    print(time.perf_counter() - t)
+    print(d)
+    """
+)
+
+
+def bench_symbolic(rtb_timeout):
+    import sympy as sp
+
+    def elbow_det():
+        fresh_sympy()
+        J11 = cl.robots.elbow().symbolic().jacobian(point=3)[:3, :3]
+        return cl.det_factors(J11)[0]
+
+    det = elbow_det()
+    textbook = "-a2*a3*(a2*cos(theta2) + a3*cos(theta2 + theta3))*sin(theta3)"
+    assert str(det) == textbook, det
+    ours = best(elbow_det, repeat=5)
+    anchor = "Robotics Toolbox not installed: skipped"
+    if HAVE_RTB and rtb_timeout > 0:
+        try:
+            out = subprocess.run([sys.executable, "-c", RTB_SYMBOLIC], capture_output=True,
+                                 text=True, timeout=rtb_timeout)
+            lines = out.stdout.strip().splitlines()
+            if out.returncode == 0 and len(lines) >= 2:
+                anchor = f"Robotics Toolbox jacob0(symbolic) + simplify(det) {float(lines[0]):.2f} s"
+            else:
+                anchor = f"Robotics Toolbox symbolic failed: {out.stderr.strip().splitlines()[-1:]}"
+        except subprocess.TimeoutExpired:
+            anchor = f"Robotics Toolbox symbolic: no result in {rtb_timeout} s"
+    elif HAVE_RTB:
+        anchor = "Robotics Toolbox symbolic: skipped (--rtb-symbolic-timeout 0)"
+    row("elbow det J11 to factored textbook form", fmt_t(ours), anchor, "<= 0.2 s",
+        verdict(ours <= 0.2, fmt_t(ours)))
+
+    def wrist():
+        fresh_sympy()
+        return cl.wrist_decoupling(cl.robots.elbow_spherical_wrist())
+
+    w = wrist()
+    assert w["J12"].is_zero_matrix and w["factors_J11"] and w["factors_J22"]
+    ours = best(wrist, repeat=3)
+    row("6-DOF elbow + spherical wrist: J at the wrist centre, det J11, det J22 factored",
+        fmt_t(ours), f"det J11 = {w['det_J11']}; det J22 = {w['det_J22']}", "<= 1 s",
+        verdict(ours <= 1, fmt_t(ours)))
+
+    def puma():
+        fresh_sympy()
+        return cl.wrist_decoupling(cl.robots.puma560())
+
+    ours = best(puma, repeat=3)
+    row("(info) wrist_decoupling(puma560), numeric lengths", fmt_t(ours), "", "", "")
+
+    def tool_frame():
+        fresh_sympy()
+        return cl.robots.planar_3r().symbolic().jacobian(frame="tool")
+
+    J = tool_frame()
+    a1, a2, a3, t1, t2, t3 = sp.symbols("a1 a2 a3 theta1 theta2 theta3")
+    expect = sp.Matrix([[a1 * sp.sin(t2 + t3) + a2 * sp.sin(t3), a2 * sp.sin(t3), 0],
+                        [a1 * sp.cos(t2 + t3) + a2 * sp.cos(t3) + a3, a2 * sp.cos(t3) + a3, a3]])
+    assert J[:2, :] == expect, J
+    ours = best(tool_frame, repeat=3)
+    row("(info) planar 3R tool-frame J, symbolic (Example 3.3)", fmt_t(ours), "", "", "")
+
+
+def bench_map():
+    arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
+    x = np.linspace(-1.1, 1.1, 1000)
+    X, Y = np.meshgrid(x, x)
+    e = np.radians(0.1)
+    cl.repeatability_map(arm, X[:2], Y[:2], math.pi / 2, e)
+    ours = best(lambda: cl.repeatability_map(arm, X, Y, math.pi / 2, e), repeat=3)
+    row("Example 3.2(b) map over 10^6 tool positions (IK + J + bound)", fmt_t(ours), "",
+        "<= 1 s", verdict(ours <= 1, fmt_t(ours)))
+
+
+def bench_notebooks(timeout):
+    import nbformat
+    from nbclient import NotebookClient
+
+    paths = sorted((ROOT / "notebooks").glob("*.ipynb")) + sorted((ROOT / "solutions").glob("*.ipynb"))
+    if not paths:
+        row("every notebook in notebooks/ and solutions/ executed", "none yet: skipped", "",
+            "<= 120 s in all", "skipped")
+        return
+    total, slowest, failed = 0.0, (0.0, ""), []
+    for p in paths:
+        nb = nbformat.read(p, as_version=4)
+        client = NotebookClient(nb, timeout=timeout, kernel_name="python3",
+                                resources={"metadata": {"path": str(p.parent)}})
+        t = time.perf_counter()
+        try:
+            client.execute()
+        except Exception as exc:  # noqa: BLE001 - report, keep timing the others
+            failed.append(f"{p.name}: {type(exc).__name__}")
+        dt = time.perf_counter() - t
+        total += dt
+        slowest = max(slowest, (dt, p.name))
+        print(f"    {p.parent.name}/{p.name}: {dt:.1f} s", file=sys.stderr, flush=True)
+    note = f"{len(paths)} notebooks; slowest {slowest[1]} {slowest[0]:.1f} s"
+    if failed:
+        note += f"; FAILED: {', '.join(failed)}"
+    row("every notebook in notebooks/ and solutions/ executed (nbclient, serial)",
+        f"{total:.1f} s", note, "<= 120 s in all", verdict(total <= 120 and not failed, f"{total:.0f} s"))
+
+
+def bench_widget():
+    try:
+        from course_lib import widgets
+    except ImportError:
+        row("one widget update of the arm explorer", "course_lib.widgets absent: skipped", "",
+            "<= 30 ms", "skipped")
+        return
+    for robot in ("planar_3r", "elbow"):
+        ex = widgets.arm_explorer(robot)
+        qs = [np.radians([10.0 + k, 40.0 - k, -30.0 + 0.5 * k]) for k in range(20)]
+        it = iter(qs * 100)
+        ex.update(next(it))
+        ours = best(lambda: ex.update(next(it)), number=5, repeat=6)
+        row(f"one widget update of the arm explorer ({robot}: J, readouts, redraw, PNG; Agg)",
+            fmt_t(ours), "", "<= 30 ms", verdict(ours <= 0.03, fmt_t(ours)))
+
+
+def bench_grading(timeout):
+    try:
+        from course_lib.grading import Course, Options, grade
+    except ImportError:
+        row("grading one submission", "course_lib.grading absent: skipped", "", "<= 3 s", "skipped")
+        return
+    sols = sorted((ROOT / "solutions").glob("*.ipynb"))
+    if not sols:
+        row("grading one submission", "no solutions/ yet: skipped", "", "<= 3 s", "skipped")
+        return
+    course = Course(ROOT)
+    opts = Options(timeout=timeout)
+    with tempfile.TemporaryDirectory() as tmp:
+        one = Path(tmp) / "one"
+        one.mkdir()
+        (one / sols[0].name).write_bytes(sols[0].read_bytes())
+        grade([str(one)], course=course, options=opts)  # warm the file cache and imports
+        t = time.perf_counter()
+        res = grade([str(one)], course=course, options=opts)
+        t_one = time.perf_counter() - t
+        full = all(r.points == r.max_points for r in res)
+        row("grading one submission (a solution notebook, full marks expected)", f"{t_one:.2f} s",
+            f"{res[0].points:g}/{res[0].max_points:g} points", "<= 3 s",
+            verdict(t_one <= 3 and full, f"{t_one:.1f} s"))
+        many = Path(tmp) / "many"
+        many.mkdir()
+        k = 2 * (os.cpu_count() or 1)
+        for i in range(k):
+            s = sols[i % len(sols)]
+            (many / f"student{i:02d}-{s.name}").write_bytes(s.read_bytes())
+        times = {}
+        for w in (1, os.cpu_count() or 1):
+            t = time.perf_counter()
+            grade([str(many)], course=course, options=opts, workers=w)
+            times[w] = time.perf_counter() - t
+        w = max(times)
+        speedup = times[1] / times[w]
+        row(f"grading {k} submissions, 1 worker vs {w} workers", f"{fmt_t(times[1])} vs {fmt_t(times[w])}",
+            f"{speedup:.2f}x with {w} workers", f"~{w}x", verdict(speedup >= 0.8 * w, f"{speedup:.1f}x"))
+
+
+# ------------------------------------------------------------------------------------ output
+def machine():
+    cpu = "unknown CPU"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    import sympy
+
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    versions = f"Python {platform.python_version()}, numpy {np.__version__}, sympy {sympy.__version__}"
+    if HAVE_PIN:
+        import pinocchio
+
+        versions += f", pinocchio {pinocchio.__version__}"
+    if HAVE_RTB:
+        import roboticstoolbox
+
+        versions += f", roboticstoolbox {roboticstoolbox.__version__}"
+    return f"{os.cpu_count()} cores ({cpu}); {versions}; load average {load:.1f} at the start"
+
+
+def table(markdown):
+    head = ("work", "ours", "anchor, same run", "target", "ratio / verdict")
+    if markdown:
+        out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        out += ["| " + " | ".join(r) + " |" for r in ROWS]
+        return "\n".join(out)
+    widths = [max(len(str(r[i])) for r in ROWS + [head]) for i in range(len(head))]
+    widths = [min(w, 70) for w in widths]
+
+    def line(r):
+        return "  ".join(str(c)[:70].ljust(w) for c, w in zip(r, widths))
+
+    return "\n".join([line(head), line(["-" * w for w in widths])] + [line(r) for r in ROWS])
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="skip the notebook and grading rows")
+    ap.add_argument("--markdown", action="store_true", help="print the table as Markdown")
+    ap.add_argument("--batch", type=int, default=100_000, help="configurations in the batch row")
+    ap.add_argument("--rtb-symbolic-timeout", type=float, default=60.0,
+                    help="seconds allowed for the Robotics Toolbox symbolic anchor (0: skip)")
+    ap.add_argument("--notebook-timeout", type=float, default=600.0, help="per-cell timeout (s)")
+    args = ap.parse_args(argv)
+
+    info = machine()
+    print(f"robocourse benchmarks: {info}", file=sys.stderr)
+    for name, ok in (("pinocchio (pip: pin)", HAVE_PIN), ("roboticstoolbox-python", HAVE_RTB)):
+        if not ok:
+            print(f"  anchor {name} is not installed: its comparisons are skipped "
+                  f"(pip install -e .[bench])", file=sys.stderr)
+    t0 = time.perf_counter()
+    bench_numeric(args.batch)
+    bench_symbolic(args.rtb_symbolic_timeout)
+    bench_map()
+    bench_widget()
+    if not args.quick:
+        bench_notebooks(args.notebook_timeout)
+        bench_grading(args.notebook_timeout)
+    print(f"\nrobocourse benchmarks ({time.perf_counter() - t0:.0f} s); machine: {info}\n")
+    print(table(args.markdown))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
