@@ -638,6 +638,17 @@ def build():
         seen in the plane of links 2 and 3; $r$ is the wrist centre's distance from the $z_0$
         axis. Right: a pose solving (3.36), the wrist centre (star) on the $z_0$ axis.
 
+        Try it: the explorer below starts at the Figure 3.7 pose, with $J_{11}$ in symbols and
+        numbers, $\det J_{11}$ and a warning near a singularity. Move $\theta_2$ or $\theta_3$
+        and the wrist centre leaves the $z_0$ axis; set $\theta_3 = 0$ and the arm stretches out
+        onto the other family. $\theta_1$ alone never changes $\det J_{11}$. Why?
+        """),
+        code(r"""
+        elbow_explorer = widgets.ArmExplorer(elbow_num, q_fig37, sym_arm=cl.robots.elbow())
+        elbow_explorer
+        """, ignore_output=True),
+        md(r"""
+
         Both families at once: several stretched and folded poses (3.35) inside the two
         workspace spheres, and several poses on (3.36) with different $\theta_1, \theta_2$.
         """),
