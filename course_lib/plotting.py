@@ -419,7 +419,7 @@ def draw_repeatability_map(x, y, err, ax=None, *, title=None, cmap="viridis", un
     top = vmax if vmax is not None else (float(finite.max()) if finite.size else 1.0)
     from matplotlib.ticker import MaxNLocator
 
-    levels = MaxNLocator(nbins=20).tick_values(0.0, top)      # round contour levels
+    levels = MaxNLocator(nbins=16).tick_values(0.0, top)      # round contour levels
     m = ax.contourf(x, y, E, levels=levels, cmap=cmap)
     if workspace is not None:
         cx, cy, r = workspace

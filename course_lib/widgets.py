@@ -75,7 +75,8 @@ def _image_widget(fig):
     """An ipywidgets.Image shown at the figure's own pixel size (not stretched, so it stays sharp)."""
     W = _widgets()
     w_px = int(round(fig.get_figwidth() * fig.dpi))
-    return W.Image(format="png", layout=W.Layout(width=f"{w_px}px", max_width="100%", height="auto"))
+    return W.Image(format="png", layout=W.Layout(width=f"{w_px}px", max_width="100%", height="auto",
+                                                 object_fit="contain"))
 
 
 def _png(fig):
@@ -220,7 +221,7 @@ class ArmExplorer(_Explorer):
         self.sliders = []
         for i, t in enumerate(arm.joint_types):
             if t == "R":
-                s = W.FloatSlider(value=math.degrees(q0[i]), min=-180.0, max=180.0, step=0.5,
+                s = W.FloatSlider(value=math.degrees(q0[i]), min=-180.0, max=180.0, step=0.1,
                                   description=f"θ{i + 1} (deg)", continuous_update=True,
                                   readout_format=".1f", style={"description_width": "70px"})
             else:
@@ -408,7 +409,8 @@ class RepeatabilityExplorer(_Explorer):
                          + ", ".join(f"{v:g}" for v in self.a) + " m)"),
             W.HBox([W.VBox(self.e_sliders), W.VBox([self.x_slider, self.y_slider,
                                                     self.phi_slider, self.elbow_buttons])]),
-            W.HBox([self.image, self.out_html]),
+            self.image,
+            self.out_html,
             W.HTML(value=STATIC_NOTE),
         ])
         self._quiet = False
@@ -480,7 +482,7 @@ class RepeatabilityExplorer(_Explorer):
         self.ax_err.set_ylim(-lim, lim)
         signs = np.asarray(res.signs)
         rows = "".join(
-            "<tr><td>" + " ".join(("+" if s > 0 else "&minus;") + f"e<sub>{j + 1}</sub>"
+            "<tr><td style='white-space:nowrap;padding-right:1em'>" + " ".join(("+" if s > 0 else "&minus;") + f"e<sub>{j + 1}</sub>"
                                   for j, s in enumerate(sg))
             + "</td>" + "".join(f"<td>{_signed(v)}</td>" for v in (1000 * t[0], 1000 * t[1]))
             + f"<td>{_signed(math.degrees(t[2]))}</td></tr>"

@@ -179,8 +179,8 @@ def build():
         """),
         code(r"""
         phi = np.radians(90.0)
-        xs = np.linspace(-1.05, 1.05, 211)               # symmetric in x (used below)
-        ys = np.linspace(-1.0, 1.2, 221)
+        xs = np.linspace(-1.05, 1.05, 141)               # symmetric in x (used below)
+        ys = np.linspace(-1.0, 1.2, 149)
         X, Y = np.meshgrid(xs, ys)
         maps = {b: cl.repeatability_map(arm, X, Y, phi, e_joint, elbow=b) for b in ("down", "up")}
 
