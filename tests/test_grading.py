@@ -401,6 +401,11 @@ def test_class_summary_counts_scores_and_mistakes(graded):
     md = (graded.summary / "summary.md").read_text(encoding="utf-8")
     assert "| ex05.c |" in md and "degrees for radians" in md
     assert (graded.summary / "summary.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with open(graded.summary / "totals.csv", newline="", encoding="utf-8") as fh:
+        totals = {r["submission"]: r for r in csv.DictReader(fh)}
+    assert (totals["carol/ex05-partial.ipynb"]["points"], totals["alice/ex05-solved.ipynb"]
+            ["parts_passed"]) == ("5.5", "5")
+    assert totals["erin/ex05-death.ipynb"]["problems"] == "2"
 
 
 # ------------------------------------------------------------------ the whole-submission limit
@@ -420,6 +425,7 @@ def test_whole_submission_timeout_kills_everything(tmp_path, monkeypatch):
     assert all(st[p] in ("pass", "timeout") for p in ("ex05.a", "ex05.b", "ex05.c"))
     assert "longer than 15 s" in next(r.reason for r in res.rows if r.part == "ex05.d")
     assert res.timed_out
+    assert all(type(r.points) is float and type(r.max_points) is float for r in res.rows)
     leftovers = []
     for p in psutil.process_iter():
         try:

@@ -33,7 +33,8 @@ reason``. ``--feedback DIR`` (default ``feedback/`` next to the gradebook) gets 
 per submission; hidden checks appear there only as passed / not passed with their points.
 ``--summary DIR`` (default ``<gradebook stem>-summary/`` next to the gradebook) gets
 ``summary.csv``, ``summary.md`` and ``summary.png``: per part, the score distribution and the
-mistakes the checks' hints detected most often ("z_i for z_{i-1}: 14 of 40").
+mistakes the checks' hints detected most often ("z_i for z_{i-1}: 14 of 40"); and
+``totals.csv``, one line per submission with its total.
 
 Progress goes to stderr, one line per graded submission; ``--workers N`` grades N submissions
 at once (each in its own subprocesses).
@@ -63,7 +64,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
 from .report import GRADEBOOK_COLUMNS, feedback_markdown, read_gradebook, write_feedback, \
-    write_gradebook
+    write_gradebook, write_totals
 from .run import Course, Options, PartRow, SubmissionResult, close_scorers, grade_submission, \
     kill_all_running
 from .summary import summarise, write_summary
@@ -177,6 +178,7 @@ def grade(paths, out=None, *, course=None, options=None, workers=1, feedback=Non
                  "max_points": r.max_points, "status": r.status, "mistakes": r.mistakes}
                 for res in results for r in res.rows]
         write_summary(rows, summary)
+        write_totals(results, Path(summary) / "totals.csv")
     if progress is not None and subs:
         per = sum(r.seconds for r in results) / len(results)
         print(f"robocourse grade: graded {len(subs)} submission(s) in {elapsed:.1f} s "

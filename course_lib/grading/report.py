@@ -7,7 +7,7 @@ import re
 from pathlib import Path
 
 __all__ = ["GRADEBOOK_COLUMNS", "write_gradebook", "read_gradebook", "feedback_markdown",
-           "write_feedback", "feedback_path"]
+           "write_feedback", "feedback_path", "write_totals"]
 
 #: columns of the gradebook, in order (CONTRACT.md asks for the first five)
 GRADEBOOK_COLUMNS = ["submission", "exercise", "points", "max_points", "status", "part",
@@ -145,3 +145,20 @@ def write_feedback(results, feedback_dir):
         p.write_text(feedback_markdown(res), encoding="utf-8")
         paths.append(p)
     return paths
+
+
+def write_totals(results, out):
+    """One line per submission: ``submission, exercise, points, max_points, parts_passed,
+    parts, problems`` (problems: how many parts ended in error, timeout or invalid)."""
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with open(out, "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow(["submission", "exercise", "points", "max_points", "parts_passed", "parts",
+                    "problems"])
+        for res in results:
+            parts = [r for r in res.rows if r.part]
+            w.writerow([res.submission, res.exercise, _num(res.points), _num(res.max_points),
+                        sum(r.status == "pass" for r in parts), len(parts),
+                        sum(r.status in ("error", "timeout", "invalid") for r in res.rows)])
+    return out
