@@ -354,6 +354,7 @@ def test_replacing_the_checks_loses_marks_but_never_earns_any(graded):
     assert {p: r["max_points"] for p, r in rows.items()} == MAX
     assert [rows[p]["status"] for p in PARTS[:4]] == ["fail"] * 4
     assert rows["ex05.e"]["status"] == "error" and "could not be read" in rows["ex05.e"]["reason"]
+    assert "robocourse-grade-" not in rows["ex05.e"]["reason"]     # no temporary paths
 
 
 @pytest.mark.parametrize("name", ["ken/ex05-deleted-emptied.ipynb",

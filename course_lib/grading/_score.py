@@ -34,7 +34,8 @@ def score_one(checks, part, path):
     try:
         answer = checks.load_answer(path)
     except ValueError as exc:
-        return {"part": part, "error": f"the recorded answer could not be read ({str(exc)[:300]})"}
+        why = str(exc).replace(str(path), os.path.basename(str(path)))   # no temp paths
+        return {"part": part, "error": f"the recorded answer could not be read ({why[:300]})"}
     except Exception as exc:  # noqa: BLE001
         return {"part": part, "error": f"the recorded answer could not be read "
                                        f"({type(exc).__name__})"}
