@@ -581,3 +581,25 @@ def test_unexplained_symbolic_error_shows_values_at_a_sample():
     r = score("ex05.a", J)
     assert r.status == "fail" and r.mistakes == ["wrong value"]
     assert "For example at a1 = " in r.message and "row 1 (v_x), column 2 (θ2) evaluates to" in r.message
+
+
+def test_dh_angles_compare_modulo_two_pi_and_symbol_pi():
+    table = [[t1, 0, 0, 3 * sp.pi / 2], [t2, 0, 0, sp.pi / 2], [2 * sp.pi, d3, 0, 0]]
+    assert score("ex02.a", table).status == "pass"
+    P = sp.Symbol("pi")
+    assert score("ex02.a", [[t1, 0, 0, -P / 2], [t2, 0, 0, P / 2], [0, d3, 0, 0]]).status == "pass"
+    r = score("ex02.a", [[t1, 0, 0, -sp.pi / 2], [t2, 0, 0, sp.pi / 2], [d3, 0, 0, 0]])
+    assert "prismatic variable in the θ column" in r.mistakes and r.points == 2.0
+    assert "alpha signs swapped" in score("ex02.a", [[t1, 0, 0, sp.pi / 2], [t2, 0, 0, -sp.pi / 2],
+                                                     [0, d3, 0, 0]]).mistakes
+
+
+def test_hint_pen_offset():
+    b = sp.Symbol("b")
+    px = a1 * C(t1) + a2 * C(t1 + t2) + a3 * C(t1 + t2 + t3) - b * S(t1 + t2 + t3)
+    py = a1 * S(t1) + a2 * S(t1 + t2) + a3 * S(t1 + t2 + t3) + b * C(t1 + t2 + t3)
+    J = sp.Matrix([px, py]).jacobian([t1, t2, t3]).col_join(sp.Matrix([[1, 1, 1]]))
+    assert score("ex01.e", J).status == "pass"
+    _mistake("ex01.e", j3r()[[0, 1, 5], :], "offset ignored", "row 1 (v_x)")
+    r = _mistake("ex01.e", J.subs(b, 0).subs(a3, a3 + b), "offset along the wrong axis")
+    assert r.points == 0.5           # the ω_z row is right

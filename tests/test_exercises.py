@@ -184,8 +184,19 @@ def test_student_version_placeholder_rules():
 
 
 def _robocourse(*args, cwd=None):
+    """The real command line, in a subprocess."""
     return subprocess.run([sys.executable, "-m", "course_lib.cli", *args], capture_output=True,
                           text=True, timeout=300, cwd=cwd)
+
+
+def _exercises(capsys, *args):
+    """``robocourse exercises ...`` in-process (faster): (exit status, stdout + stderr)."""
+    from course_lib.cli import main
+
+    capsys.readouterr()
+    rc = main(["exercises", *args])
+    out = capsys.readouterr()
+    return rc, out.out + out.err
 
 
 def test_exercises_check_is_clean_on_the_repo():
@@ -194,41 +205,48 @@ def test_exercises_check_is_clean_on_the_repo():
     assert "in sync" in r.stdout
 
 
-def test_exercises_check_reports_drift_on_a_modified_copy(tmp_path):
+def test_exercises_check_reports_drift_on_a_modified_copy(tmp_path, capsys):
     course = tmp_path / "course"
     shutil.copytree(ROOT / "solutions", course / "solutions")
     shutil.copytree(ROOT / "exercises", course / "exercises")
-    assert _robocourse("exercises", "--check", "--root", str(course)).returncode == 0
+    assert _exercises(capsys, "--check", "--root", str(course))[0] == 0
     # edit the task text of one part in the source
     src = course / "solutions" / SOLUTIONS[0].name
     nb = nbformat.read(src, as_version=4)
     cell = next(c for c in nb.cells if c.id.endswith("-a-task"))
     cell.source += "\n\nOne more sentence."
     nbformat.write(nb, src)
-    # and delete another generated notebook
+    # and delete another generated notebook, and add a stray one
     (course / "exercises" / SOLUTIONS[1].name).unlink()
-    r = _robocourse("exercises", "--check", "--root", str(course))
-    assert r.returncode == 1
-    assert f"exercises/{SOLUTIONS[0].name}" in r.stdout and cell.id in r.stdout
-    assert f"exercises/{SOLUTIONS[1].name}: missing" in r.stdout
+    shutil.copy(ROOT / "exercises" / SOLUTIONS[2].name, course / "exercises" / "ex77-stray.ipynb")
+    rc, out = _exercises(capsys, "--check", "--root", str(course))
+    assert rc == 1
+    assert f"exercises/{SOLUTIONS[0].name}: cell" in out and cell.id in out and "source differs" in out
+    assert f"exercises/{SOLUTIONS[1].name}: missing" in out
+    assert "exercises/ex77-stray.ipynb: has no source in solutions/" in out
+    # --check changed nothing
+    assert not (course / "exercises" / SOLUTIONS[1].name).exists()
     # regenerating fixes it, byte for byte deterministic
-    assert _robocourse("exercises", "--root", str(course)).returncode == 0
+    assert _exercises(capsys, "--root", str(course))[0] == 0
     first = {p.name: p.read_bytes() for p in (course / "exercises").glob("*.ipynb")}
-    assert _robocourse("exercises", "--root", str(course)).returncode == 0
+    assert "ex77-stray.ipynb" not in first
+    assert _exercises(capsys, "--root", str(course))[0] == 0
     assert first == {p.name: p.read_bytes() for p in (course / "exercises").glob("*.ipynb")}
-    assert _robocourse("exercises", "--check", "--root", str(course)).returncode == 0
+    assert _exercises(capsys, "--check", "--root", str(course))[0] == 0
 
 
-def test_exercises_check_rejects_a_solution_without_its_check_cell(tmp_path):
+def test_exercises_check_rejects_a_solution_without_its_check_cell(tmp_path, capsys):
     course = tmp_path / "course"
     shutil.copytree(ROOT / "solutions", course / "solutions")
     shutil.copytree(ROOT / "exercises", course / "exercises")
     src = course / "solutions" / SOLUTIONS[2].name
     nb = nbformat.read(src, as_version=4)
-    nb.cells = [c for c in nb.cells if not c.id.startswith("check-")][:]
+    nb.cells = [c for c in nb.cells if not c.id.startswith("check-")]
     nbformat.write(nb, src)
-    r = _robocourse("exercises", "--check", "--root", str(course))
-    assert r.returncode == 1 and "has no check cell" in r.stderr
+    rc, out = _exercises(capsys, "--check", "--root", str(course))
+    assert rc == 1 and "has no check cell" in out
+    rc, out = _exercises(capsys, "--root", str(tmp_path / "nowhere"))
+    assert rc == 1 and "no solutions/ folder" in out
 
 
 def test_exercise_files_equal_the_generated_text():
@@ -250,24 +268,30 @@ def _nbval(path, tmp_path):
 
 
 def test_nbval_lax_shows_each_check_as_a_test_item(tmp_path):
-    path = next(p for p in SOLUTIONS if p.name.startswith("ex09"))
-    n_checks = len([c for c in nbformat.read(path, as_version=4).cells
-                    if c.metadata.get("robocourse", {}).get("check")])
-    n_visible = len([p for p in parts_for("ex09") if not p.hidden])
-    # the solution: every cell passes
-    sol = tmp_path / "solution.ipynb"
-    shutil.copy(path, sol)
-    r = _nbval(sol, tmp_path)
-    assert r.returncode == 0, r.stdout[-3000:]
-    # the blank exercise: exactly the check cells fail, each as its own item
-    blank = tmp_path / "blank.ipynb"
-    shutil.copy(ROOT / "exercises" / path.name, blank)
-    r = _nbval(blank, tmp_path)
+    cells = [nbformat.v4.new_code_cell("import numpy as np"),
+             nbformat.v4.new_code_cell('from course_lib.checks import check\n'
+                                       'check("ex05.c", lambda: [0, np.pi])'),
+             nbformat.v4.new_code_cell('from course_lib.checks import check\n'
+                                       'check("ex05.c", lambda: answer_never_defined)'),
+             nbformat.v4.new_code_cell('from course_lib.checks import check\n'
+                                       'check("ex05.c", lambda: [0, 180])'),
+             nbformat.v4.new_code_cell("x = 1")]
+    nb = nbformat.v4.new_notebook(cells=cells)
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    path = tmp_path / "submission.ipynb"
+    nbformat.write(nb, path)
+    r = _nbval(path, tmp_path)
     assert r.returncode == 1
-    m = re.search(r"(\d+) failed", r.stdout)
-    assert m and int(m.group(1)) == n_visible, r.stdout[-3000:]
-    assert "not_attempted" in r.stdout
-    assert n_checks > n_visible     # the solution also ran its hidden checks
+    assert re.search(r"\b2 failed, 3 passed\b", r.stdout), r.stdout[-3000:]
+    assert "not_attempted" in r.stdout and "degrees" in r.stdout
+    # the same notebook run outside nbval: no check raises
+    env = dict(os.environ)
+    env.pop("ROBOCOURSE_CHECKS_RAISE", None)
+    ok = subprocess.run([sys.executable, "-m", "jupyter", "nbconvert", "--to", "notebook",
+                         "--execute", "--ExecutePreprocessor.timeout=300", "--stdout", str(path)],
+                        capture_output=True, text=True, timeout=600, env=env)
+    assert ok.returncode == 0, ok.stderr[-2000:]
+    assert "Not attempted yet" in ok.stdout and "degrees" in ok.stdout
 
 
 def test_plugin_sets_the_variable_only_under_nbval(monkeypatch):

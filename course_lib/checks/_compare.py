@@ -101,7 +101,7 @@ class MatrixCheck:
 
     def __init__(self, expected, ranges=None, joint_vars=(), row_names=None, col_names=None,
                  blocks=None, mistakes=(), vector=False, angle=False, rtol=1e-6, atol=1e-6,
-                 symbolic_required=None, what="matrix", hidden=False):
+                 symbolic_required=None, what="matrix", hidden=False, periodic_cols=()):
         self.ranges = dict(ranges or {})
         self.joint_vars = tuple(joint_vars)
         self.known = set(self.ranges)
@@ -118,6 +118,7 @@ class MatrixCheck:
         self.atol = atol
         self.what = what
         self.hidden = hidden
+        self.periodic_cols = tuple(periodic_cols)   # columns of angles: compared modulo 2 pi
         self.sampler = Sampler(self.ranges)
         self.k = self.sampler.k if self.ranges else 1
         self.env = self.sampler.env
@@ -130,7 +131,13 @@ class MatrixCheck:
     def _close(self, a, b):
         """Entry-wise closeness at every sample: bool array of the entry shape."""
         tol = self.atol * self.scale + self.rtol * np.abs(b)
-        ok = np.abs(a - b) <= tol
+        diff = np.abs(a - b)
+        if self.periodic_cols and diff.ndim == 3:
+            cols = list(self.periodic_cols)
+            wrapped = np.abs((a[..., cols] - b[..., cols] + math.pi) % (2 * math.pi) - math.pi)
+            diff = diff.copy()
+            diff[..., cols] = wrapped
+        ok = diff <= tol
         ok &= np.isfinite(a)
         return np.all(ok, axis=0)
 
@@ -208,11 +215,16 @@ class MatrixCheck:
         """Entries whose numeric value is undefined at some sample (e.g. a division by a
         cosine that vanished) are compared symbolically: simplify/trigsimp of the difference."""
         ok = ok.copy()
-        finite = np.all(np.isfinite(vals), axis=0)
-        for idx in zip(*np.nonzero(~ok & ~finite)) if ok.ndim else ([()] if not ok and not finite else []):
+        fin = np.isfinite(vals)
+        tol = self.atol * self.scale + self.rtol * np.abs(self.exp_vals)
+        agree = np.where(fin, np.abs(vals - self.exp_vals) <= tol, True)
+        # undefined at a few samples only, and equal wherever defined
+        suspect = (np.all(agree, axis=0) & (fin.sum(axis=0) >= max(1, self.k // 2))
+                   & ~np.all(fin, axis=0) & ~ok)
+        for idx in (zip(*np.nonzero(suspect)) if ok.ndim else ([()] if suspect else [])):
             diff = got.entries[idx] - self.expected.entries[idx]
             try:
-                if sp.count_ops(diff) < 400 and sp.simplify(sp.trigsimp(diff)) == 0:
+                if sp.count_ops(diff) < 150 and sp.simplify(sp.trigsimp(diff)) == 0:
                     ok[idx] = True
             except Exception:  # noqa: BLE001
                 pass
@@ -237,7 +249,7 @@ class MatrixCheck:
         if self.symbolic_required and self.expected.symbolic:
             return [f"Correct: equal to the expected {self.what} at {self.k} random "
                     "configurations that vary every variable."]
-        return [f"Correct (within a relative tolerance of {self.atol:g})."]
+        return [f"Correct (to within a relative tolerance of {self.rtol:g})."]
 
     def _wrong_shape(self, got):
         exp = self.expected

@@ -216,6 +216,9 @@ def to_value(answer, joint_vars=(), known=None):
     unknown = []
     for s in syms:
         raw = s.func.__name__ if isinstance(s, sp.core.function.AppliedUndef) else s.name
+        if raw in ("pi", "π") and not isinstance(s, sp.core.function.AppliedUndef):
+            rename[s] = sp.pi          # Symbol("pi") where sp.pi was meant
+            continue
         can = canonical_name(raw, joint_vars)
         if known is not None and can not in known:
             unknown.append(raw)

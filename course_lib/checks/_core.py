@@ -182,6 +182,8 @@ def score(part_id, answer):
         frac = min(1.0, max(0.0, float(outcome.fraction)))
         if outcome.passed:
             frac = 1.0
+        elif frac >= 1.0:       # a failed answer never earns full marks
+            frac = 0.0
         points = _plain_float(maxp * frac)
         status = "pass" if outcome.passed else "fail"
         tags = [str(t) for t in outcome.mistakes]

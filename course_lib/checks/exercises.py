@@ -163,6 +163,24 @@ _part("ex01.d", 1, "tool velocity for given joint rates", lambda: MatrixCheck(
     row_names=PLANAR_NAMES, rtol=2e-3, atol=1e-6, hidden=True),
     hidden=True, answer="a 3-vector [v_x, v_y, ω_z] in m/s and rad/s")
 
+def _pen_J(offset_axis=1, with_offset=True):
+    """Planar Jacobian of a point at b along y3 (offset_axis=1) or x3 (0) of the 3R arm."""
+    T = chain(planar3r_rows())[3]
+    b = S("b")
+    p = T[:3, 3] + (b * T[:3, offset_axis] if with_offset else sp.zeros(3, 1))
+    return p.jacobian([t1, t2, t3])[:2, :].col_join(sp.Matrix([[1, 1, 1]]))
+
+
+_part("ex01.e", 2, "Jacobian of a pen held off the link", lambda: MatrixCheck(
+    _pen_J(), R3 | {"b": (-0.6, 0.6)}, row_names=PLANAR_NAMES, col_names=["θ1", "θ2", "θ3"],
+    blocks=[("linear", slice(0, 2), 3), ("angular", slice(2, 3), 1)],
+    mistakes=[Mistake("offset ignored", "This is the Jacobian of the origin of frame 3: the pen "
+                      "tip is b further along y3, which adds terms in b.", _pen_J(with_offset=False)),
+              Mistake("offset along the wrong axis", "You put the offset along x3 (the link); "
+                      "the pen is offset along y3, at right angles to it.", _pen_J(0))],
+    what="Jacobian"),
+    answer="a 3×3 sympy Matrix in theta1..3, a1..a3 and b, rows [v_x, v_y, ω_z]")
+
 # ============================================================================ ex02
 RRP_RANGES = {"theta1": ANG, "theta2": ANG, "d3": (0.2, 1.5)}
 DH_TABLE = sp.Matrix([[t1, 0, 0, -pi / 2], [t2, 0, 0, pi / 2], [0, d3, 0, 0]])
@@ -197,7 +215,7 @@ _part("ex02.a", 3, "DH table", lambda: MatrixCheck(
                       "[0, -1, 0, 0].", _dh_alpha_swapped()),
               Mistake("prismatic variable in the θ column", "Joint 3 is prismatic: its variable "
                       "d3 goes in the d column and its θ is a constant (0).", _dh_prismatic_theta())],
-    rtol=1e-4, atol=1e-4, what="DH table"),
+    rtol=1e-4, atol=1e-4, what="DH table", periodic_cols=(0, 3)),
     answer="a 3×4 table (rows = links, columns θ, d, a, α; angles in radians), "
            "e.g. a sympy Matrix or nested list")
 
