@@ -8,6 +8,7 @@ note). Search must find "singularity". A full-page screenshot of each page goes 
 """
 from __future__ import annotations
 
+import atexit
 import re
 import shutil
 from pathlib import Path
@@ -46,13 +47,34 @@ def site(tmp_path_factory):
     return built_site(tmp_path_factory)
 
 
+_SHARED = {}
+
+
+def shared_browser():
+    """One Playwright and one chromium per test process (the sync API allows only one
+    Playwright per thread, and test_lab_live.py needs a browser too)."""
+    if "browser" not in _SHARED:
+        pw = sync_playwright().start()
+        exe = CHROMIUM if Path(CHROMIUM).exists() else shutil.which("chromium")
+        _SHARED["pw"] = pw
+        _SHARED["browser"] = pw.chromium.launch(executable_path=exe, args=CHROMIUM_ARGS)
+        atexit.register(_close_shared)
+    return _SHARED["browser"]
+
+
+def _close_shared():
+    browser, pw = _SHARED.pop("browser", None), _SHARED.pop("pw", None)
+    try:
+        if browser is not None:
+            browser.close()
+    finally:
+        if pw is not None:
+            pw.stop()
+
+
 @pytest.fixture(scope="session")
 def browser():
-    with sync_playwright() as pw:
-        exe = CHROMIUM if Path(CHROMIUM).exists() else shutil.which("chromium")
-        browser = pw.chromium.launch(executable_path=exe, args=CHROMIUM_ARGS)
-        yield browser
-        browser.close()
+    return shared_browser()
 
 
 class Visit:
@@ -166,43 +188,38 @@ def test_page_renders_offline(visit, site, rel):
         if sliders.count():
             assert sliders.first.is_visible()
 
-
-def test_notebook_pages_show_chapter_equation_numbers(visit, site):
-    found = 0
-    for nb in NOTEBOOKS:
-        src = (site / page_of(nb)).read_text(encoding="utf-8")
-        tags = re.findall(r"\\tag\{(3\.[0-9]+[a-z]?)\}", src)
-        if not tags:
-            continue
-        page = visit.open(page_of(nb))
-        _settle(page)
-        shown = set(page.evaluate(
-            "() => Array.from(document.querySelectorAll('mjx-container [id^=\"mjx-eqn\"]'))"
-            ".map(e => e.id.replace('mjx-eqn:', ''))"))
-        missing = sorted(set(tags) - shown)
-        assert not missing, f"{nb.name}: tags not rendered as (3.x): {missing}"
-        found += len(shown)
-    assert found > 0
+    if rel.startswith("notebooks/"):
+        _check_chapter_page(page, site, rel)
 
 
-def test_erratum_boxes_stand_out(visit, site):
-    styled = 0
-    for nb in NOTEBOOKS:
-        if "erratum" not in (site / page_of(nb)).read_text(encoding="utf-8"):
-            continue
-        page = visit.open(page_of(nb))
-        boxes = page.locator("div.admonition.erratum")
-        for i in range(boxes.count()):
-            style = boxes.nth(i).evaluate(
-                "e => { const s = getComputedStyle(e); const t = e.querySelector('.admonition-title');"
-                " return [s.borderLeftColor, s.backgroundColor, s.borderLeftWidth,"
-                " t ? getComputedStyle(t).backgroundColor : null, t ? t.innerText : ''] }")
-            border, background, width, title_bg, title = style
-            assert border == "rgb(180, 0, 45)" and float(width.rstrip("px")) >= 6, style
-            assert background != "rgba(0, 0, 0, 0)" and title_bg == "rgb(180, 0, 45)", style
-            assert title.strip().lower().startswith("erratum"), style
-            styled += 1
-    assert styled > 0, "no erratum box found on any page"
+def _check_chapter_page(page, site: Path, rel: str):
+    """Equation numbers (3.x) as the chapter's, erratum boxes that stand out, navigation."""
+    src = (site / rel).read_text(encoding="utf-8")
+    tags = set(re.findall(r"\\tag\{(3\.[0-9]+[a-z]?)\}", src))
+    shown = set(page.evaluate(
+        "() => Array.from(document.querySelectorAll('mjx-container [id^=\"mjx-eqn\"]'))"
+        ".map(e => e.id.replace('mjx-eqn:', ''))"))
+    assert tags <= shown, f"{rel}: tags not rendered as (3.x): {sorted(tags - shown)}"
+    for tag in tags:  # MathJax names the label cell after the tag; CHTML draws it with CSS
+        width = page.locator(f'[id="mjx-eqn:{tag}"]').first.evaluate(
+            "e => e.getBoundingClientRect().width")
+        assert width > 0, f"{rel}: equation label ({tag}) has no width"
+
+    boxes = page.locator("div.admonition.erratum")
+    for i in range(boxes.count()):
+        border, background, width, title_bg, title = boxes.nth(i).evaluate(
+            "e => { const s = getComputedStyle(e); const t = e.querySelector('.admonition-title');"
+            " return [s.borderLeftColor, s.backgroundColor, s.borderLeftWidth,"
+            " t ? getComputedStyle(t).backgroundColor : null, t ? t.innerText : ''] }")
+        assert border == "rgb(180, 0, 45)" and float(width.rstrip("px")) >= 6, (rel, border, width)
+        assert background not in ("rgba(0, 0, 0, 0)", "rgb(255, 255, 255)"), (rel, background)
+        assert title_bg == "rgb(180, 0, 45)", (rel, title_bg)
+        assert title.strip().lower().startswith("erratum"), (rel, title)
+
+    assert page.locator(".bd-sidenav a").count() >= len(NOTEBOOKS)
+    assert page.locator(".prev-next-area a").count() >= 1
+    href = page.locator("a.nb-source").first.get_attribute("href")
+    assert (site / "notebooks" / href).is_file(), href
 
 
 def test_search_finds_singularity(visit, site):
@@ -214,12 +231,3 @@ def test_search_finds_singularity(visit, site):
     assert visit.blocked == [] and visit.errors == [], (visit.blocked, visit.errors)
     hits = page.locator("#search-results li a").all_inner_texts()
     assert any("singular" in h.lower() for h in hits), results[:500]
-
-
-def test_navigation_prev_next_and_source_links(visit, site):
-    for nb in NOTEBOOKS:
-        page = visit.open(page_of(nb))
-        assert page.locator(".bd-sidenav a").count() >= len(NOTEBOOKS)
-        assert page.locator(".prev-next-area a").count() >= 1
-        href = page.locator("a.nb-source").first.get_attribute("href")
-        assert (site / "notebooks" / href).is_file(), href

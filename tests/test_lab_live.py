@@ -23,7 +23,7 @@ from pathlib import Path
 
 import pytest
 
-from test_browser import CHROMIUM, CHROMIUM_ARGS, browser_missing
+from test_browser import browser_missing, shared_browser
 from test_notes import NOTEBOOKS, REPO
 
 ARTIFACTS = REPO / "test-artifacts" / "lab"
@@ -161,8 +161,6 @@ def _check_det_against_course_lib(box, readouts, shown):
 
 
 def test_arm_explorer_slider_changes_det_j_in_jupyterlab(tmp_path):
-    from playwright.sync_api import sync_playwright
-
     nb = _explorer_notebook()
     assert nb is not None, "no chapter notebook calls widgets.arm_explorer(...)"
     root = tmp_path / "course"
@@ -195,60 +193,58 @@ def test_arm_explorer_slider_changes_det_j_in_jupyterlab(tmp_path):
         proc = subprocess.Popen(cmd, cwd=root, env=env, stdout=log_file, stderr=subprocess.STDOUT)
     try:
         _wait_for_server(proc, base, token, log)
-        with sync_playwright() as pw:
-            browser = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        context = shared_browser().new_context(viewport={"width": 1400, "height": 1000})
+        try:
+
+            def route(r):
+                if r.request.url.startswith(base + "/"):
+                    r.continue_()
+                else:
+                    blocked.append(r.request.url)
+                    r.abort()
+
+            context.route("**/*", route)
+            page = context.new_page()
+            page.on("pageerror", lambda exc: errors.append(str(exc)))
             try:
-                context = browser.new_context(viewport={"width": 1400, "height": 1000})
-
-                def route(r):
-                    if r.request.url.startswith(base + "/"):
-                        r.continue_()
-                    else:
-                        blocked.append(r.request.url)
-                        r.abort()
-
-                context.route("**/*", route)
-                page = context.new_page()
-                page.on("pageerror", lambda exc: errors.append(str(exc)))
-                try:
-                    page.goto(f"{base}/lab/tree/notebooks/{nb.name}?token={token}")
-                    page.wait_for_selector(".jp-NotebookPanel .jp-Cell", timeout=60_000)
-                    _wait_for_idle_kernel(page)
-                    page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
-                    page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
-                    _wait_for_idle_kernel(page, settle=2.0)  # in case Lab asks for a kernel now
-                    box = page.locator(".jp-OutputArea-output:has(.robocourse-detj)").first
-                    box.wait_for(state="visible", timeout=120_000)
-                    _wait_until_run_all_done(page)
-                    box.scroll_into_view_if_needed()
-                    detj = box.locator(".robocourse-detj").first
-                    before = _settled_text(page, detj)
-                    assert "det" in before, before
-                    handles = box.locator(".widget-slider .noUi-handle")
-                    assert handles.count() >= 2, "the arm explorer has fewer than two joint sliders"
-                    handle = handles.nth(1)  # theta2: det J of the planar arms depends on it
-                    hb = handle.bounding_box()
-                    x, y = hb["x"] + hb["width"] / 2, hb["y"] + hb["height"] / 2
-                    page.mouse.move(x, y)
-                    page.mouse.down()
-                    page.mouse.move(x - 25, y, steps=5)
-                    page.mouse.up()
-                    page.wait_for_function("([e, old]) => e.innerText !== old",
-                                           arg=[detj.element_handle(), before], timeout=30_000)
-                    after = _settled_text(page, detj)
-                    readouts = box.locator(".widget-slider .widget-readout").all_inner_texts()
-                    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-                    box.screenshot(path=str(ARTIFACTS / "arm_explorer_after_drag.png"))
-                    assert "det" in after and after != before, (before, after)
-                    _check_det_against_course_lib(box, readouts, after)
-                    assert errors == [], errors
-                    assert blocked == [], f"JupyterLab tried to reach outside 127.0.0.1: {blocked}"
-                except Exception:
-                    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-                    page.screenshot(path=str(ARTIFACTS / "failure.png"))
-                    raise
-            finally:
-                browser.close()
+                page.goto(f"{base}/lab/tree/notebooks/{nb.name}?token={token}")
+                page.wait_for_selector(".jp-NotebookPanel .jp-Cell", timeout=60_000)
+                _wait_for_idle_kernel(page)
+                page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
+                page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
+                _wait_for_idle_kernel(page, settle=2.0)  # in case Lab asks for a kernel now
+                box = page.locator(".jp-OutputArea-output:has(.robocourse-detj)").first
+                box.wait_for(state="visible", timeout=120_000)
+                _wait_until_run_all_done(page)
+                box.scroll_into_view_if_needed()
+                detj = box.locator(".robocourse-detj").first
+                before = _settled_text(page, detj)
+                assert "det" in before, before
+                handles = box.locator(".widget-slider .noUi-handle")
+                assert handles.count() >= 2, "the arm explorer has fewer than two joint sliders"
+                handle = handles.nth(1)  # theta2: det J of the planar arms depends on it
+                hb = handle.bounding_box()
+                x, y = hb["x"] + hb["width"] / 2, hb["y"] + hb["height"] / 2
+                page.mouse.move(x, y)
+                page.mouse.down()
+                page.mouse.move(x - 25, y, steps=5)
+                page.mouse.up()
+                page.wait_for_function("([e, old]) => e.innerText !== old",
+                                       arg=[detj.element_handle(), before], timeout=30_000)
+                after = _settled_text(page, detj)
+                readouts = box.locator(".widget-slider .widget-readout").all_inner_texts()
+                ARTIFACTS.mkdir(parents=True, exist_ok=True)
+                box.screenshot(path=str(ARTIFACTS / "arm_explorer_after_drag.png"))
+                assert "det" in after and after != before, (before, after)
+                _check_det_against_course_lib(box, readouts, after)
+                assert errors == [], errors
+                assert blocked == [], f"JupyterLab tried to reach outside 127.0.0.1: {blocked}"
+            except Exception:
+                ARTIFACTS.mkdir(parents=True, exist_ok=True)
+                page.screenshot(path=str(ARTIFACTS / "failure.png"))
+                raise
+        finally:
+            context.close()
     finally:
         _stop(proc, base, token)
     assert proc.poll() is not None, "the Jupyter server is still running"

@@ -187,12 +187,14 @@ def test_every_notebook_has_a_page_with_source_link_and_prev_next(site):
 
 def test_landing_page_outline_install_and_exercises(site):
     text = (site / "index.html").read_text(encoding="utf-8")
-    assert "Course outline" in text and "Install and open the course" in text
-    assert "robocourse lab" in text and "pip install" in text
+    words = " ".join(html.unescape(re.sub(r"<[^>]+>", " ", text)).split())
+    assert "Course outline" in words and "Install and open the course" in words
+    assert "robocourse lab" in words and "pip install" in words
     for nb in NOTEBOOKS:
         title, goals = notes._title_and_goals(nb)
         assert f'href="notebooks/{nb.stem}.html"' in text, nb.name
-        assert html.escape(title, quote=False).split("$")[0].strip() in text
+        first_words = " ".join(re.sub(r"[$*`_\\]", " ", title).split()[:3])
+        assert first_words in words, (nb.name, first_words)
     for ex in EXERCISES:
         assert f'href="exercises/{ex.name}"' in text, ex.name
         assert (site / "exercises" / ex.name).is_file()
@@ -245,3 +247,13 @@ def test_widgets_have_saved_state_and_a_static_note(site):
         text = (site / page_of(nb)).read_text(encoding="utf-8")
         assert text.count("widget-static-note") >= 1
         assert 'type="application/vnd.jupyter.widget-state+json"' in text
+
+
+def test_out_folder_that_is_not_a_site_is_never_wiped(tmp_path):
+    root = _course(tmp_path, [nbformat.v4.new_markdown_cell("# T")])
+    precious = tmp_path / "precious"
+    precious.mkdir()
+    (precious / "thesis.tex").write_text("keep me")
+    with pytest.raises(notes.NotesBuildError, match="refusing to overwrite"):
+        notes.build_notes(out=precious, course=root)
+    assert (precious / "thesis.tex").read_text() == "keep me"

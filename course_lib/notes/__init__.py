@@ -19,6 +19,7 @@ import shutil
 import sys
 import tempfile
 import time
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -287,6 +288,33 @@ def _remote_refs(outdir: Path):
     return bad
 
 
+def _run_sphinx(src: Path, outdir: Path, doctrees: Path, strict: bool, quiet: bool):
+    """Run the Sphinx HTML build; returns its warnings, raises NotesBuildError on failure."""
+    from sphinx.application import Sphinx  # imported late: it is slow to import
+
+    warning = io.StringIO()
+    try:
+        with warnings.catch_warnings():
+            # Sphinx 9 deprecation notices from the theme and myst, not about the notes
+            warnings.simplefilter("ignore", DeprecationWarning)
+            warnings.simplefilter("ignore", PendingDeprecationWarning)
+            app = Sphinx(
+                srcdir=str(src), confdir=str(src), outdir=str(outdir),
+                doctreedir=str(doctrees), buildername="html",
+                status=None if quiet else sys.stdout, warning=warning,
+                freshenv=True, warningiserror=strict, keep_going=not strict,
+            )
+            app.build(force_all=True)
+    except Exception as exc:  # sphinx errors, execution errors with --execute
+        raise NotesBuildError(f"Sphinx failed: {exc}\n{warning.getvalue()}") from exc
+    found = [_ANSI_RE.sub("", w) for w in warning.getvalue().splitlines() if w.strip()]
+    if app.statuscode:
+        raise NotesBuildError("Sphinx failed:\n" + "\n".join(found))
+    if strict and found:
+        raise NotesBuildError("Sphinx warnings (strict):\n" + "\n".join(found))
+    return found
+
+
 def build_notes(out=None, course=None, execute=False, strict=False, timeout=120,
                 quiet=True) -> BuildResult:
     """Build the HTML notes; returns a :class:`BuildResult` (``.index`` is the landing page).
@@ -311,8 +339,6 @@ def build_notes(out=None, course=None, execute=False, strict=False, timeout=120,
     for vendored in (REQUIRE_JS, SETUP_JS, WIDGETS_JS):
         if not (STATIC_DIR / vendored).is_file():
             raise NotesBuildError(f"vendored file missing from the package: {STATIC_DIR / vendored}")
-
-    from sphinx.application import Sphinx  # imported late: it is slow to import
 
     with tempfile.TemporaryDirectory(prefix="robocourse-notes-") as tmp:
         src = Path(tmp) / "src"
@@ -342,32 +368,21 @@ def build_notes(out=None, course=None, execute=False, strict=False, timeout=120,
             encoding="utf-8",
         )
         if outdir.exists():
+            if not outdir.is_dir():
+                raise NotesBuildError(f"--out {outdir} is a file, not a folder")
+            if any(outdir.iterdir()) and not (outdir / ".buildinfo").is_file():
+                raise NotesBuildError(
+                    f"--out {outdir} is a non-empty folder that is not an earlier notes build; "
+                    "refusing to overwrite it (choose a new or empty folder)"
+                )
             shutil.rmtree(outdir)
-        status, warning = io.StringIO(), io.StringIO()
-        try:
-            app = Sphinx(
-                srcdir=str(src), confdir=str(src), outdir=str(outdir),
-                doctreedir=str(Path(tmp) / "doctrees"), buildername="html",
-                status=None if quiet else sys.stdout, warning=warning,
-                freshenv=True, warningiserror=strict, keep_going=not strict,
-            )
-            app.build(force_all=True)
-        except Exception as exc:  # sphinx errors, execution errors
-            raise NotesBuildError(
-                f"Sphinx failed: {exc}\n{warning.getvalue()}"
-            ) from exc
-        warnings = [_ANSI_RE.sub("", w) for w in warning.getvalue().splitlines() if w.strip()]
-        if app.statuscode:
-            raise NotesBuildError("Sphinx failed:\n" + "\n".join(warnings))
-        if strict and warnings:
-            raise NotesBuildError("Sphinx warnings (strict):\n" + "\n".join(warnings))
-        del status
+        warnings_text = _run_sphinx(src, outdir, Path(tmp) / "doctrees", strict, quiet)
     remote = _remote_refs(outdir)
     if remote:
         raise NotesBuildError("pages would load from the internet:\n  " + "\n  ".join(remote))
     pages = sorted(str(p.relative_to(outdir)) for p in outdir.rglob("*.html"))
     return BuildResult(index=outdir / "index.html", outdir=outdir, pages=pages,
-                       warnings=warnings, seconds=time.perf_counter() - start)
+                       warnings=warnings_text, seconds=time.perf_counter() - start)
 
 
 # ---------------------------------------------------------------- command line
