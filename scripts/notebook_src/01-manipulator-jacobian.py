@@ -368,8 +368,9 @@ def build():
         the manipulability $\sqrt{\det(JJ^T)}$, and the **velocity ellipse**: all tool velocities
         reachable with joint rates of unit length, $\{J\dot q : \|\dot q\| = 1\}$, drawn at the
         tool point. Where the ellipse collapses to a segment the arm has lost a direction of
-        motion, which is a singularity (section 3.5); the explorer warns when it gets close.
-        Try $\theta_2 \to 0$ on each arm.
+        motion, which is a singularity (notebook 4); the explorer warns when it gets close.
+        Try $\theta_2 \to 0$ on the planar arms (stretched out), and on the elbow arm below
+        $\theta_3 \to 0$, or a pose that puts the wrist centre on the $z_0$ axis.
         """),
         code(r"""
         explorer_3r = widgets.arm_explorer("planar_3r", (0.5, 0.5, 0.1), q0=np.radians([0.0, 116.6, 0.0]))
