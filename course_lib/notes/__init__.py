@@ -306,7 +306,12 @@ def _run_sphinx(src: Path, outdir: Path, doctrees: Path, strict: bool, quiet: bo
             )
             app.build(force_all=True)
     except Exception as exc:  # sphinx errors, execution errors with --execute
-        raise NotesBuildError(f"Sphinx failed: {exc}\n{warning.getvalue()}") from exc
+        detail = f"{type(exc).__name__}: {exc}"
+        cause = exc.__cause__ or exc.__context__
+        if cause is not None:
+            detail += f"\n  caused by {type(cause).__name__}: {str(cause)[-1500:]}"
+        raise NotesBuildError(
+            _ANSI_RE.sub("", f"Sphinx failed: {detail}\n{warning.getvalue()}")) from exc
     found = [_ANSI_RE.sub("", w) for w in warning.getvalue().splitlines() if w.strip()]
     if app.statuscode:
         raise NotesBuildError("Sphinx failed:\n" + "\n".join(found))
@@ -376,7 +381,11 @@ def build_notes(out=None, course=None, execute=False, strict=False, timeout=120,
                     "refusing to overwrite it (choose a new or empty folder)"
                 )
             shutil.rmtree(outdir)
-        warnings_text = _run_sphinx(src, outdir, Path(tmp) / "doctrees", strict, quiet)
+        try:
+            warnings_text = _run_sphinx(src, outdir, Path(tmp) / "doctrees", strict, quiet)
+        except NotesBuildError as exc:  # name the course's files, not the temporary copies
+            raise NotesBuildError(str(exc).replace(str(src), str(root))) from exc.__cause__
+        warnings_text = [w.replace(str(src), str(root)) for w in warnings_text]
     remote = _remote_refs(outdir)
     if remote:
         raise NotesBuildError("pages would load from the internet:\n  " + "\n  ".join(remote))
@@ -392,7 +401,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--course", metavar="DIR", default=None,
                         help="the course folder (default: found from the current directory)")
     parser.add_argument("--execute", action="store_true",
-                        help="re-run every notebook while building (default: use stored outputs)")
+                        help="re-run every notebook while building (default: use the stored, "
+                             "nbval-checked outputs; re-run outputs carry no saved widget state)")
     parser.add_argument("--strict", action="store_true", help="treat Sphinx warnings as errors")
     parser.add_argument("--timeout", type=int, default=120,
                         help="seconds per notebook with --execute (default 120)")
