@@ -186,6 +186,7 @@ def test_resolved_rate_drift_numbers(nbs):
     v = np.array([0.3, 0.0, 0.0])
     lines = lines_after(text, "dt =")
     assert len(lines) == 3
+    ratios = []
     for line in lines:
         dt_ms = float(re.search(r"dt =\s+([\d.]+) ms", line).group(1))
         final_mm = float(re.search(r"final position error ([\d.]+) mm", line).group(1))
@@ -194,6 +195,12 @@ def test_resolved_rate_drift_numbers(nbs):
         x0 = traj.x[0]
         err = np.linalg.norm(traj.x[-1, :2] - (x0[:2] + v[:2] * traj.t[-1]))
         assert abs(err * 1000 - final_mm) <= 6e-5
+        ratios.append(final_mm / dt_ms)
+    # the prose says: error proportional to dt, and feedback about two orders of magnitude lower
+    assert max(ratios) / min(ratios) < 1.1, ratios
+    fb = stdout(cell_with(nbs["05"], "def v_feedback(t, q):"))
+    factor = float(re.search(r"that is (\d+) times smaller", fb).group(1))
+    assert 30 <= factor <= 300, factor
 
 
 def test_damping_table(nbs):
@@ -265,3 +272,57 @@ def test_reductions_checked_against_finite_differences(nbs):
     lines = lines_after(text, "")
     assert len([ln for ln in lines if ln.strip()]) == 6
     assert all(ln.endswith("matches finite differences: True") for ln in lines if ln.strip())
+
+
+# --------------------------------------------------------------------------------------------
+# course_lib.figures (the pictures of notebooks 04-06)
+
+def _units(label):
+    return re.search(r"\((m|rad/s|s|deg)\)", label) is not None
+
+
+def test_figures_label_axes_with_units_and_keep_equal_aspect():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from course_lib import figures
+
+    elbow = cl.robots.elbow(0.4, 0.3)
+    rr = cl.robots.planar_rr(0.5, 0.5)
+    q = np.radians([30.0, 40.0, -70.0])
+    try:
+        fig, ax = figures.arm_3d(elbow, q, mark_point=3, axis_lines=(1,))
+        lims = np.array([ax.get_xlim(), ax.get_ylim(), ax.get_zlim()])
+        spans = np.diff(lims, axis=1).ravel()
+        np.testing.assert_allclose(spans, spans[0])  # a cube: equal scale on x, y, z
+        assert all(_units(lab) for lab in (ax.get_xlabel(), ax.get_ylabel(), ax.get_zlabel()))
+
+        fig, axes = figures.singular_families_3d(elbow, [[0, 0.5, 0]], [[0, 1.2, np.arccos(-0.4 * np.cos(1.2) / 0.3) - 1.2]],
+                                                 spheres=[((0, 0, 0), 0.7)])
+        assert len(axes) == 2
+
+        for make in (lambda: figures.elbow_projection(elbow, q),
+                     lambda: figures.planar_poses(rr, [[0.3, 0.0], [0.3, np.pi]], rings=[1.0]),
+                     lambda: figures.planar_axis_directions(rr, [0.3, 0.5]),
+                     lambda: figures.tracked_paths(rr, np.array([[0.7, 0.0], [1.0, 0.0]]),
+                                                   [np.array([[0.7, 0.0], [0.99, 0.0]])], ["run"])):
+            fig, ax = make()
+            assert ax.get_aspect() == 1.0
+            assert _units(ax.get_xlabel()) and _units(ax.get_ylabel())
+
+        t = np.linspace(0, 1, 5)
+        fig, axes = figures.tracking_runs([t], [np.ones((5, 2))], [np.full(5, 1e-3)], ["run"])
+        assert all(_units(a.get_ylabel()) for a in axes) and _units(axes[1].get_xlabel())
+    finally:
+        plt.close("all")
+
+
+def test_figures_reject_bad_configurations():
+    from course_lib import figures
+
+    with pytest.raises(ValueError):
+        figures.arm_3d(cl.robots.elbow(0.4, 0.3), [0.0, np.nan, 0.0])
+    with pytest.raises(ValueError):
+        figures.planar_poses(cl.robots.planar_rr(0.5, 0.5), [[0.1, 0.2, 0.3]])

@@ -105,7 +105,7 @@ def build():
         """),
         md(r"""
         The error is small but grows along the path, and it shrinks in proportion to
-        $\Delta t$ (divide $\Delta t$ by 4, the error drops by about 4): each Euler step
+        $\Delta t$ (the final error divided by $\Delta t$ is nearly the same on all three lines): each Euler step
         moves along the tangent of a curved joint-space path, and nothing ever pulls the tool
         back onto the line. The remedy is feedback: command the desired velocity **plus** a
         correction proportional to the current pose error,
