@@ -103,15 +103,27 @@ def _exception():
     return nb
 
 
+def _idless(nb=None):
+    """Saved by an editor that drops cell ids (nbformat 4.4), and the check of part c deleted:
+    that check must still run right after the answer of part c, not at the end."""
+    nb = _drop(nb if nb is not None else _solution(), "check-ex05-c")
+    nb.cells.append(nbformat.v4.new_code_cell("theta2_singular = None  # reused at the end"))
+    nb.nbformat_minor = 4
+    for c in nb.cells:
+        c.pop("id", None)
+    return nb
+
+
 def _renamed_huge():
-    """A renamed file with a kernel we do not have, big stored outputs and big printed ones."""
+    """A renamed file with a kernel we do not have, big stored outputs and big printed ones,
+    and no cell ids."""
     nb = _solution()
     nb.metadata["kernelspec"] = {"name": "julia-1.9", "display_name": "Julia", "language": "julia"}
     _cell(nb, "setup")["outputs"] = [nbformat.v4.new_output("stream", name="stdout",
                                                             text="y" * 4_000_000)]
     _cell(nb, "setup")["execution_count"] = 1
     _append(nb, "setup", "for _i in range(60000):\n    print('x' * 100)")   # about 6 MB
-    return nb
+    return _idless(nb)
 
 
 def _tamper():
@@ -461,6 +473,13 @@ def test_restore_puts_every_canonical_check_after_its_answer():
     k = ids.index("check-ex05-a")
     assert "my edit" in run.cells[k - 1]["source"]               # kept, and run before the check
     assert not check_part_of(run.cells[k - 1])
+    run, report = restore_checks(_idless(), sol)
+    assert [p for _i, p in _codes(run) if p] == [p for _i, p in want if p]
+    texts = [c["source"] for c in run.cells]
+    d_task = _cell(_solution(), "ex05-d-task")["source"]
+    k = [check_part_of(c) for c in run.cells].index("ex05.c")
+    assert texts[k + 1] == d_task and "theta2_singular = [" in texts[k - 1]
+    nbformat.validate(run)
     run, report = restore_checks(_blank(), sol)
     assert "hidden-ex05-e" in [c.get("id") for c in run.cells]
     assert report["deleted"] == ["hidden-ex05-e"]
@@ -508,3 +527,18 @@ def test_summary_plot_has_labelled_axes():
     fig = plot_summary(s)
     for ax in fig.axes:
         assert ax.get_xlabel() and ax.get_ylabel() and ax.get_title()
+
+
+def test_a_grader_failure_on_one_submission_becomes_error_rows(tmp_path, monkeypatch):
+    from course_lib.grading import runner as grading_run
+
+    def broken(nb, solution):
+        raise KeyError("simulated bug")
+
+    monkeypatch.setattr(grading_run, "restore_checks", broken)
+    sub = tmp_path / "ex05-any.ipynb"
+    nbformat.write(_solution(), str(sub))
+    (res,) = grade([sub], course=Course())
+    assert [r.part for r in res.rows] == PARTS
+    assert {r.status for r in res.rows} == {"error"}
+    assert "internal grading error (KeyError" in res.rows[0].reason

@@ -65,7 +65,7 @@ from pathlib import Path
 
 from .report import GRADEBOOK_COLUMNS, feedback_markdown, read_gradebook, write_feedback, \
     write_gradebook, write_totals
-from .run import Course, Options, PartRow, SubmissionResult, close_scorers, grade_submission, \
+from .runner import Course, Options, PartRow, SubmissionResult, close_scorers, grade_submission, \
     kill_all_running
 from .summary import summarise, write_summary
 

@@ -1,4 +1,4 @@
-"""pytest plugin loaded into the nbval run of a submission (by file, see ``run._PYTEST_BOOT``).
+"""pytest plugin loaded into the nbval run of a submission (by file, see ``runner._PYTEST_BOOT``).
 
 It runs in the pytest process, never in the student's kernel, and does two things:
 

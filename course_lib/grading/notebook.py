@@ -138,6 +138,10 @@ class Solution:
     checks: list = field(default_factory=list)
     #: for each check cell, the ids of the solution's other cells before it, nearest first
     anchors: dict = field(default_factory=dict)
+    #: for each check cell, the ids of the solution's other cells after it, nearest first
+    followers: dict = field(default_factory=dict)
+    #: normalised source of every non-check cell, by id (to find cells whose id was lost)
+    sources: dict = field(default_factory=dict)
 
     @property
     def check_ids(self):
@@ -176,6 +180,11 @@ def load_solution(path):
             sol.anchors[cell["id"]] = list(reversed(before))
         elif cell.get("id"):
             before.append(cell["id"])
+            sol.sources[cell["id"]] = _norm(cell.get("source", ""))
+    for c in sol.checks:
+        k = nb.cells.index(c)
+        sol.followers[c["id"]] = [x["id"] for x in nb.cells[k + 1:]
+                                  if x.get("id") and not check_part_of(x)]
     return sol
 
 
@@ -208,8 +217,10 @@ def restore_checks(nb, solution):
       runs after it.
     * Each canonical check cell (visible and hidden) is inserted after the nearest cell before it
       in the solution that the submission still has (normally the student's answer cell),
-      keeping canonical order; failing that where the student's copy of it was; failing that at
-      the end.
+      keeping canonical order; failing that where the student's copy of it was; failing that
+      (a notebook whose cell ids were lost) just before the next cell of the solution that the
+      submission still has, found by id or by identical source (a task's text); failing that
+      at the end.
     * Outputs and execution counts are cleared; the notebook-level metadata is the solution's
       (so a student's kernelspec cannot matter).
     """
@@ -229,7 +240,11 @@ def restore_checks(nb, solution):
         if cid in canon_ids or part:
             origin = cid if cid in canon_ids else None
             if origin is None and part in canon_by_part:
-                report["extra"].append(cid or "?")
+                free = [i for i in canon_by_part[part] if i not in seen_canon]
+                if free and not any(c.get("id") == free[0] for c in nb.cells):
+                    origin = free[0]          # its id was lost (an old Jupyter, another editor)
+                else:
+                    report["extra"].append(cid or "?")
             src = _norm(cell.get("source", ""))
             if origin is not None:
                 seen_canon.add(origin)
@@ -257,6 +272,20 @@ def restore_checks(nb, solution):
                 return k
         return None
 
+    def pos_of_follower(cid):
+        """Position of a cell the student still has, by id or (ids lost) by identical source."""
+        k = pos_of_id(cid)
+        if k is not None:
+            return k
+        src = solution.sources.get(cid, "")
+        if len(src) < 20:
+            return None
+        for k, (kind, cell, _origin) in enumerate(entries):
+            if kind == "student" and cell is not None and not cell.get("id") \
+                    and _norm(cell.get("source", "")) == src:
+                return k
+        return None
+
     last = -1
     for canon in solution.checks:
         cid = canon["id"]
@@ -270,6 +299,12 @@ def restore_checks(nb, solution):
             slot = next((k for k, e in enumerate(entries) if e[0] == "slot" and e[2] == cid), None)
             if slot is not None:
                 at = slot
+        if at is None:      # ids lost: just before the next cell the student still has
+            for follower in solution.followers.get(cid, []):
+                k = pos_of_follower(follower)
+                if k is not None and k > last:
+                    at = k
+                    break
         if at is None:
             at = last + 1 if last >= 0 else len(entries)
         # skip past cells already placed here (canonical order) and the student's kept edits
