@@ -232,7 +232,7 @@ def draw_arm(arm, q=None, ax=None, *, dims=None, frames=False, frame_scale=None,
         ax.set_xlim(-reach, reach)
         ax.set_ylim(-reach, reach)
         ax.set_zlim(-reach, reach)
-        ax.set_box_aspect((1, 1, 1))
+        ax.set_box_aspect((1, 1, 1), zoom=0.88)   # a margin so the axis labels are not cut off
         from matplotlib.ticker import MaxNLocator
 
         for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
