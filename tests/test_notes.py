@@ -144,6 +144,24 @@ def test_tagged_math_is_wrapped_like_jupyter_and_anchored():
     assert plain["ids"] == [] and plain.astext() == "\\[x = 1\\]"
 
 
+def test_inline_styles_of_erratum_boxes_give_way_to_the_stylesheet():
+    from docutils import nodes
+    from docutils.utils import new_document
+    from docutils.frontend import get_default_settings
+    from docutils.parsers.rst import Parser
+
+    doc = new_document("t", get_default_settings(Parser))
+    box = nodes.raw("", '<div class="admonition erratum" style="border-left: 6px solid red">\n'
+                    '<p class="admonition-title" style="color: red">Erratum: (3.14)</p>',
+                    format="html")
+    other = nodes.raw("", '<span style="color: blue">x</span>', format="html")
+    doc += [box, other]
+    _ext._unstyle_boxes(doc)
+    assert box.astext() == ('<div class="admonition erratum">\n'
+                            '<p class="admonition-title">Erratum: (3.14)</p>')
+    assert other.astext() == '<span style="color: blue">x</span>'
+
+
 # ---------------------------------------------------------------- robocourse lab
 def test_lab_command_passes_options_through(tmp_path):
     root = _course(tmp_path, [nbformat.v4.new_markdown_cell("# T")])
@@ -229,6 +247,7 @@ def test_erratum_boxes_all_reach_the_pages(site):
         text = (site / page_of(nb)).read_text(encoding="utf-8")
         got = len(re.findall(r'class="(?:admonition erratum|erratum admonition)"', text))
         assert got == wanted, f"{nb.name}: {wanted} erratum boxes in the notebook, {got} on the page"
+        assert not re.search(r'class="admonition erratum"[^>]*style=', text), nb.name
         total += got
     assert total > 0, "no erratum boxes in the notes (errata.md lists several)"
 

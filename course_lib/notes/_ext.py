@@ -9,7 +9,8 @@ What it adds to the pages myst-nb makes from the chapter notebooks:
   to the page;
 * next to every saved widget, a note that the static copy cannot recompute, with a
   link to the notebook;
-* the course stylesheet (erratum boxes, the notes above).
+* the course stylesheet (erratum boxes, the notes above); inline styles that notebooks
+  put on erratum boxes for JupyterLab's sake are dropped in favour of it.
 """
 from __future__ import annotations
 
@@ -111,8 +112,25 @@ def _add_source_links(doctree: nodes.document, nb_file: str) -> None:
         parent.insert(parent.index(holder) + 1, _widget_note(nb_file))
 
 
+_BOX_RE = re.compile(r'class="[^"]*\b(admonition|admonition-title)\b')
+_STYLE_RE = re.compile(r'\s+style="[^"]*"')
+
+
+def _unstyle_boxes(doctree) -> None:
+    """Drop inline ``style`` from admonition divs written as raw HTML in the notebooks.
+
+    Inline styles make an erratum box stand out in JupyterLab (which has no course
+    stylesheet); in the HTML notes the course stylesheet styles the box instead.
+    """
+    for raw in list(doctree.findall(nodes.raw)):
+        text = raw.astext()
+        if raw.get("format") == "html" and _BOX_RE.search(text):
+            raw.children = [nodes.Text(_STYLE_RE.sub("", text))]
+
+
 def on_doctree_read(app, doctree) -> None:
     _fix_math(doctree)
+    _unstyle_boxes(doctree)
     nb_file = _notebook_name(app.env, app.env.docname)
     if nb_file:
         _add_source_links(doctree, nb_file)
