@@ -188,3 +188,28 @@ def test_03_tool_velocity_matches_tool_frame_jacobian():
                   "(3.20) == arm.jacobian(frame='tool')", "0R3 * 3J == 0J:"):
         line = next(ln for ln in text.splitlines() if label in ln)
         assert line.rstrip().endswith("True"), line
+
+
+# ---------------------------------------------------------------------------------------------
+# builders (scripts/notebook_src/NN-name.py) and stored notebooks must not drift apart
+# ---------------------------------------------------------------------------------------------
+
+SRC = ROOT / "scripts" / "notebook_src"
+BUILDERS = sorted(SRC.glob("[0-9]*.py"))
+
+
+@pytest.mark.parametrize("builder", BUILDERS, ids=[b.stem for b in BUILDERS])
+def test_stored_notebook_matches_its_builder(builder, monkeypatch):
+    """A notebook with a builder is generated from it: the stored cells must be the built cells
+    (re-run scripts/execute_notebooks.py --build after editing the builder, never edit the .ipynb)."""
+    import runpy
+
+    stored_path = ROOT / "notebooks" / f"{builder.stem}.ipynb"
+    assert stored_path.exists(), f"{builder.name} has no stored notebook {stored_path.name}"
+    monkeypatch.syspath_prepend(str(SRC))     # builders import their helper module _nb
+    built = runpy.run_path(str(builder))["build"]()
+    stored = _read(stored_path)
+    assert [c.cell_type for c in stored.cells] == [c.cell_type for c in built.cells], \
+        f"{stored_path.name}: cells differ from {builder.name}; rebuild with --build"
+    for i, (s, b) in enumerate(zip(stored.cells, built.cells)):
+        assert s.source == b.source, f"{stored_path.name} cell {i} differs from {builder.name}; rebuild"
