@@ -201,6 +201,11 @@ def validate(nb, name="notebook"):
     for part in parts_for(ex):
         if part.id not in seen:
             problems.append(f"{name}: part {part.id} has no check cell")
+    order = [c["part"] for c in check_cells(nb) if c["part"] in PARTS]
+    if order == [p.id for p in parts_for(ex)] or len(order) != len(parts_for(ex)):
+        pass
+    else:
+        problems.append(f"{name}: check cells are not in the order of the parts")
     ids = [c.get("id") for c in nb.cells]
     if None in ids or len(set(ids)) != len(ids):
         problems.append(f"{name}: every cell needs a unique id")

@@ -603,3 +603,17 @@ def test_hint_pen_offset():
     _mistake("ex01.e", j3r()[[0, 1, 5], :], "offset ignored", "row 1 (v_x)")
     r = _mistake("ex01.e", J.subs(b, 0).subs(a3, a3 + b), "offset along the wrong axis")
     assert r.points == 0.5           # the ω_z row is right
+
+
+def test_progress_summarises_this_sessions_checks(capsys, monkeypatch):
+    monkeypatch.delenv("ROBOCOURSE_ANSWERS_DIR", raising=False)
+    monkeypatch.delenv("ROBOCOURSE_CHECKS_RAISE", raising=False)
+    monkeypatch.setattr(checks._core, "LAST_RESULTS", {})
+    check("ex05.c", lambda: [0, np.pi])
+    check("ex05.a", lambda: rr_J().T)
+    p = checks.progress("ex05")
+    assert p.points == 1.0 and p.max_visible == sum(x.points for x in parts_for("ex05") if not x.hidden)
+    text = str(p)
+    assert "ex05.c" in text and "pass" in text and "checked at grading" in text
+    assert "not checked yet" in text and "fail" in text
+    assert "✓" in p._repr_html_()

@@ -32,13 +32,14 @@ the exercise's total, and its feedback never states the expected answer.
 from __future__ import annotations
 
 from . import exercises as _exercises  # noqa: F401  (registers the parts)
-from ._core import NOT_ATTEMPTED, PARTS, CheckResult, Part, check, is_blank, parts_for, score
+from ._core import (NOT_ATTEMPTED, PARTS, CheckResult, Part, Progress, check, is_blank, parts_for,
+                    progress, score)
 from ._serial import AnswerError, Unsupported, dump_answer, load_answer
 from .exercises import DATA, EXERCISES
 
 __all__ = ["PARTS", "Part", "CheckResult", "parts_for", "score", "check", "dump_answer",
            "load_answer", "is_blank", "NOT_ATTEMPTED", "EXERCISES", "DATA", "AnswerError",
-           "Unsupported", "max_points"]
+           "Unsupported", "max_points", "progress", "Progress"]
 
 
 def max_points(exercise_id, include_hidden=True):

@@ -13,7 +13,7 @@ import sympy as sp
 from ._serial import AnswerError, Unsupported, dump_answer
 
 __all__ = ["Part", "CheckResult", "PARTS", "register", "parts_for", "score", "check",
-           "NOT_ATTEMPTED", "is_blank"]
+           "NOT_ATTEMPTED", "is_blank", "progress", "Progress", "LAST_RESULTS"]
 
 NOT_ATTEMPTED = "Not attempted yet: replace the placeholder with your answer and run the cell again."
 PLACEHOLDER = "YOUR ANSWER HERE"
@@ -48,6 +48,8 @@ class Part:
 
 
 PARTS: dict = {}
+#: the latest result of each check run in this session (for :func:`progress`)
+LAST_RESULTS: dict = {}
 
 
 def register(part):
@@ -251,6 +253,7 @@ def check(part_id, answer_or_thunk):
         except Exception as exc:  # noqa: BLE001
             print(f"(could not save the answer for grading: {type(exc).__name__})")
     result = score(part_id, answer)
+    LAST_RESULTS[result.part] = result
     if _in_kernel():
         from IPython.display import display
         display(result)
@@ -260,3 +263,57 @@ def check(part_id, answer_or_thunk):
         raise AssertionError(f"{result.part}: {result.status}, {result.points:g}/{result.max_points:g} "
                              f"points. {result.message}")
     return None
+
+
+class Progress:
+    """A table of the checks run so far for one exercise (shown by :func:`progress`)."""
+
+    def __init__(self, exercise_id):
+        self.exercise = exercise_id
+        self.rows = []
+        for p in parts_for(exercise_id):
+            r = LAST_RESULTS.get(p.id)
+            if p.hidden:
+                state, pts = "checked at grading", None
+            elif r is None:
+                state, pts = "not checked yet", 0.0
+            else:
+                state, pts = r.status.replace("_", " "), r.points
+            self.rows.append((p.id, p.title, state, pts, float(p.points)))
+
+    @property
+    def points(self):
+        return float(sum(r[3] or 0.0 for r in self.rows))
+
+    @property
+    def max_visible(self):
+        return float(sum(r[4] for r in self.rows if r[3] is not None))
+
+    def __str__(self):
+        lines = [f"{self.exercise}: {self.points:g} of {self.max_visible:g} points from the visible "
+                 "checks so far"]
+        for pid, title, state, pts, mx in self.rows:
+            got = "" if pts is None else f"{pts:g}/{mx:g}"
+            lines.append(f"  {pid:8s} {title[:48]:48s} {state:20s} {got}")
+        return "\n".join(lines)
+
+    __repr__ = __str__
+
+    def _repr_html_(self):
+        marks = {"pass": "✓", "fail": "✗", "not attempted": "○", "not checked yet": "○",
+                 "checked at grading": "…"}
+        body = "".join(
+            f"<tr><td>{marks.get(st, '')}</td><td>{html.escape(pid)}</td><td>{html.escape(t)}</td>"
+            f"<td>{html.escape(st)}</td><td style='text-align:right'>"
+            f"{'' if pts is None else f'{pts:g} / {mx:g}'}</td></tr>"
+            for pid, t, st, pts, mx in self.rows)
+        return (f"<div class='robocourse-progress' style='font-family:sans-serif;font-size:14px'>"
+                f"<b>{html.escape(self.exercise)}: {self.points:g} of {self.max_visible:g} points "
+                f"from the visible checks so far</b><table><thead><tr><th></th><th>part</th>"
+                f"<th>what</th><th>status</th><th>points</th></tr></thead><tbody>{body}</tbody>"
+                f"</table></div>")
+
+
+def progress(exercise_id):
+    """Summary of this session's checks for an exercise (re-run the check cells first)."""
+    return Progress(exercise_id)
