@@ -400,6 +400,9 @@ def build():
         blocks = cl.wrist_decoupling(s6)
         print("wrist centre = origin of frame", arm6_sym.wrist_centre)
         print("J12 is the zero matrix:", blocks["J12"] == sp.zeros(3, 3))
+        z = [s6.z(i) for i in range(6)]
+        print("J21 == [z0 z1 z2]:", sp.simplify(blocks["J21"] - sp.Matrix.hstack(*z[:3])) == sp.zeros(3, 3))
+        print("J22 == [z3 z4 z5]:", sp.simplify(blocks["J22"] - sp.Matrix.hstack(*z[3:])) == sp.zeros(3, 3))
         display(cl.show(blocks["J22"], lhs=r"J_{22} = [z_3\ z_4\ z_5]"))
         display(cl.show(blocks["det_J22"], lhs=r"\det J_{22}"))
         display(cl.show(blocks["det_J11"], lhs=r"\det J_{11}"))

@@ -312,11 +312,11 @@ def build():
             return arm6.ikine(T_goal, q0=q6)
 
         def per_call(f, number):
-            return min(timeit.repeat(f, number=number, repeat=5)) / number
+            return min(timeit.repeat(f, number=number, repeat=3)) / number
 
-        cost = {"6-DOF: J(q) + np.linalg.solve": per_call(cycle_solve, 200),
-                "6-DOF: J(q) + cl.joint_velocities": per_call(cycle_checked, 200),
-                "RR: closed-form inverse (3.27)": per_call(cycle_closed_form, 2000),
+        cost = {"6-DOF: J(q) + np.linalg.solve": per_call(cycle_solve, 100),
+                "6-DOF: J(q) + cl.joint_velocities": per_call(cycle_checked, 100),
+                "RR: closed-form inverse (3.27)": per_call(cycle_closed_form, 500),
                 "6-DOF: one numerical IK solve": per_call(ik_solve, 5)}
         for name, sec in cost.items():
             print(f"{name:36s} {sec * 1e6:10.1f} us")
