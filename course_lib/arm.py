@@ -480,6 +480,9 @@ class SymbolicArm:
             else:
                 symbols.append(sp.Symbol(f"theta{i}" if r.joint == "R" else f"d{i}"))
         self.q = tuple(symbols)
+        from .singularities import register_prismatic
+
+        register_prismatic(s for s, r in zip(self.q, arm.rows) if r.joint == "P")
 
     # delegate descriptions
     n = property(lambda self: self.arm.n)

@@ -35,6 +35,11 @@ def is_joint_symbol(s, joints=None):
 _PRISMATIC_NAMES: set = set()
 
 
+def register_prismatic(symbols):
+    """Remember prismatic joint symbols, so det_factors counts their zeros as configurations."""
+    _PRISMATIC_NAMES.update(s.name for s in symbols)
+
+
 def _joint_set(joints):
     if joints is None:
         return None
