@@ -373,6 +373,28 @@ def build():
         $\theta_3 \to 0$, or a pose that puts the wrist centre on the $z_0$ axis.
         """),
         code(r"""
+        rr = cl.robots.planar_rr(0.5, 0.5)
+        fig, ax = plt.subplots(figsize=(6, 4.6))
+        for k, deg in enumerate((120.0, 90.0, 60.0, 30.0, 8.0)):
+            q_k = np.radians([10.0, deg])
+            colour = plotting.LINE_CYCLE[k]
+            plotting.draw_arm(rr, q_k, ax=ax, color=colour, alpha=0.9, linewidth=2.0, joint_size=6,
+                              label=rf"$\theta_2 = {deg:.0f}^\circ$")
+            tip = rr.fkine(q_k)[:2, 3]
+            plotting.draw_velocity_ellipse(rr.jacobian(q_k), tip, ax=ax, scale=0.3, color=colour, label=None)
+        ax.set_xlim(-0.6, 1.25)
+        ax.set_ylim(-0.35, 1.0)
+        ax.legend(fontsize=8, loc="upper left")
+        ax.set_title(r"RR arm ($a_1 = a_2 = 0.5$ m): velocity ellipses, $\|\dot q\| = 1$ rad/s, drawn x0.3")
+        plt.show()
+        """),
+        md(r"""
+        **Figure 1.2.** The RR arm at $\theta_1 = 10^\circ$ and five elbow angles, each with its
+        velocity ellipse at the tool. As the arm straightens ($\theta_2 \to 0$) the ellipse
+        flattens into a segment across the arm: the tool can still move sideways, but no choice
+        of joint rates moves it along the arm.
+        """),
+        code(r"""
         explorer_3r = widgets.arm_explorer("planar_3r", (0.5, 0.5, 0.1), q0=np.radians([0.0, 116.6, 0.0]))
         explorer_3r
         """, ignore_output=True),
