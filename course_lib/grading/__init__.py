@@ -156,15 +156,20 @@ def grade(paths, out=None, *, course=None, options=None, workers=1, feedback=Non
                 results[k] = grade_submission(f, name, course, options)
                 report(k, results[k], k + 1)
         else:
-            with ThreadPoolExecutor(max_workers=workers) as pool:
+            pool = ThreadPoolExecutor(max_workers=workers)
+            try:
                 futures = {pool.submit(grade_submission, f, name, course, options): k
                            for k, (f, name) in enumerate(subs)}
                 for done, fut in enumerate(as_completed(futures), 1):
                     k = futures[fut]
                     results[k] = fut.result()
                     report(k, results[k], done)
+            except BaseException:
+                pool.shutdown(wait=False, cancel_futures=True)   # queued ones never start
+                raise
+            pool.shutdown(wait=True)
     except KeyboardInterrupt:
-        kill_all_running()
+        kill_all_running()          # the running ones end at once (their rows are dropped)
         raise
     finally:
         close_scorers()
