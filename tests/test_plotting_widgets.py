@@ -280,3 +280,13 @@ def test_widgets_run_headless_in_a_notebook_executed_by_nbclient(tmp_path):
     det_models = [m for m in state.values()
                   if "robocourse-detj" in m["state"].get("_dom_classes", [])]
     assert det_models and "det J = -0.1250" in json.dumps([m["state"]["value"] for m in det_models])
+
+
+def test_arm_explorer_handles_a_prismatic_joint():
+    ex = widgets.arm_explorer("rrp_spherical", render=False)
+    assert [s.description for s in ex.sliders][-1] == "d3 (m)"       # metres, not degrees
+    for q in ([0.3, 0.5, 0.4], [-1.0, 2.0, 0.8]):
+        ex.update(q)
+        expected = -q[2] ** 2 * np.sin(q[1])                         # errata: det = -d3^2 S2
+        assert float(ex.det_text.split("=")[1]) == pytest.approx(expected, abs=6e-5)
+        assert ex.sliders[2].value == pytest.approx(q[2])
