@@ -3,7 +3,8 @@
 Usage::
 
     robocourse grade submissions/ --out gradebook.csv [--timeout 300] [--cell-timeout 60]
-                     [--workers 2] [--feedback DIR] [--summary DIR] [--course DIR]
+                     [--memory-limit 4096] [--workers 2] [--feedback DIR] [--summary DIR]
+                     [--course DIR]
 
 ``PATH...`` are notebooks or folders (searched recursively for ``*.ipynb``). For each
 submission the grader
