@@ -199,7 +199,7 @@ def build():
         display(cl.show(det_rpr, lhs=r"\det J"))
         print("singular when one of these is zero:", joint_factors(det_rpr, s_rpr.q))
         rpr_num = rpr.subs(a3=0.2)
-        fig, ax = figures.planar_axis_directions(rpr_num, np.array([np.radians(-30.0), 0.45, np.radians(80.0)]),
+        fig, ax = figures.planar_axis_directions(rpr_num, np.array([np.radians(-120.0), 0.45, np.radians(-70.0)]),
                                                  title="planar RPR arm: the slide has $t_2 = 0$")
         plt.show()
         """),
