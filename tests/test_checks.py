@@ -617,3 +617,17 @@ def test_progress_summarises_this_sessions_checks(capsys, monkeypatch):
     assert "ex05.c" in text and "pass" in text and "checked at grading" in text
     assert "not checked yet" in text and "fail" in text
     assert "✓" in p._repr_html_()
+
+
+def test_functions_of_time_stand_for_joint_symbols():
+    t = sp.Symbol("t")
+    th = [sp.Function(f"theta{i}")(t) for i in (1, 2, 3)]
+    J = j3r(th)
+    assert score("ex01.b", J).status == "pass"
+
+
+def test_exercise_data_is_read_only():
+    with pytest.raises(TypeError):
+        checks.DATA["ex05"]["a"] = (1.0, 1.0)
+    with pytest.raises(TypeError):
+        checks.DATA["ex03"]["candidates"]["A"] = (0.0, 0.0)

@@ -207,11 +207,16 @@ def to_value(answer, joint_vars=(), known=None):
     items = [_to_sym(x) for x in _flatten(answer)]
     if len(items) != size:
         raise AnswerProblem("could not read the shape of your answer", "wrong shape")
+    # functions of time (theta1(t), as from dynamicsymbols) stand for the symbol of that name
+    undef = set()
+    for e in items:
+        undef |= e.atoms(sp.core.function.AppliedUndef)
+    if undef:
+        items = [e.xreplace({f: sp.Symbol(f.func.__name__) for f in undef}) for e in items]
     # rename symbols to canonical names (match by name, drop assumptions)
     syms = set()
     for e in items:
         syms |= e.free_symbols
-        syms |= {f for f in e.atoms(sp.core.function.AppliedUndef)}
     rename = {}
     unknown = []
     for s in syms:

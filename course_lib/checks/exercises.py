@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from types import MappingProxyType
 
 import numpy as np
 import sympy as sp
@@ -67,6 +68,15 @@ DATA = {
              "q_near_deg": (25.0, 2.0), "damping": 0.05},
     "ex09": {"rrp_q": (-35.0, 50.0, 0.6)},
 }
+
+
+def _freeze(x):
+    if isinstance(x, dict):
+        return MappingProxyType({k: _freeze(v) for k, v in x.items()})
+    return x
+
+
+DATA = _freeze(DATA)   # read-only: a notebook cannot change the numbers its checks use
 
 
 def ex06_theta2_C(a2v, a3v, th3):
