@@ -191,7 +191,7 @@ def score(part_id, answer):
         tags = [str(t) for t in outcome.mistakes]
         if part.hidden:
             message = ("Hidden check passed." if outcome.passed else
-                       "Hidden check: not correct yet (details are shown after grading).")
+                       "Hidden check: not correct yet (only the result is shown).")
         else:
             lines = list(outcome.lines)
             if not outcome.passed and points > 0:
