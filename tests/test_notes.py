@@ -276,3 +276,9 @@ def test_out_folder_that_is_not_a_site_is_never_wiped(tmp_path):
     with pytest.raises(notes.NotesBuildError, match="refusing to overwrite"):
         notes.build_notes(out=precious, course=root)
     assert (precious / "thesis.tex").read_text() == "keep me"
+
+
+def test_build_is_free_of_sphinx_warnings(site):
+    """Broken links between notebooks, bad headings, unknown outputs: all show up here."""
+    report = json.loads((site / ".robocourse-built").read_text())
+    assert report["warnings"] == [], "\n".join(report["warnings"])
