@@ -80,6 +80,7 @@ def _partial():
     nb = _solution()
     _append(nb, "ex05-c-answer", "theta2_singular = [0.0]")          # half the set: 0.5 of 1
     _append(nb, "ex05-d-answer", "rates = rates.T")                   # transposed: 0 of 2
+    _append(nb, "ex05-e-answer", "w = 2 * w")                         # hidden part wrong
     return nb
 
 
@@ -302,8 +303,9 @@ def test_partial_answers_get_partial_points(graded):
     assert rows["ex05.c"]["points"] == 0.5 and rows["ex05.c"]["status"] == "fail"
     assert "missing value" in rows["ex05.c"]["mistakes"]
     assert rows["ex05.d"]["points"] == 0.0 and "transposed" in rows["ex05.d"]["mistakes"]
-    assert all(rows[p]["status"] == "pass" for p in ("ex05.a", "ex05.b", "ex05.e"))
-    assert _total(graded, "carol/ex05-partial.ipynb") == 5.5
+    assert all(rows[p]["status"] == "pass" for p in ("ex05.a", "ex05.b"))
+    assert (rows["ex05.e"]["status"], rows["ex05.e"]["points"]) == ("fail", 0.0)
+    assert _total(graded, "carol/ex05-partial.ipynb") == 4.5
     with open(graded.out, encoding="utf-8") as fh:
         assert ",0.5,1.0,fail," in fh.read()                       # plain numbers in the file
 
@@ -388,13 +390,18 @@ def test_progress_is_shown_on_stderr(graded):
 def test_feedback_per_submission_never_reveals_hidden_checks(graded):
     files = sorted(graded.feedback.rglob("*.md"))
     assert len(files) == len({r["submission"] for r in graded.rows})
+    from course_lib.checks import score
+
     hidden_src = _cell(_solution(), "hidden-ex05-e")["source"]
+    hidden_msg = score("ex05.e", 0.0).message                   # what the check says to a fail
+    assert hidden_msg
     for f in files:
         text = f.read_text(encoding="utf-8")
         assert hidden_src not in text and "lambda: w" not in text
-        assert "Hidden check: not correct yet" not in text       # the check's own message
+        assert hidden_msg not in text
     partial = (graded.feedback / "carol" / "ex05-partial.ipynb.md").read_text(encoding="utf-8")
-    assert "5.5 / 8.0" in partial and "ex05.e (hidden check)" in partial
+    assert "4.5 / 8.0" in partial
+    assert "| ex05.e (hidden check) | 0.0 / 1.0 | not passed |" in partial
     assert "transposed" in partial.lower()                      # visible parts get the hints
     death = (graded.feedback / "erin" / "ex05-death.ipynb.md").read_text(encoding="utf-8")
     assert "kernel died" in death
@@ -417,7 +424,7 @@ def test_class_summary_counts_scores_and_mistakes(graded):
     with open(graded.summary / "totals.csv", newline="", encoding="utf-8") as fh:
         totals = {r["submission"]: r for r in csv.DictReader(fh)}
     assert (totals["carol/ex05-partial.ipynb"]["points"], totals["alice/ex05-solved.ipynb"]
-            ["parts_passed"]) == ("5.5", "5")
+            ["parts_passed"]) == ("4.5", "5")
     assert totals["erin/ex05-death.ipynb"]["problems"] == "2"
 
 
