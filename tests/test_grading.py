@@ -549,3 +549,33 @@ def test_a_grader_failure_on_one_submission_becomes_error_rows(tmp_path, monkeyp
     assert [r.part for r in res.rows] == PARTS
     assert {r.status for r in res.rows} == {"error"}
     assert "internal grading error (KeyError" in res.rows[0].reason
+
+
+def test_scorer_survives_a_slow_or_crashing_checker(tmp_path):
+    from course_lib.grading.runner import close_scorers, score_answers
+
+    (tmp_path / "slowchecks.py").write_text(
+        "import os, time, types\n"
+        "def load_answer(path):\n"
+        "    return open(path).read()\n"
+        "def score(part, answer):\n"
+        "    if answer == 'slow':\n"
+        "        time.sleep(60)\n"
+        "    if answer == 'crash':\n"
+        "        os._exit(7)\n"
+        "    return types.SimpleNamespace(points=1.0, max_points=1.0, status='pass',\n"
+        "                                 message='ok', mistakes=[])\n", encoding="utf-8")
+    pairs = []
+    for part, text in [("x.a", "fine"), ("x.b", "slow"), ("x.c", "fine"), ("x.d", "crash"),
+                       ("x.e", "fine")]:
+        (tmp_path / f"{part}.json").write_text(text, encoding="utf-8")
+        pairs.append((part, tmp_path / f"{part}.json"))
+    course = types.SimpleNamespace(checks_module="slowchecks",
+                                   path_entries=lambda: [str(tmp_path)])
+    try:
+        got = score_answers(pairs, course, Options(score_timeout=3))
+    finally:
+        close_scorers()
+    assert [got[p].get("status") for p in ("x.a", "x.c", "x.e")] == ["pass"] * 3
+    assert "longer than 3 s" in got["x.b"]["error"]
+    assert "crashed" in got["x.d"]["error"]
