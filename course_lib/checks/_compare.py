@@ -444,6 +444,9 @@ class SetCheck:
                 items = list(answer) if not isinstance(answer, np.ndarray) else answer.reshape(-1).tolist()
             else:
                 items = [answer]
+            if len(items) > 100:
+                raise AnswerProblem(f"your list has {len(items)} values, far more than this part "
+                                    "asks for", "wrong shape")
             vals = []
             for x in items:
                 v = to_value(x, known=set())
