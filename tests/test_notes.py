@@ -201,6 +201,7 @@ def test_every_notebook_has_a_page_with_source_link_and_prev_next(site):
         assert (site / "notebooks" / nb.name).is_file()
         assert 'class="prev-next-area"' in text
         assert f"_sources/notebooks/{nb.name}" in text  # the theme's download button
+        assert "NBVAL_" not in text, f"{nb.name}: nbval markers shown on the page"
 
 
 def test_landing_page_outline_install_and_exercises(site):

@@ -9,6 +9,7 @@ What it adds to the pages myst-nb makes from the chapter notebooks:
   to the page;
 * next to every saved widget, a note that the static copy cannot recompute, with a
   link to the notebook;
+* ``# NBVAL_...`` marker lines are left out of the code shown on the pages;
 * the course stylesheet (erratum boxes, the notes above); inline styles that notebooks
   put on erratum boxes for JupyterLab's sake are dropped in favour of it.
 """
@@ -128,9 +129,24 @@ def _unstyle_boxes(doctree) -> None:
             raw.children = [nodes.Text(_STYLE_RE.sub("", text))]
 
 
+_NBVAL_LINE = re.compile(r"^[ \t]*#[ \t]*NBVAL_[A-Z_]+[ \t]*\n?", re.M)
+
+
+def _hide_nbval_markers(doctree) -> None:
+    """Drop ``# NBVAL_...`` marker lines (test plumbing) from the code shown on the pages."""
+    for block in list(doctree.findall(nodes.literal_block)):
+        parent = block.parent
+        if parent is None or "cell_input" not in parent.get("classes", []):
+            continue
+        text = block.astext()
+        if "NBVAL_" in text:
+            block.children = [nodes.Text(_NBVAL_LINE.sub("", text))]
+
+
 def on_doctree_read(app, doctree) -> None:
     _fix_math(doctree)
     _unstyle_boxes(doctree)
+    _hide_nbval_markers(doctree)
     nb_file = _notebook_name(app.env, app.env.docname)
     if nb_file:
         _add_source_links(doctree, nb_file)
