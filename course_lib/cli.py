@@ -24,9 +24,11 @@ SUBCOMMANDS = {
 }
 
 
-def _available():
+def _available(only=None):
     found = {}
     for name, (module, help_text) in SUBCOMMANDS.items():
+        if only is not None and name != only:
+            continue
         try:
             mod = importlib.import_module(module)
         except ModuleNotFoundError as exc:
@@ -53,7 +55,11 @@ def build_parser(available=None):
 
 
 def main(argv=None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    # import only the module of the subcommand asked for (each pulls in its own dependencies)
+    first = argv[0] if argv and argv[0] in SUBCOMMANDS else None
+    available = _available(first) if first else None
+    parser = build_parser(available if available else None)
     args = parser.parse_args(argv)
     if not getattr(args, "_run", None):
         parser.print_help()
