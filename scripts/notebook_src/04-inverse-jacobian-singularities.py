@@ -489,7 +489,7 @@ def build():
         ### The wrist singularity, drawn
 
         At $\theta_5 = 0$ the axes $z_3$ and $z_5$ lie on one line (green, dashed): turning
-        joint 4 one way and joint 6 the other leaves the tool where it is.
+        joint 4 one way and joint 6 the other by the same angle leaves the tool's pose unchanged.
         """),
         code(r"""
         q_wrist = np.radians([30.0, 50.0, -80.0, 40.0, 0.0, 20.0])
@@ -591,7 +591,7 @@ def build():
         radius $|a_2 - a_3|$: boundary singularities (when $a_2 \neq a_3$, as in Example 3.4).
 
         **(3.36)** has a geometric meaning. Look at the arm in the plane of links 2 and 3
-        (Figure 3.6): the horizontal distance of the wrist centre from the $z_0$ axis is
+        (Figure 3.6): the signed horizontal distance of the wrist centre from the $z_0$ axis is
         $r = a_2 C_2 + a_3 C_{23}$. Indeed:
         """),
         code(r"""

@@ -105,9 +105,9 @@ def build():
         """),
         md(r"""
         The error is small but grows along the path, and it shrinks in proportion to
-        $\Delta t$ (the final error divided by $\Delta t$ is nearly the same on all three lines): each Euler step
-        moves along the tangent of a curved joint-space path, and nothing ever pulls the tool
-        back onto the line. The remedy is feedback: command the desired velocity **plus** a
+        $\Delta t$ (the final error divided by $\Delta t$ is nearly the same on all three
+        lines): each Euler step moves along the tangent of a curved joint-space path, and
+        nothing ever pulls the tool back onto the line. The remedy is feedback: command the desired velocity **plus** a
         correction proportional to the current pose error,
         $\dot{\mathbf x}_{cmd} = \dot{\mathbf x}_d + K\,(\mathbf x_d(t) - \mathbf x(q))$.
         `cl.resolved_rate` accepts a velocity function $v(t, q)$ for this:
@@ -195,8 +195,9 @@ def build():
 
         Now drive the RR arm of Example 3.4 ($a_1 = a_2 = 0.5$ m) from
         $\theta = (45^\circ, -90^\circ)$ along the $x_0$ axis at $v_x = 1$ m/s. After
-        $(a_1 + a_2 - \sqrt2/2)/v_x$ seconds (printed below) the desired point is at full stretch, and after that
-        it is out of reach. Plain resolved rate follows (3.24) wherever it leads. Damped least squares,
+        $(a_1 + a_2 - \sqrt2/2)/v_x$ seconds (printed below) the desired point is at full
+        stretch, and after that it is out of reach. Plain resolved rate follows (3.24)
+        wherever it leads. Damped least squares,
         $\dot q = J^T(JJ^T + \lambda^2 I)^{-1}\dot{\mathbf x}_d$, keeps the joint speeds bounded
         by giving up some tracking.
         """),
@@ -235,8 +236,8 @@ def build():
         speeds, until one Euler step carries $\theta_2$ across zero (the last step printed
         above). The arm has jumped from one elbow branch to the other, $\det J$ has changed sign
         between two ticks, and `cl.resolved_rate` stops with `cl.SingularityError`: no joint
-        velocity can do what is asked. A controller has to do something else here, and damping is the
-        usual choice:
+        velocity can do what is asked. A controller has to do something else here, and damping
+        is the usual choice:
         """),
         code(r"""
         rr_runs = {"no damping (until it stops)": undamped}
@@ -334,10 +335,11 @@ def build():
         On the machine that built these notes, a full resolved-rate cycle for six joints fits
         well within a millisecond in plain Python and numpy (compiled code would be faster
         still); your numbers, printed above, will differ. The extra checks of
-        `cl.joint_velocities` (an SVD for the condition number) cost more than the solve itself. The chapter's worry dates from the processors of its time; today the cost
-        that matters is elsewhere. The numerical inverse kinematics is the expensive part
-        of integrate-then-IK (compare the lines above), and near a singularity the real
-        limit is not computing time but the joint speeds the inverse demands (Section 3).
+        `cl.joint_velocities` (an SVD for the condition number) cost more than the solve
+        itself. The chapter's worry dates from the processors of its time; today the cost that
+        matters is elsewhere. The numerical inverse kinematics is the expensive part of
+        integrate-then-IK (compare the lines above), and near a singularity the real limit is
+        not computing time but the joint speeds the inverse demands (Section 3).
 
         ## 5. The second alternative: differentiate the inverse kinematics
 
@@ -379,11 +381,12 @@ def build():
           kinematics each tick. It does not drift, but needs an IK solver that is fast and
           stays on one branch (closed form for the 3R arm; warm-started numerical IK otherwise).
         - Near a **singularity** undamped resolved rate demands unbounded joint speeds and has
-          to stop where $\det J$ changes sign. **Damped least squares** bounds the speeds and trades them for tracking error,
-          more so the larger $\lambda$.
-        - One resolved-rate cycle for six joints costs far less than a millisecond on a
+          to stop where $\det J$ changes sign. **Damped least squares** bounds the speeds and
+          trades them for tracking error, more so the larger $\lambda$.
+        - One resolved-rate cycle for six joints fits well within a millisecond on a
           present-day computer (measured above; machine-dependent), so the chapter's concern
-          about computing $J^{-1}$ in time is a historical one; the numerical IK cycle costs more.
+          about computing $J^{-1}$ in time is a historical one; the numerical IK cycle costs
+          more.
         - Differentiating a closed-form inverse kinematics gives $J^{-1}$ again; it adds
           nothing where (3.24) works and fails at the same singularities.
         - Next: [Part 6](06-two-three-dof-jacobians.ipynb), Jacobians of arms with two or three

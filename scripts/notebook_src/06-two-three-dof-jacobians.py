@@ -323,8 +323,8 @@ def build():
           prismatic joint.
         - The dropped rows are zero for planar arms, but not for spatial 3-DOF arms, whose
           orientation changes without being controllable.
-        - The reduced Jacobian is square, so its determinant gives the singularities: $a_1 a_2
-          S_2$ for the RR arm and for the SCARA, $-d_3^2 S_2$ for the RRP arm (singular at
+        - The reduced Jacobian is square, so its determinant gives the singularities:
+          $a_1 a_2 S_2$ for the RR arm and for the SCARA, $-d_3^2 S_2$ for the RRP arm (singular at
           $\theta_2 = 0, 180^\circ$ and at $d_3 = 0$), $-d_2$ for the planar RPR arm.
         """),
     ]
