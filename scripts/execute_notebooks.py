@@ -80,6 +80,13 @@ def execute(path: Path, timeout: int) -> float:
     return elapsed
 
 
+def _rel(path: Path) -> str:
+    try:
+        return str(path.relative_to(ROOT))
+    except ValueError:  # a notebook outside the repository
+        return str(path)
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("notebooks", nargs="*", type=Path, help="notebooks to execute in place")
@@ -98,26 +105,34 @@ def main(argv=None) -> int:
     if not paths:
         p.error("no notebooks given (name them, or use --all)")
 
-    os.environ["MPLBACKEND"] = "Agg"
+    saved_env = dict(os.environ)
+    os.environ["MPLBACKEND"] = "Agg"          # the kernel inherits these
     os.environ["PYTHONHASHSEED"] = "0"
     os.environ.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")
+    try:
+        return _run(paths, args)
+    finally:
+        os.environ.clear()
+        os.environ.update(saved_env)
 
+
+def _run(paths, args) -> int:
     status, times = 0, {}
     for path in paths:
         path = path.resolve()
         if args.build and build(path):
-            print(f"built    {path.relative_to(ROOT)}")
+            print(f"built    {_rel(path)}")
         try:
             t = execute(path, args.timeout)
         except Exception as exc:  # report and go on with the others
-            print(f"FAILED   {path.relative_to(ROOT)}: {type(exc).__name__}: {exc}"[:2000], file=sys.stderr)
+            print(f"FAILED   {_rel(path)}: {type(exc).__name__}: {exc}"[:2000], file=sys.stderr)
             status = 1
             continue
         times[path.name] = round(t, 2)
         flag = "" if t <= args.budget else f"  (over the {args.budget:g} s budget)"
         if flag:
             status = 1
-        print(f"executed {path.relative_to(ROOT)} in {t:.1f} s{flag}")
+        print(f"executed {_rel(path)} in {t:.1f} s{flag}")
     if args.times:
         args.times.write_text(json.dumps(times, indent=1) + "\n")
     return status

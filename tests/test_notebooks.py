@@ -213,3 +213,29 @@ def test_stored_notebook_matches_its_builder(builder, monkeypatch):
         f"{stored_path.name}: cells differ from {builder.name}; rebuild with --build"
     for i, (s, b) in enumerate(zip(stored.cells, built.cells)):
         assert s.source == b.source, f"{stored_path.name} cell {i} differs from {builder.name}; rebuild"
+
+
+def test_execute_script_stores_deterministic_metadata_and_widget_state(tmp_path):
+    """scripts/execute_notebooks.py: python3 kernelspec, no timing metadata, widget state saved,
+    MPLBACKEND=Agg and PYTHONHASHSEED=0 in the kernel, inline figures still stored."""
+    import runpy
+
+    from nbformat.v4 import new_code_cell, new_notebook
+
+    nb = new_notebook(cells=[
+        new_code_cell("%matplotlib inline\nimport os, ipywidgets\nimport matplotlib.pyplot as plt\n"
+                      "print(os.environ['MPLBACKEND'], os.environ['PYTHONHASHSEED'])"),
+        new_code_cell("ipywidgets.IntSlider(3)"),
+        new_code_cell("plt.plot([0, 1]); plt.show()"),
+    ])
+    nb.metadata["kernelspec"] = {"name": "something-else", "display_name": "x"}
+    path = tmp_path / "demo.ipynb"
+    nbformat.write(nb, str(path))
+    script = runpy.run_path(str(ROOT / "scripts" / "execute_notebooks.py"))
+    assert script["main"]([str(path), "--timeout", "120", "--budget", "600"]) == 0
+    out = _read(path)
+    assert out.metadata["kernelspec"]["name"] == "python3"
+    assert out.cells[0].outputs[0]["text"].strip() == "Agg 0"
+    assert all("execution" not in c.metadata for c in out.cells)
+    assert out.metadata["widgets"]["application/vnd.jupyter.widget-state+json"]["state"]
+    assert any("image/png" in o.get("data", {}) for o in out.cells[2].outputs)
