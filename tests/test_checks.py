@@ -631,3 +631,24 @@ def test_exercise_data_is_read_only():
         checks.DATA["ex05"]["a"] = (1.0, 1.0)
     with pytest.raises(TypeError):
         checks.DATA["ex03"]["candidates"]["A"] = (0.0, 0.0)
+
+
+def _declared_mistakes():
+    from course_lib.checks._compare import MatrixCheck, TableCheck
+    out = []
+    for pid, part in PARTS.items():
+        chk = part.checker()
+        if isinstance(chk, MatrixCheck):
+            out += [(pid, m.tag, m.value) for m in chk.mistakes]
+        elif isinstance(chk, TableCheck):
+            out += [(pid, tag, table) for tag, _msg, table in chk.mistakes]
+    return out
+
+
+def test_every_declared_mistake_is_recognised():
+    found = _declared_mistakes()
+    assert len(found) >= 40
+    for pid, tag, value in found:
+        r = score(pid, value)
+        assert r.status == "fail", (pid, tag)
+        assert tag in r.mistakes, (pid, tag, r.mistakes)

@@ -50,7 +50,7 @@ EXERCISES = {
 DATA = {
     "ex01": {"a": (0.40, 0.35, 0.15), "q_deg": (20.0, 75.0, -40.0), "qdot": (0.2, -0.4, 0.6)},
     "ex03": {"a": (0.45, 0.40, 0.12), "q_deg": (15.0, 100.0, -40.0),
-             "e_deg": (0.05, 0.05, 0.10), "q_new_deg": (-30.0, 60.0, 45.0),
+             "e_deg": (0.05, 0.05, 0.10), "q_new_deg": (-30.0, 120.0, 120.0),
              "phi_deg": 90.0, "xy": (0.35, 0.45),
              "candidates": {"A": (0.60, 0.20), "B": (-0.20, 0.60), "C": (0.10, -0.55),
                             "D": (0.30, 0.65)}},
@@ -747,7 +747,7 @@ def _ex08_two(update=True):
 
 
 _part("ex08.e", 1, "joint angles after two steps", lambda: MatrixCheck(
-    _ex08_two(), vector=True, rtol=1e-4, atol=1e-7, hidden=True,
+    _ex08_two(), vector=True, rtol=1e-6, atol=1e-8, hidden=True,
     mistakes=[Mistake("Jacobian not updated", "J must be re-evaluated at each step.",
                       _ex08_two(False))]),
     hidden=True, answer="a 2-vector [θ1, θ2] in radians")
