@@ -652,3 +652,12 @@ def test_every_declared_mistake_is_recognised():
         r = score(pid, value)
         assert r.status == "fail", (pid, tag)
         assert tag in r.mistakes, (pid, tag, r.mistakes)
+
+
+def test_sets_from_sympy_solvers():
+    th = sp.Symbol("theta2", real=True)
+    sol = sp.solveset(sp.sin(th), th, sp.Interval.Lopen(-sp.pi, sp.pi))
+    assert score("ex05.c", sol).status == "pass"
+    assert score("ex05.c", sp.solve(sp.sin(th), th)).status == "pass"        # [0, pi]
+    r = score("ex05.c", sp.solveset(sp.sin(th), th, sp.S.Reals))
+    assert r.status == "fail" and "infinite set" in r.message

@@ -439,6 +439,12 @@ class SetCheck:
         return out
 
     def grade(self, answer):
+        if isinstance(answer, sp.Set):
+            if not isinstance(answer, sp.FiniteSet):
+                return Outcome(0.0, False, [f"Your answer is the infinite set {str(answer)[:80]}; "
+                               "give the values in (-π, π] as a list (or a finite set)."],
+                               ["wrong type"])
+            answer = list(answer)
         try:
             if isinstance(answer, (set, frozenset, list, tuple, np.ndarray, sp.MatrixBase)):
                 items = list(answer) if not isinstance(answer, np.ndarray) else answer.reshape(-1).tolist()
