@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import sympy as sp
 
-from ._convert import AnswerProblem, Value, to_value
+from ._convert import AnswerProblem, to_value
 
 __all__ = ["Outcome", "Mistake", "Sampler", "MatrixCheck", "SetCheck", "LabelsCheck",
            "TableCheck", "NullVectorCheck", "ChoiceCheck", "ROW_NAMES_6"]

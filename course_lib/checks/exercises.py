@@ -20,7 +20,7 @@ import sympy as sp
 from ._compare import (ROW_NAMES_6, ChoiceCheck, LabelsCheck, MatrixCheck, Mistake,
                        NullVectorCheck, SetCheck, TableCheck)
 from ._core import Part, register
-from ._ref import S, blockdiag, chain, numeric, rotz, schilling
+from ._ref import S, chain, numeric, rotz, schilling
 
 __all__ = ["EXERCISES", "DATA"]
 
