@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -103,10 +104,31 @@ def run(args) -> int:
               file=sys.stderr)
         return 2
     print(f"robocourse lab: opening {root} (notebooks/ and exercises/) in JupyterLab")
+    return _run_forwarding_signals(cmd, cwd=root)
+
+
+def _run_forwarding_signals(cmd, cwd) -> int:
+    """Run ``cmd``; a SIGTERM to us is passed on to it, and Ctrl-C is left to Jupyter
+    (which asks whether to shut the server down), so the server never outlives us."""
+    proc = subprocess.Popen(cmd, cwd=cwd)
+    previous = None
+    if hasattr(signal, "SIGTERM"):
+        previous = signal.signal(signal.SIGTERM, lambda signum, frame: proc.send_signal(signum))
     try:
-        return subprocess.call(cmd, cwd=root)
-    except KeyboardInterrupt:
-        return 130
+        while True:
+            try:
+                return proc.wait()
+            except KeyboardInterrupt:
+                continue  # the server got the same Ctrl-C and decides itself
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+        if proc.poll() is None:
+            proc.terminate()
+            try:
+                proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
 
 
 def _has_jupyterlab() -> bool:
