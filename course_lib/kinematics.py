@@ -131,34 +131,45 @@ def chain(rows, backend, frames=True):
         list of its three columns (x_i, y_i, z_i, each a list of three scalars) and the origin
         ``p`` (three scalars).
     """
-    cols = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]  # accumulated rotation up to the last Rx
-    angle = 0  # pending rotation about the current z axis, not yet multiplied in
+    # The rotation of the current frame is  C Rz(angle) F^flip  with C = ``cols`` (accumulated up
+    # to the last general twist), ``angle`` a pending rotation about z, and F = Rx(180deg).
+    # Twists of 0 and 180deg are never multiplied out: Rx(180) Rz(t) = Rz(-t) Rx(180), so a
+    # SCARA's joint angles still merge into one angle sum (C_{1-2} rather than a long product).
+    cols = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+    angle = 0
+    flip = False
     p = [0, 0, 0]
     out = [([c[:] for c in cols], p[:])] if frames else []
+    frame_cols = cols
     for theta, d, a, (ca, sa) in rows:
-        angle = add(angle, theta)
-        # Tz(d): along the current z axis, which the pending Rz does not change
+        angle = sub(angle, theta) if flip else add(angle, theta)
+        # Tz(d): along the current z axis (-C's z when flipped), which the pending Rz keeps
         if not _is_const(d, 0):
-            p = [add(pi, mul(d, zi)) for pi, zi in zip(p, cols[2])]
+            dz = neg(d) if flip else d
+            p = [add(pi, mul(dz, zi)) for pi, zi in zip(p, cols[2])]
         pending = angle
         if type(pending) in _PLAIN:
             c, s = _snap(math.cos(pending)), _snap(math.sin(pending))
         else:
             c, s = backend.cos(pending), backend.sin(pending)
         rz = _rotate_z(cols, c, s)
-        # Tx(a): along the new x axis
+        # Tx(a): along the new x axis (F leaves x alone)
         if not _is_const(a, 0):
             p = [add(pi, mul(a, xi)) for pi, xi in zip(p, rz[0])]
-        if _is_const(ca, 1) and _is_const(sa, 0):
-            frame_cols = rz  # Rx(0): the z rotation stays pending and merges with the next
+        if _is_const(sa, 0) and (_is_const(ca, 1) or _is_const(ca, -1)):
+            # a twist of 0 or 180deg: the z rotation stays pending and merges with the next
+            if _is_const(ca, -1):
+                flip = not flip
         else:
+            # F^flip Rx(alpha) = Rx(alpha) F^flip (rotations about one axis commute)
             cols = _rotate_x(rz, ca, sa)
             angle = 0
-            frame_cols = cols
+            rz = cols
+        frame_cols = [rz[0], [neg(v) for v in rz[1]], [neg(v) for v in rz[2]]] if flip else rz
         if frames:
             out.append((frame_cols, p[:]))
     if not frames:
-        out.append((frame_cols if rows else cols, p))
+        out.append((frame_cols, p))
     return out
 
 
