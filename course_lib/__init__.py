@@ -61,3 +61,16 @@ __all__ = [
     "resolved_rate", "integrate_then_ik", "Trajectory", "wrap_angle",
     "tex", "show", "pi", "deg2rad", "rad2deg",
 ]
+
+# heavier submodules (matplotlib, ipywidgets, nbformat) load on first use: cl.plotting, cl.widgets
+_LAZY = ("plotting", "figures", "widgets", "checks", "authoring", "grading", "notes")
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+
+        module = importlib.import_module(f"{__name__}.{name}")
+        globals()[name] = module
+        return module
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
