@@ -228,17 +228,30 @@ def test_site_is_self_contained(site):
     assert (site / "searchindex.js").is_file()
 
 
+def tags_of(nb: Path) -> list[str]:
+    """Equation tags in a notebook: its markdown and its LaTeX outputs, in order."""
+    data = nbformat.read(nb, as_version=4)
+    found = []
+    for cell in data.cells:
+        if cell.cell_type == "markdown":
+            found += TAG_RE.findall(cell.source)
+        elif cell.cell_type == "code":
+            for out in cell.get("outputs", []):
+                found += TAG_RE.findall(out.get("data", {}).get("text/latex", ""))
+    return found
+
+
 def test_equation_numbers_are_the_chapters(site):
     seen = set()
     for nb in NOTEBOOKS:
-        tags = TAG_RE.findall(markdown_of(nb))
         text = (site / page_of(nb)).read_text(encoding="utf-8")
-        for tag in tags:
+        for tag in tags_of(nb):
             m = re.fullmatch(r"3\.(\d+)[a-z]?", tag)
             assert m and 1 <= int(m.group(1)) <= 36, f"{nb.name}: \\tag{{{tag}}} is not a chapter number"
             assert f'id="{_ext.tag_anchor(tag)}"' in text, f"{nb.name}: no anchor for ({tag})"
             seen.add(tag)
-    assert seen, "no numbered (\\tag{3.x}) equations in the notebooks"
+    missing = [f"3.{k}" for k in range(1, 37) if f"3.{k}" not in seen]
+    assert not missing, f"chapter equations not in the notes: {missing}"
 
 
 def test_erratum_boxes_all_reach_the_pages(site):
