@@ -661,3 +661,15 @@ def test_sets_from_sympy_solvers():
     assert score("ex05.c", sp.solve(sp.sin(th), th)).status == "pass"        # [0, pi]
     r = score("ex05.c", sp.solveset(sp.sin(th), th, sp.S.Reals))
     assert r.status == "fail" and "infinite set" in r.message
+
+
+def test_any_single_wrong_entry_is_located():
+    names = ["v_x", "v_y", "v_z", "ω_x", "ω_y", "ω_z"]
+    for i in range(6):
+        for j in range(3):
+            J = j3r()
+            J[i, j] += a1 * S(t3) * C(t1)
+            r = score("ex01.b", J)
+            assert r.status == "fail"
+            assert f"Wrong entries (1 of 18): row {i + 1} ({names[i]}), column {j + 1} (θ{j + 1})." in r.message
+            assert r.points == 2.0          # the other block (linear or angular) still earns its half
