@@ -8,6 +8,7 @@
   the solution assigns at its top level (or the lines given in the block as
   ``# PLACEHOLDER: <code>``); a line ending in ``# SOLUTION`` becomes ``name = None`` too;
   in markdown cells the text between the markers becomes "*Your answer here.*";
+* check cells locked (``editable``/``deletable`` false, which Jupyter honours);
 * hidden / instructor-only cells removed (metadata ``robocourse.hidden`` or
   ``robocourse.instructor`` true, or a tag ``hidden`` / ``instructor``);
 * outputs cleared and execution counts set to None; per-cell execution timings dropped;
@@ -142,6 +143,10 @@ def student_version(nb):
         if _is_hidden(cell):
             continue
         cell.source = student_source(cell.source, cell.cell_type)
+        if cell.get("metadata", {}).get("robocourse", {}).get("check"):
+            # JupyterLab/Notebook honour these: check cells cannot be edited or deleted by accident
+            cell.metadata["editable"] = False
+            cell.metadata["deletable"] = False
         if cell.cell_type == "code":
             cell.outputs = []
             cell.execution_count = None

@@ -136,6 +136,7 @@ def test_student_version_strips_solutions_and_hidden_checks(path):
             assert cell.outputs == [] and cell.execution_count is None
         if cell.metadata.get("robocourse", {}).get("check"):
             assert cell.source == by_id[cell.id].source               # check cells untouched
+            assert cell.metadata["editable"] is False and cell.metadata["deletable"] is False
     # the solution source is not in the student version
     for cell in src.cells:
         m = re.search(r"### BEGIN SOLUTION\n(.*?)### END SOLUTION", cell.source, re.S)
