@@ -37,9 +37,9 @@ __all__ = [
 
 STATIC_NOTE = (
     "<div class='robocourse-static-note' style='font-size:90%;color:#555;'>"
-    "In the static HTML notes the sliders cannot recompute anything (there is no Python kernel "
-    "behind the page): what you see is the state when the notebook was executed. Open the "
-    "notebook in JupyterLab (<code>robocourse lab</code>) and the sliders redraw everything."
+    "The sliders recompute only while a Python kernel runs this notebook (JupyterLab, "
+    "<code>robocourse lab</code>); a static copy of the page shows the state saved when the "
+    "notebook was executed."
     "</div>"
 )
 
