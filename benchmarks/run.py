@@ -34,9 +34,17 @@ import course_lib as cl  # noqa: E402
 ROWS = []
 
 
-def row(work, ours, anchor, target, verdict):
-    ROWS.append((work, ours, anchor, target, verdict))
+def row(work, ours, anchor, target, verdict, seconds=None):
+    """One table row; ``seconds`` (our CPU figure) also gets a quiet-machine estimate."""
+    ROWS.append([work, ours, anchor, target, verdict, seconds])
     print(f"  {work}: {ours} | {anchor} | {target} | {verdict}", file=sys.stderr, flush=True)
+
+
+def quiet(seconds):
+    """Our figure divided by how much slower than quiet this run's machine was (pinocchio)."""
+    if seconds is None or "pin" not in SLOWDOWN:
+        return ""
+    return f"~{fmt_t(seconds / SLOWDOWN['pin'])}"
 
 
 #: clock for the in-process rows: CPU time of this process (``--clock wall`` for wall time).
@@ -163,7 +171,7 @@ def bench_numeric(n_batch):
             f"pinocchio per-call loop {fmt_t(pin_loop)} ({n_batch / pin_loop / 1e6:.2f} M/s); "
             f"J agree to {err:.0e}",
             ">= 2x pinocchio's loop",
-            verdict(pin_loop / ours_batch >= 2, f"{pin_loop / ours_batch:.1f}x"))
+            verdict(pin_loop / ours_batch >= 2, f"{pin_loop / ours_batch:.1f}x"), seconds=ours_batch)
         pin_one = best(lambda: pin_jac(Q[1]), number=2000, repeat=15)
         anchors_one.append(f"pinocchio {fmt_t(pin_one)}")
         SLOWDOWN["pin"] = pin_one / (PIN_QUIET_US * 1e-6)
@@ -180,7 +188,7 @@ def bench_numeric(n_batch):
     q1 = Q[1]
     ours_one = best(lambda: arm.jacobian(q1), number=2000, repeat=15)
     row("6-DOF J (PUMA 560), one configuration", fmt_t(ours_one), "; ".join(anchors_one),
-        "<= 15 us", verdict(ours_one <= 15e-6, fmt_t(ours_one)))
+        "<= 15 us", verdict(ours_one <= 15e-6, fmt_t(ours_one)), seconds=ours_one)
     return ours_one
 
 
@@ -229,7 +237,7 @@ def bench_symbolic(rtb_timeout):
     elif HAVE_RTB:
         anchor = "Robotics Toolbox symbolic: skipped (--rtb-symbolic-timeout 0)"
     row("elbow det J11 to factored textbook form", fmt_t(ours), anchor, "<= 0.2 s",
-        verdict(ours <= 0.2, fmt_t(ours)))
+        verdict(ours <= 0.2, fmt_t(ours)), seconds=ours)
 
     def wrist():
         fresh_sympy()
@@ -240,14 +248,14 @@ def bench_symbolic(rtb_timeout):
     ours = best(wrist, repeat=3)
     row("6-DOF elbow + spherical wrist: J at the wrist centre, det J11, det J22 factored",
         fmt_t(ours), f"det J11 = {w['det_J11']}; det J22 = {w['det_J22']}", "<= 1 s",
-        verdict(ours <= 1, fmt_t(ours)))
+        verdict(ours <= 1, fmt_t(ours)), seconds=ours)
 
     def puma():
         fresh_sympy()
         return cl.wrist_decoupling(cl.robots.puma560())
 
     ours = best(puma, repeat=3)
-    row("(info) wrist_decoupling(puma560), numeric lengths", fmt_t(ours), "", "", "")
+    row("(info) wrist_decoupling(puma560), numeric lengths", fmt_t(ours), "", "", "", seconds=ours)
 
     def tool_frame():
         fresh_sympy()
@@ -259,7 +267,7 @@ def bench_symbolic(rtb_timeout):
                         [a1 * sp.cos(t2 + t3) + a2 * sp.cos(t3) + a3, a2 * sp.cos(t3) + a3, a3]])
     assert J[:2, :] == expect, J
     ours = best(tool_frame, repeat=3)
-    row("(info) planar 3R tool-frame J, symbolic (Example 3.3)", fmt_t(ours), "", "", "")
+    row("(info) planar 3R tool-frame J, symbolic (Example 3.3)", fmt_t(ours), "", "", "", seconds=ours)
 
 
 def bench_map():
@@ -270,7 +278,7 @@ def bench_map():
     cl.repeatability_map(arm, X[:2], Y[:2], math.pi / 2, e)
     ours = best(lambda: cl.repeatability_map(arm, X, Y, math.pi / 2, e), repeat=3)
     row("Example 3.2(b) map over 10^6 tool positions (IK + J + bound)", fmt_t(ours), "",
-        "<= 1 s", verdict(ours <= 1, fmt_t(ours)))
+        "<= 1 s", verdict(ours <= 1, fmt_t(ours)), seconds=ours)
 
 
 CELLS = []  # (seconds, notebook, cell index, first line) of every executed code cell
@@ -326,7 +334,7 @@ def bench_notebooks(timeout):
         note += f"; FAILED: {', '.join(failed)}"
     row("every notebook in notebooks/ and solutions/ executed (nbclient, serial)",
         f"{total:.1f} s wall, {cpu:.1f} s CPU (kernels included)", note, "<= 120 s in all",
-        verdict(min(total, cpu) <= 120 and not failed, f"{cpu:.0f} s CPU / {total:.0f} s wall"))
+        verdict(min(total, cpu) <= 120 and not failed, f"{cpu:.0f} s CPU / {total:.0f} s wall"), seconds=cpu)
 
 
 def bench_widget():
@@ -343,7 +351,7 @@ def bench_widget():
         ex.update(next(it))
         ours = best(lambda: ex.update(next(it)), number=5, repeat=6)
         row(f"one widget update of the arm explorer ({robot}: J, readouts, redraw, PNG; Agg)",
-            fmt_t(ours), "", "<= 30 ms", verdict(ours <= 0.03, fmt_t(ours)))
+            fmt_t(ours), "", "<= 30 ms", verdict(ours <= 0.03, fmt_t(ours)), seconds=ours)
         # the same update with the render path of course_lib._render (a proposal for widgets.py)
         from course_lib import _render
 
@@ -359,7 +367,7 @@ def bench_widget():
             widgets._png = saved
         row(f"(info) the same update, layout frozen after the first frame + one-draw PNG "
             f"(course_lib._render)", fmt_t(fast), f"{ours / fast:.1f}x faster than as is",
-            "<= 30 ms", verdict(fast <= 0.03, fmt_t(fast)))
+            "<= 30 ms", verdict(fast <= 0.03, fmt_t(fast)), seconds=fast)
 
 
 def bench_grading(timeout):
@@ -386,7 +394,7 @@ def bench_grading(timeout):
         row("grading one submission (a solution notebook, full marks expected)",
             f"{t_one:.2f} s wall, {c_one:.2f} s CPU (all processes)",
             f"{res[0].points:g}/{res[0].max_points:g} points", "<= 3 s",
-            verdict(min(t_one, c_one) <= 3 and full, f"{c_one:.1f} s CPU / {t_one:.1f} s wall"))
+            verdict(min(t_one, c_one) <= 3 and full, f"{c_one:.1f} s CPU / {t_one:.1f} s wall"), seconds=c_one)
         many = Path(tmp) / "many"
         many.mkdir()
         k = 2 * (os.cpu_count() or 1)
@@ -433,18 +441,19 @@ def machine():
 
 
 def table(markdown):
-    head = ("work", "ours", "anchor, same run", "target", "ratio / verdict")
+    head = ("work", "ours", "anchor, same run", "target", "ratio / verdict", "quiet-machine estimate")
+    rows = [r[:5] + [quiet(r[5])] for r in ROWS]
     if markdown:
         out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        out += ["| " + " | ".join(r) + " |" for r in ROWS]
+        out += ["| " + " | ".join(r) + " |" for r in rows]
         return "\n".join(out)
-    widths = [max(len(str(r[i])) for r in ROWS + [head]) for i in range(len(head))]
+    widths = [max(len(str(r[i])) for r in rows + [head]) for i in range(len(head))]
     widths = [min(w, 70) for w in widths]
 
     def line(r):
         return "  ".join(str(c)[:70].ljust(w) for c, w in zip(r, widths))
 
-    return "\n".join([line(head), line(["-" * w for w in widths])] + [line(r) for r in ROWS])
+    return "\n".join([line(head), line(["-" * w for w in widths])] + [line(r) for r in rows])
 
 
 def main(argv=None):
@@ -483,7 +492,9 @@ def main(argv=None):
           f"and the CPU time of every process involved (on a quiet machine wall ~ CPU).")
     if "pin" in SLOWDOWN:
         print(f"Pinocchio's one-call figure here is {SLOWDOWN['pin']:.1f}x the issue's quiet-machine "
-              f"{PIN_QUIET_US} us: this run's machine was that much slower than a quiet one.")
+              f"{PIN_QUIET_US} us: even in CPU time this run's machine was that much slower than a "
+              f"quiet one; the last column divides our figure by that factor (an estimate only; "
+              f"verdicts use the measured figures).")
     print()
     print(table(args.markdown))
     if CELLS:
