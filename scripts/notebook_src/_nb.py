@@ -52,12 +52,16 @@ def erratum(title: str, body: str):
     saying what the chapter printed and what is right.
     """
     return new_markdown_cell(
-        f'<div class="admonition erratum">\n<p class="admonition-title">Erratum: {title}</p>\n\n'
+        '<div class="admonition erratum" style="border-left: 6px solid #b4002d; '
+        'background-color: #fff3f5; padding: 0.2em 1em; margin: 0.5em 0">\n'
+        f'<p class="admonition-title" style="color: #b4002d; font-weight: bold">Erratum: {title}</p>\n\n'
         f"{_clean(body)}\n\n</div>")
 
 
 def note(title: str, body: str):
     """A note box, same shape as :func:`erratum`."""
     return new_markdown_cell(
-        f'<div class="admonition note">\n<p class="admonition-title">{title}</p>\n\n'
+        '<div class="admonition note" style="border-left: 6px solid #0072b2; '
+        'background-color: #f0f6fb; padding: 0.2em 1em; margin: 0.5em 0">\n'
+        f'<p class="admonition-title" style="color: #0072b2; font-weight: bold">{title}</p>\n\n'
         f"{_clean(body)}\n\n</div>")
