@@ -350,24 +350,8 @@ def bench_widget():
         it = iter(qs * 100)
         ex.update(next(it))
         ours = best(lambda: ex.update(next(it)), number=5, repeat=6)
-        row(f"one widget update of the arm explorer ({robot}: J, readouts, redraw, PNG; Agg)",
+        row(f"one widget update of the arm explorer ({robot}: J, readouts, blitted redraw, PNG; Agg)",
             fmt_t(ours), "", "<= 30 ms", verdict(ours <= 0.03, fmt_t(ours)), seconds=ours)
-        # the same update with the render path of course_lib._render (a proposal for widgets.py)
-        from course_lib import _render
-
-        saved = widgets._png
-        try:
-            widgets._png = _render.png_bytes
-            ex = widgets.arm_explorer(robot)
-            ex.update(next(it))
-            _render.freeze_layout(ex.fig)
-            ex.update(next(it))
-            fast = best(lambda: ex.update(next(it)), number=5, repeat=6)
-        finally:
-            widgets._png = saved
-        row(f"(info) the same update, layout frozen after the first frame + one-draw PNG "
-            f"(course_lib._render)", fmt_t(fast), f"{ours / fast:.1f}x faster than as is",
-            "<= 30 ms", verdict(fast <= 0.03, fmt_t(fast)), seconds=fast)
 
 
 def bench_grading(timeout):

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import io
 
-__all__ = ["freeze_layout", "png_bytes"]
+__all__ = ["freeze_layout", "png_bytes", "png_from_canvas"]
 
 
 def freeze_layout(fig):
@@ -43,10 +43,14 @@ def freeze_layout(fig):
 
 def png_bytes(fig, compress_level=1):
     """The figure as PNG bytes from one draw (no Software metadata, so bytes are stable)."""
+    fig.canvas.draw()
+    return png_from_canvas(fig.canvas, compress_level)
+
+
+def png_from_canvas(canvas, compress_level=1):
+    """What the Agg canvas holds now (after a draw or a blit), as PNG bytes."""
     from PIL import Image
 
-    canvas = fig.canvas
-    canvas.draw()
     w, h = canvas.get_width_height(physical=True)
     img = Image.frombuffer("RGBA", (w, h), canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
     buf = io.BytesIO()

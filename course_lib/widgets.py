@@ -22,7 +22,6 @@ Stable hooks for browser tests: the det J readout is an HTML widget with CSS cla
 from __future__ import annotations
 
 import html
-import io
 import math
 
 import numpy as np
@@ -79,10 +78,23 @@ def _image_widget(fig):
                                                  object_fit="contain"))
 
 
-def _png(fig):
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", metadata={"Software": None})
-    return buf.getvalue()
+def _axes_key(ax):
+    key = (tuple(ax.get_position().bounds), ax.get_xlim(), ax.get_ylim())
+    if hasattr(ax, "get_zlim"):
+        key += (ax.get_zlim(), ax.elev, ax.azim)
+    return key
+
+
+def _moving_artists(fig):
+    """What an update may move: the axes' lines, collections, patches, texts and images."""
+    out = []
+    for ax in fig.axes:
+        out.extend(ax.lines)
+        out.extend(ax.collections)
+        out.extend(ax.patches)
+        out.extend(ax.texts)
+        out.extend(ax.images)
+    return out
 
 
 def _matrix_tex(M, fmt="{:.4f}"):
@@ -121,7 +133,32 @@ class _Explorer:
 
     def _refresh(self, force=False):
         if self.render or force:
-            self.image.value = _png(self.fig)
+            self.image.value = self._frame()
+
+    _blit = None  # (key, background, artists) once the static part has been drawn
+
+    def _frame(self):
+        """The picture as PNG bytes, by blitting: axes, ticks, labels and titles are drawn once
+        (layout frozen after the first frame) and only the moving artists are redrawn on top.
+        The background is drawn again whenever an axis' limits or a 3D view change."""
+        from . import _render
+
+        fig = self.fig
+        key = tuple(_axes_key(ax) for ax in fig.axes)
+        if self._blit is None or self._blit[0] != key:
+            _render.freeze_layout(fig)
+            moving = _moving_artists(fig)
+            for a in moving:
+                a.set_animated(True)
+            fig.canvas.draw()
+            self._blit = (tuple(_axes_key(ax) for ax in fig.axes), fig.canvas.copy_from_bbox(fig.bbox))
+        canvas = fig.canvas
+        canvas.restore_region(self._blit[1])
+        for a in _moving_artists(fig):
+            a.set_animated(True)
+            if a.get_visible():
+                fig.draw_artist(a)
+        return _render.png_from_canvas(canvas)
 
     @property
     def png(self):
