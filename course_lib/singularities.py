@@ -16,6 +16,7 @@ import re
 import numpy as np
 import sympy as sp
 
+from ._trigfast import is_trig_product
 from ._validate import joint_values
 
 __all__ = ["det_factors", "wrist_decoupling", "classify_singularity", "is_joint_symbol"]
@@ -66,18 +67,6 @@ def _tidy_factor(f):
     return sp.factor_terms(g)
 
 
-def _is_trig_product(term):
-    """True for a product with two or more trig factors, or a power of one (s1*c2, s1**2)."""
-    count = 0
-    for factor in sp.Mul.make_args(term):
-        base, exp = factor.as_base_exp()
-        if isinstance(base, (sp.sin, sp.cos)):
-            if exp != 1:
-                return True
-            count += 1
-    return count > 1
-
-
 def _known_trigsimp(f):
     """What ``trigsimp(f)`` gives, for the factors of an expanded determinant, without the
     cost of trigsimp's search (about 0.1 s a factor); None where that is not known.
@@ -103,7 +92,7 @@ def _known_trigsimp(f):
         from sympy.simplify.fu import TR10i
 
         g = TR10i(f)
-        if g != f and not any(_is_trig_product(t) for t in sp.Add.make_args(g)):
+        if g != f and not any(is_trig_product(t) for t in sp.Add.make_args(g)):
             return g
     return None
 
