@@ -2,16 +2,7 @@
 
 Run through ``scripts/execute_notebooks.py --build notebooks/04-inverse-jacobian-singularities.ipynb``.
 """
-import textwrap
-
-from _nb import code, md, notebook
-
-
-def box(kind, title, body):
-    """An admonition div (NOTES_CONVENTIONS.md section 3): kind 'erratum' or 'note'."""
-    body = textwrap.dedent(body).strip("\n")
-    return md(f'<div class="admonition {kind}" name="html-admonition">\n'
-              f'<p class="admonition-title">{title}</p>\n\n{body}\n\n</div>')
+from _nb import box, code, md, notebook
 
 
 def build():

@@ -2,15 +2,7 @@
 
 Run through ``scripts/execute_notebooks.py --build notebooks/05-other-inverse-velocity-approaches.ipynb``.
 """
-import textwrap
-
-from _nb import code, md, notebook
-
-
-def box(kind, title, body):
-    body = textwrap.dedent(body).strip("\n")
-    return md(f'<div class="admonition {kind}" name="html-admonition">\n'
-              f'<p class="admonition-title">{title}</p>\n\n{body}\n\n</div>')
+from _nb import box, code, md, notebook
 
 
 def build():

@@ -45,23 +45,29 @@ def notebook(cells, title=None):
     return nb
 
 
-def erratum(title: str, body: str):
-    """An erratum box in the HTML-notes convention (/work/team/NOTES_CONVENTIONS.md, section 3).
+#: inline styles that make a box stand out in JupyterLab (the HTML notes use their stylesheet)
+_BOX_STYLE = {
+    "erratum": ("#b4002d", "#fff3f5"),
+    "note": ("#0072b2", "#f0f6fb"),
+}
 
-    ``title`` follows "Erratum: " (name the place, e.g. "equation (3.14)"); ``body`` is markdown
-    saying what the chapter printed and what is right.
-    """
+
+def box(kind: str, title: str, body: str):
+    """An admonition box (NOTES_CONVENTIONS.md section 3): ``kind`` "erratum" or "note"."""
+    colour, background = _BOX_STYLE[kind]
     return new_markdown_cell(
-        '<div class="admonition erratum" style="border-left: 6px solid #b4002d; '
-        'background-color: #fff3f5; padding: 0.2em 1em; margin: 0.5em 0">\n'
-        f'<p class="admonition-title" style="color: #b4002d; font-weight: bold">Erratum: {title}</p>\n\n'
+        f'<div class="admonition {kind}" style="border-left: 6px solid {colour}; '
+        f'background-color: {background}; padding: 0.2em 1em; margin: 0.5em 0">\n'
+        f'<p class="admonition-title" style="color: {colour}; font-weight: bold">{title}</p>\n\n'
         f"{_clean(body)}\n\n</div>")
+
+
+def erratum(title: str, body: str):
+    """An erratum box: ``title`` follows "Erratum: " (name the place, e.g. "equation (3.14)");
+    ``body`` is markdown saying what the chapter printed and what is right."""
+    return box("erratum", f"Erratum: {title}", body)
 
 
 def note(title: str, body: str):
     """A note box, same shape as :func:`erratum`."""
-    return new_markdown_cell(
-        '<div class="admonition note" style="border-left: 6px solid #0072b2; '
-        'background-color: #f0f6fb; padding: 0.2em 1em; margin: 0.5em 0">\n'
-        f'<p class="admonition-title" style="color: #0072b2; font-weight: bold">{title}</p>\n\n'
-        f"{_clean(body)}\n\n</div>")
+    return box("note", title, body)
