@@ -258,3 +258,17 @@ def as_array(x):
     if callable(x):
         x = x()
     return np.asarray(x, dtype=float)
+
+
+def rrp_book_jacobian():
+    """The 6x3 Jacobian of in-class exercise 3.1 (RRP spherical arm), written out by hand."""
+    th1, th2, d3 = sp.Symbol("theta1"), sp.Symbol("theta2"), sp.Symbol("d3")
+    c1, s1, c2, s2 = sp.cos(th1), sp.sin(th1), sp.cos(th2), sp.sin(th2)
+    return sp.Matrix([
+        [-d3 * s1 * s2, d3 * c1 * c2, c1 * s2],
+        [d3 * c1 * s2, d3 * s1 * c2, s1 * s2],
+        [0, -d3 * s2, c2],
+        [0, -s1, 0],
+        [0, c1, 0],
+        [1, 0, 0],
+    ])

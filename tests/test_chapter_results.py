@@ -15,7 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import course_lib as cl
-from core_helpers import FAST, S, sym_equal
+from core_helpers import FAST, S, rrp_book_jacobian, sym_equal
 
 th1, th2, th3, th4, th5, th6 = (S(f"theta{i}") for i in range(1, 7))
 d3 = S("d3")
@@ -100,17 +100,7 @@ def test_exercise_3_1_rrp_A_matrices_and_0T3_with_corrected_entry():
 
 
 def test_exercise_3_1_rrp_jacobian():
-    c1, s1, c2, s2 = C(th1), Sn(th1), C(th2), Sn(th2)
-    J = sp.Matrix(
-        [
-            [-d3 * s1 * s2, d3 * c1 * c2, c1 * s2],
-            [d3 * c1 * s2, d3 * s1 * c2, s1 * s2],
-            [0, -d3 * s2, c2],
-            [0, -s1, 0],
-            [0, c1, 0],
-            [1, 0, 0],
-        ]
-    )
+    J = rrp_book_jacobian()
     assert sym_equal(cl.robots.rrp_spherical().symbolic().jacobian(), J)
 
 

@@ -5,7 +5,7 @@ import pytest
 import sympy as sp
 
 import course_lib as cl
-from core_helpers import S, sym_equal
+from core_helpers import S, rrp_book_jacobian, sym_equal
 
 th1, th2, th3 = S("theta1"), S("theta2"), S("theta3")
 a1, a2, a3, d3 = S("a1"), S("a2"), S("a3"), S("d3")
@@ -141,17 +141,7 @@ def test_elbow_J11_is_in_textbook_form_3_33():
 
 
 def test_rrp_jacobian_is_in_textbook_form():
-    c1, s1, c2, s2 = C(th1), Sn(th1), C(th2), Sn(th2)
-    book = sp.Matrix(
-        [
-            [-d3 * s1 * s2, d3 * c1 * c2, c1 * s2],
-            [d3 * c1 * s2, d3 * s1 * c2, s1 * s2],
-            [0, -d3 * s2, c2],
-            [0, -s1, 0],
-            [0, c1, 0],
-            [1, 0, 0],
-        ]
-    )
+    book = rrp_book_jacobian()
     _no_bigger_than(cl.robots.rrp_spherical().symbolic().jacobian(), book)
 
 
