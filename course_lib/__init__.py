@@ -14,7 +14,7 @@ _sys.modules.setdefault("rfc3987_syntax", None)
 
 from . import robots
 from .arm import DHRow, SerialArm, SymbolicArm
-from .display import show, tex
+from .display import is_zero, show, tex
 from .errors import SingularityError
 from .ik import (
     IKResult,
@@ -59,7 +59,7 @@ __all__ = [
     "det_factors", "wrist_decoupling", "classify_singularity",
     "ik_planar_3r", "repeatability_map", "RepeatabilityMap", "ikine", "IKResult",
     "resolved_rate", "integrate_then_ik", "Trajectory", "wrap_angle",
-    "tex", "show", "pi", "deg2rad", "rad2deg",
+    "tex", "show", "is_zero", "pi", "deg2rad", "rad2deg",
 ]
 
 # heavier submodules (matplotlib, ipywidgets, nbformat) load on first use: cl.plotting, cl.widgets

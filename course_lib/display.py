@@ -12,7 +12,7 @@ import re
 import sympy as sp
 from sympy.printing.latex import LatexPrinter
 
-__all__ = ["tex", "show", "ChapterLatexPrinter"]
+__all__ = ["tex", "show", "is_zero", "ChapterLatexPrinter"]
 
 _JOINT = re.compile(r"^(?:theta|q)_?(\d+)$")
 
@@ -69,10 +69,32 @@ class _Math:
         return self.latex
 
 
-def show(expr, lhs=None):
-    """An object that Jupyter displays as the equation ``lhs = expr`` in the chapter's notation.
+def show(expr, lhs=None, tag=None):
+    """Display ``lhs = expr`` in the chapter's notation, optionally numbered ``(tag)`` like the
+    chapter's equations (``tag="3.14"``). ``lhs`` is LaTeX (e.g. ``"{}^{0}T_{3}"``).
 
-    ``lhs`` is LaTeX (e.g. ``"{}^{0}T_{3}"``).
+    Returns an ``IPython.display.Math`` object (a plain LaTeX holder outside IPython).
     """
     body = tex(expr)
-    return _Math(f"{lhs} = {body}" if lhs else body)
+    latex = f"{lhs} = {body}" if lhs else body
+    if tag is not None:
+        latex += rf" \tag{{{tag}}}"
+    try:
+        from IPython.display import Math
+    except ImportError:  # pragma: no cover
+        return _Math(latex)
+    return Math(latex)
+
+
+def is_zero(expr):
+    """Exact test that a sympy expression or Matrix vanishes identically (trig identities
+    included): sines and cosines are written as exponentials and expanded.
+
+    >>> import sympy as sp
+    >>> t = sp.Symbol("theta1")
+    >>> is_zero(sp.sin(t) ** 2 + sp.cos(t) ** 2 - 1), is_zero(sp.Matrix([sp.sin(2 * t)]))
+    (True, False)
+    """
+    if isinstance(expr, sp.MatrixBase):
+        return all(is_zero(e) for e in expr)
+    return sp.expand(sp.sympify(expr).rewrite(sp.exp)) == 0

@@ -37,15 +37,6 @@ def build():
         np.set_printoptions(precision=4, suppress=True)
 
 
-        def eq(lhs, expr, number=None):
-            # Display lhs = expr in the chapter's notation, tagged with the chapter's equation number.
-            tag = rf" \tag{{{number}}}" if number else ""
-            return Math(rf"{lhs} = {cl.tex(expr)}{tag}")
-
-
-        def is_zero(M):
-            # Exact test that a symbolic matrix vanishes: write sin/cos as exponentials and expand.
-            return M.applyfunc(lambda e: sp.expand(e.rewrite(sp.exp))) == sp.zeros(*M.shape)
         """),
         md(r"""
         ## 1.1 Small changes, and then velocities
@@ -225,7 +216,7 @@ def build():
         sym = cl.robots.planar_3r().symbolic()          # lengths a1, a2, a3 stay symbols
         th1, th2, th3 = sym.q
         T03 = sym.fkine()
-        display(eq(r"{}^{0}T_{3}", T03, "3.9"))
+        display(cl.show(T03, lhs=r"{}^{0}T_{3}", tag="3.9"))
         """),
         md(r"""
         **Step 2: the rotations ${}^0R_1$ and ${}^0R_2$** (top-left blocks of $A_1$ and of
@@ -235,19 +226,19 @@ def build():
         code(r"""
         R01 = sym.transforms()[1][:3, :3]
         R02 = sym.transforms()[2][:3, :3]
-        display(eq(r"{}^{0}R_{1}", R01, "3.10"))
-        display(eq(r"{}^{0}R_{2} = {}^{0}R_{1}\,{}^{1}R_{2}", R02, "3.11"))
+        display(cl.show(R01, lhs=r"{}^{0}R_{1}", tag="3.10"))
+        display(cl.show(R02, lhs=r"{}^{0}R_{2} = {}^{0}R_{1}\,{}^{1}R_{2}", tag="3.11"))
         # the product of the two elementary rotations, multiplied out (angle-sum formulas), is the same matrix:
         R12 = sym.A(2)[:3, :3]
-        print("0R1 * 1R2 == 0R2:", is_zero(R01 * R12 - R02))
+        print("0R1 * 1R2 == 0R2:", cl.is_zero(R01 * R12 - R02))
         """),
         md(r"""
         **Step 3: the tool position** $p$ is the last column of ${}^0T_3$:
         """),
         code(r"""
         p = T03[:3, 3]
-        display(eq(r"p = \begin{bmatrix}p_x\\ p_y\\ p_z\end{bmatrix}", p, "3.12"))
-        print("same as sym.position():", is_zero(p - sym.position()))
+        display(cl.show(p, lhs=r"p = \begin{bmatrix}p_x\\ p_y\\ p_z\end{bmatrix}", tag="3.12"))
+        print("same as sym.position():", cl.is_zero(p - sym.position()))
         """),
         md(r"""
         **Step 4: the joint axes** $z_0, z_1, z_2$ from (3.8), the third columns of
@@ -258,7 +249,7 @@ def build():
         z = [e3, R01 * e3, R02 * e3]
         display(Math(r"z_0 = " + cl.tex(z[0]) + r",\quad z_1 = {}^0R_1\,[0\;0\;1]^T = " + cl.tex(z[1])
                      + r",\quad z_2 = " + cl.tex(z[2]) + r" \tag{3.13}"))
-        print("matches sym.z(i):", all(is_zero(z[i] - sym.z(i)) for i in range(3)))
+        print("matches sym.z(i):", all(cl.is_zero(z[i] - sym.z(i)) for i in range(3)))
         """),
         md(r"""
         **Step 5: assemble (3.7).** All joints are revolute, so $\zeta_1=\zeta_2=\zeta_3=1$ and
@@ -270,9 +261,9 @@ def build():
         columns = [sp.Matrix.vstack(sp.diff(p, qi), zeta_i * z[i])
                    for i, (qi, zeta_i) in enumerate(zip(sym.q, zeta))]
         J_by_hand = sp.Matrix.hstack(*columns)
-        display(eq("J(q)", J_by_hand, "3.14"))
+        display(cl.show(J_by_hand, lhs="J(q)", tag="3.14"))
         print("identical to course_lib's sym.jacobian():",
-              is_zero(J_by_hand - sym.jacobian()))
+              cl.is_zero(J_by_hand - sym.jacobian()))
         """),
         erratum("equation (3.14)", r"""
         The printed (3.14) ends with the row $[1\;1\;1\;1]$, four entries. A 3-joint arm has
@@ -332,7 +323,7 @@ def build():
         code(r"""
         rrp = cl.robots.rrp_spherical().symbolic()
         display(Math(r",\quad ".join(rf"A_{i} = {cl.tex(rrp.A(i))}" for i in (1, 2, 3))))
-        display(eq(r"{}^{0}T_{3}", rrp.fkine()))
+        display(cl.show(rrp.fkine(), lhs=r"{}^{0}T_{3}"))
         """),
         erratum("in-class exercise 3.1, ${}^0T_3$", r"""
         The printed ${}^0T_3$ of this exercise has entry (3,1) equal to $S\theta_2$; it is

@@ -34,15 +34,6 @@ def build():
         np.set_printoptions(precision=4, suppress=True)
 
 
-        def eq(lhs, expr, number=None):
-            # Display lhs = expr in the chapter's notation, with the chapter's equation number.
-            tag = rf" \tag{{{number}}}" if number else ""
-            return Math(rf"{lhs} = {cl.tex(expr)}{tag}")
-
-
-        def is_zero(M):
-            # Exact test that a symbolic matrix vanishes: write sin/cos as exponentials and expand.
-            return M.applyfunc(lambda e: sp.expand(e.rewrite(sp.exp))) == sp.zeros(*M.shape)
         """),
         md(r"""
         ## 3.1 Only the rotation matters
@@ -89,8 +80,8 @@ def build():
         J0 = cl.reduce(sym.jacobian(), "planar")         # rows vx, vy, wz in frame {0}, eq. (3.15)
         R03 = sym.fkine()[:3, :3]
         R30 = R03.T                                      # inverse of a rotation = its transpose
-        display(eq(r"{}^{0}J", J0))
-        display(eq(r"{}^{3}R_{0} = ({}^{0}R_{3})^{-1}", R30))
+        display(cl.show(J0, lhs=r"{}^{0}J"))
+        display(cl.show(R30, lhs=r"{}^{3}R_{0} = ({}^{0}R_{3})^{-1}"))
         """),
         md(r"""
         Multiplying out, every entry is a sum of products like $C_{123}S_{12}$; the angle
@@ -100,9 +91,9 @@ def build():
         code(r"""
         J3_raw = R30 * J0                                 # eq. (3.19) with A = {3}, B = {0}
         J3 = J3_raw.applyfunc(sp.fu)                      # Fu's trigonometric simplification
-        display(eq(r"{}^{3}J(q) = {}^{3}R_{0}\,{}^{0}J(q)", J3))
-        print("simplified form == raw product (exact):", is_zero(J3 - J3_raw))
-        print("same as cl.change_frame(0J, 3R0):      ", is_zero(cl.change_frame(J0, R30) - J3))
+        display(cl.show(J3, lhs=r"{}^{3}J(q) = {}^{3}R_{0}\,{}^{0}J(q)"))
+        print("simplified form == raw product (exact):", cl.is_zero(J3 - J3_raw))
+        print("same as cl.change_frame(0J, 3R0):      ", cl.is_zero(cl.change_frame(J0, R30) - J3))
 
         # and the same numbers as course_lib's own tool-frame Jacobian, at random poses:
         arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
@@ -240,7 +231,7 @@ def build():
         directly derived ${}^3J$:
         """),
         code(r"""
-        print("0R3 * 3J == 0J:", is_zero(R03 * J3 - J0))
+        print("0R3 * 3J == 0J:", cl.is_zero(R03 * J3 - J0))
         """),
         md(r"""
         ## Summary
