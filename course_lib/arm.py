@@ -630,5 +630,19 @@ def _simplify_entry(e):
     # than trigsimp's search), trigsimp only for what they leave with products of trig terms
     g = compact(e)
     if g is None:
-        g = sp.trigsimp(sp.expand(e))
+        g = sp.expand(e)
+        if sp.count_ops(g) > _TRIGSIMP_MAX_OPS:
+            # trigsimp's search grows steeply with size (about a minute for the largest entries
+            # of a 6-DOF tool-frame J): apply the two identities and leave the rest expanded
+            from sympy.simplify.fu import TR10i
+
+            from ._trigfast import pythagoras
+
+            g = TR10i(pythagoras(g))
+        else:
+            g = sp.trigsimp(g)
     return sp.factor_terms(g)
+
+
+#: entries larger than this (sympy count_ops) are not given to trigsimp
+_TRIGSIMP_MAX_OPS = 80
