@@ -73,17 +73,13 @@ def show(expr, lhs=None, tag=None):
     """Display ``lhs = expr`` in the chapter's notation, optionally numbered ``(tag)`` like the
     chapter's equations (``tag="3.14"``). ``lhs`` is LaTeX (e.g. ``"{}^{0}T_{3}"``).
 
-    Returns an ``IPython.display.Math`` object (a plain LaTeX holder outside IPython).
+    Jupyter shows it as an equation; its plain-text form is the LaTeX itself.
     """
     body = tex(expr)
     latex = f"{lhs} = {body}" if lhs else body
     if tag is not None:
         latex += rf" \tag{{{tag}}}"
-    try:
-        from IPython.display import Math
-    except ImportError:  # pragma: no cover
-        return _Math(latex)
-    return Math(latex)
+    return _Math(latex)
 
 
 def is_zero(expr):
