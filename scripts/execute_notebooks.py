@@ -75,9 +75,65 @@ def execute(path: Path, timeout: int) -> float:
     elapsed = time.perf_counter() - t0
     for cell in nb.cells:  # nothing that varies between runs in metadata
         cell.metadata.pop("execution", None)
+        if cell.cell_type == "code":
+            cell.outputs = _merge_streams(cell.outputs)
     nb.metadata.get("language_info", {}).pop("version", None)
+    nb = stable_widget_ids(nb, path.stem)
     nbformat.write(nb, str(path))
     return elapsed
+
+
+def _merge_streams(outputs):
+    """One output per run of stdout (stderr) text: how the kernel chunks a print varies by run."""
+    merged = []
+    for out in outputs:
+        if (out.get("output_type") == "stream" and merged and merged[-1].get("output_type") == "stream"
+                and merged[-1].get("name") == out.get("name")):
+            merged[-1]["text"] = merged[-1]["text"] + out["text"]
+        else:
+            merged.append(out)
+    return merged
+
+
+def stable_widget_ids(nb, name):
+    """Replace the random widget model ids by ids derived from the notebook's name and the order
+    in which the models were stored, so that re-running an unchanged notebook gives the same file."""
+    import re
+    import uuid
+
+    import nbformat
+
+    state = nb.metadata.get("widgets", {}).get("application/vnd.jupyter.widget-state+json", {})
+    models = state.get("state", {})
+    if not models:
+        return nb
+    # a canonical order: the views shown by the outputs, cell by cell, then depth first through
+    # the models each one references (IPY_MODEL_<id>), in the order of its state's keys
+    order, seen = [], set()
+    ref = re.compile(r"IPY_MODEL_([0-9a-f]{32})")
+
+    def visit(mid):
+        if mid in seen or mid not in models:
+            return
+        seen.add(mid)
+        order.append(mid)
+        for found in ref.findall(json.dumps(models[mid], sort_keys=True)):
+            visit(found)
+
+    for cell in nb.cells:
+        for out in cell.get("outputs", []):
+            view = out.get("data", {}).get("application/vnd.jupyter.widget-view+json")
+            if view:
+                visit(view.get("model_id"))
+    def masked(mid):  # a model's content with the ids it references masked
+        return ref.sub("IPY_MODEL_", json.dumps(models[mid], sort_keys=True))
+
+    for mid in sorted((m for m in models if m not in seen), key=masked):
+        visit(mid)
+    mapping = {old: uuid.uuid5(uuid.NAMESPACE_URL, f"robocourse/{name}/{i}").hex for i, old in enumerate(order)}
+    text = nbformat.writes(nb)
+    text = re.sub("|".join(map(re.escape, mapping)), lambda m: mapping[m.group(0)], text)
+    return nbformat.reads(text, as_version=4)
 
 
 def _rel(path: Path) -> str:
