@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .plotting import OKABE_ITO, _new_axes
+
 __all__ = [
     "OKABE_ITO",
     "arm_3d",
@@ -23,18 +25,7 @@ __all__ = [
     "planar_axis_directions",
 ]
 
-#: Okabe-Ito colours (Okabe & Ito 2008), safe for deuteranopia, protanopia and tritanopia.
-OKABE_ITO = {
-    "black": "#000000",
-    "orange": "#E69F00",
-    "sky": "#56B4E9",
-    "green": "#009E73",
-    "yellow": "#F0E442",
-    "blue": "#0072B2",
-    "vermillion": "#D55E00",
-    "purple": "#CC79A7",
-}
-_CYCLE = [OKABE_ITO[k] for k in ("blue", "vermillion", "green", "orange", "purple", "sky", "black")]
+_CYCLE = [OKABE_ITO[k] for k in ("blue", "vermillion", "bluish_green", "orange", "reddish_purple", "sky_blue", "black")]
 
 
 def _plt():
@@ -54,15 +45,7 @@ def _origins(arm, q):
 
 
 def _axes3d(ax, figsize=(6.0, 5.5)):
-    plt = _plt()
-    if ax is None:
-        fig = plt.figure(figsize=figsize)
-        ax = fig.add_subplot(projection="3d")
-    else:
-        fig = ax.figure
-        if getattr(ax, "name", "") != "3d":
-            raise ValueError("figures: this picture needs a 3D axes (projection='3d')")
-    return fig, ax
+    return _new_axes(ax, three_d=True, figsize=figsize)
 
 
 def _equal_3d(ax, pts, pad=0.1):
@@ -118,7 +101,7 @@ def arm_3d(arm, q, ax=None, z_axes=True, axis_length=None, axis_lines=(), mark_p
     for k in axis_lines:
         o, z = T[k][:3, 3], T[k][:3, 2]
         seg = np.array([o - 1.2 * reach * z, o + 1.2 * reach * z])
-        ax.plot(seg[:, 0], seg[:, 1], seg[:, 2], "--", color=OKABE_ITO["green"], lw=1.5,
+        ax.plot(seg[:, 0], seg[:, 1], seg[:, 2], "--", color=OKABE_ITO["bluish_green"], lw=1.5,
                 label=f"line of $z_{k}$")
     if mark_point is not None:
         c = pts[mark_point]
@@ -146,7 +129,7 @@ def arm_poses_3d(arm, qs, ax=None, labels=None, colours=None, mark_point=None, t
     for centre, rad in spheres:
         c = np.asarray(centre, dtype=float)
         ax.plot_wireframe(c[0] + rad * np.cos(u) * np.sin(v), c[1] + rad * np.sin(u) * np.sin(v),
-                          c[2] + rad * np.cos(v), color=OKABE_ITO["sky"], lw=0.4, alpha=0.35)
+                          c[2] + rad * np.cos(v), color=OKABE_ITO["sky_blue"], lw=0.4, alpha=0.35)
     qs = np.atleast_2d(np.asarray(qs, dtype=float))
     colours = colours or [_CYCLE[i % len(_CYCLE)] for i in range(len(qs))]
     allpts = []
@@ -196,11 +179,7 @@ def elbow_projection(arm, q, ax=None, wrist=3):
     r is the signed distance from the z_0 axis along the direction (cos theta1, sin theta1, 0),
     so the wrist centre's r equals a2 C2 + a3 C23, the factor of (3.36).
     """
-    plt = _plt()
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(5.5, 4.5))
-    else:
-        fig = ax.figure
+    fig, ax = _new_axes(ax, figsize=(5.5, 4.5))
     pts, _ = _origins(arm, q)
     th1 = float(np.asarray(q, dtype=float)[0])
     u = np.array([np.cos(th1), np.sin(th1), 0.0])
@@ -227,11 +206,7 @@ def elbow_projection(arm, q, ax=None, wrist=3):
 
 def planar_poses(arm, qs, ax=None, labels=None, colours=None, rings=None, title=None):
     """Planar arm poses in the x0-y0 plane, with optional workspace rings (radii in m)."""
-    plt = _plt()
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(5.5, 5.0))
-    else:
-        fig = ax.figure
+    fig, ax = _new_axes(ax, figsize=(5.5, 5.0))
     qs = np.atleast_2d(np.asarray(qs, dtype=float))
     colours = colours or [_CYCLE[i % len(_CYCLE)] for i in range(len(qs))]
     span = 0.0
@@ -295,11 +270,7 @@ def tracked_paths(arm, desired_xy, runs, labels, snapshot_qs=None, ax=None):
     ``runs`` is a list of (N, 2) arrays of tool positions; ``snapshot_qs`` optional arm poses
     drawn faintly for orientation.
     """
-    plt = _plt()
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(6.0, 5.0))
-    else:
-        fig = ax.figure
+    fig, ax = _new_axes(ax, figsize=(6.0, 5.0))
     d = np.asarray(desired_xy, dtype=float)
     ax.plot(d[:, 0], d[:, 1], "-", color=OKABE_ITO["black"], lw=6, alpha=0.2, label="desired path")
     allpts = [d]
@@ -310,7 +281,7 @@ def tracked_paths(arm, desired_xy, runs, labels, snapshot_qs=None, ax=None):
         allpts.append(xy)
     for q in ([] if snapshot_qs is None else snapshot_qs):
         pts, _ = _origins(arm, q)
-        ax.plot(pts[:, 0], pts[:, 1], "-o", color=OKABE_ITO["sky"], lw=2, ms=3, alpha=0.6)
+        ax.plot(pts[:, 0], pts[:, 1], "-o", color=OKABE_ITO["sky_blue"], lw=2, ms=3, alpha=0.6)
         allpts.append(pts[:, :2])
     ax.plot(0, 0, "k^", ms=8)
     allpts = np.vstack(allpts + [np.zeros((1, 2))])
@@ -333,11 +304,7 @@ def planar_axis_directions(arm, q, ax=None, title=None):
     (t_i = +1), into the page a cross in a circle (t_i = -1); a prismatic joint gets an arrow
     along its (in-plane) axis (t_i = 0).  Returns (fig, ax).
     """
-    plt = _plt()
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(5.5, 4.5))
-    else:
-        fig = ax.figure
+    fig, ax = _new_axes(ax, figsize=(5.5, 4.5))
     pts, T = _origins(arm, q)
     ax.plot(pts[:, 0], pts[:, 1], "-", color=OKABE_ITO["blue"], lw=3, zorder=1)
     ax.plot(pts[-1, 0], pts[-1, 1], "s", color=OKABE_ITO["blue"], ms=7)
@@ -365,10 +332,10 @@ def planar_axis_directions(arm, q, ax=None, title=None):
                     bbox=dict(fc="white", ec="none", alpha=0.8, pad=1))
         else:
             ax.annotate("", xy=(o[0] + 4 * r * z[0], o[1] + 4 * r * z[1]), xytext=(o[0], o[1]),
-                        arrowprops=dict(arrowstyle="->", color=OKABE_ITO["green"], lw=2))
+                        arrowprops=dict(arrowstyle="->", color=OKABE_ITO["bluish_green"], lw=2))
             tip = o[:2] + 4.6 * r * z[:2]
             ax.text(tip[0], tip[1], f"joint {i + 1} (prismatic): $t_{i + 1} = 0$", fontsize=9,
-                    color=OKABE_ITO["green"], ha="left" if z[0] >= 0 else "right",
+                    color=OKABE_ITO["bluish_green"], ha="left" if z[0] >= 0 else "right",
                     va="bottom" if z[1] >= 0 else "top",
                     bbox=dict(fc="white", ec="none", alpha=0.8, pad=1))
     ax.set_aspect("equal")

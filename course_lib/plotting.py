@@ -55,7 +55,7 @@ def _new_axes(ax, three_d=False, figsize=(5, 4.5)):
     """Return (fig, ax): the given Axes and its figure, or a new figure with one Axes."""
     if ax is not None:
         if three_d and getattr(ax, "name", "") != "3d":
-            raise ValueError("draw_arm(dims=3) needs a 3D Axes (projection='3d'); got a 2D Axes")
+            raise ValueError("this picture needs a 3D Axes (projection='3d'); got a 2D Axes")
         return ax.figure, ax
     import matplotlib.pyplot as plt
 
