@@ -222,7 +222,7 @@ class SerialArm:
 
     def dh_table(self):
         """The DH table as a list of dicts (the joint variable shown by its symbol)."""
-        sym = SymbolicArm(self) if True else None
+        sym = SymbolicArm(self)
         out = []
         for i, (r, q) in enumerate(zip(self.rows, sym.q), start=1):
             theta = q if r.joint == "R" else r.theta
@@ -409,7 +409,7 @@ class SerialArm:
 
 
 def _plain(x):
-    """Floats that are exact integers 0/1 become ints so the chain can skip them."""
+    """A missing or zero parameter becomes the int 0, which the chain skips."""
     if x is None:
         return 0
     if x == 0:
@@ -588,8 +588,6 @@ class SymbolicArm:
 
 def _exact_cs(alpha):
     c, s = sp.cos(alpha), sp.sin(alpha)
-    for v in (c, s):
-        pass
     return _to_int(c), _to_int(s)
 
 

@@ -207,13 +207,8 @@ def ikine(arm, target, q0=None, point=None, tol=1e-9, iterations=200, restarts=5
     k = arm.n if point is None else arm._point(point)
     if T.shape == (4, 4):
         task = "pose"
-    elif T.shape == (3,):
-        from .singularities import _task
-
-        kind, _ = _task(arm, np.zeros(arm.n))
-        task = "planar" if kind == "planar" else "position"
-    elif T.shape == (2,):
-        task = "xy"
+    elif T.shape in ((3,), (2,)):
+        task = _vector_task(arm, T.shape[0])
     else:
         raise ValueError(f"target must be a 4x4 pose, a 3-vector or a 2-vector, got shape {T.shape}")
     rows = len(_TASK_ROWS[task])
@@ -250,19 +245,25 @@ class Trajectory:
     x: np.ndarray
 
 
+def _vector_task(arm, m):
+    """What a task vector of m entries means for this arm: [x, y], [x, y, phi] for a planar arm,
+    else a position [x, y, z]."""
+    if m == 2:
+        return "xy"
+    from .singularities import _task
+
+    kind, _ = _task(arm, np.zeros(arm.n))
+    return "planar" if kind == "planar" else "position"
+
+
 def _task_rows(arm, rows, v):
     if rows is not None:
         return rows
     m = np.asarray(v).shape[0] if not callable(v) else None
     if m == 6:
         return "full"
-    if m == 2:
-        return "xy"
-    if m == 3:
-        from .singularities import _task
-
-        kind, _ = _task(arm, np.zeros(arm.n))
-        return "planar" if kind == "planar" else "position"
+    if m in (2, 3):
+        return _vector_task(arm, m)
     raise ValueError("give rows= ('planar', 'position', 'xy' or 'full') for a velocity function")
 
 
@@ -343,12 +344,12 @@ def integrate_then_ik(arm, q0, v, dt, steps, rows=None):
     q = joint_values(q0, arm, allow_batch=False)[0].copy()
     rows = _task_rows(arm, rows, v)
     x = _task_x(arm, arm.fkine(q), rows)
+    task = rows if rows in ("planar", "xy", "position") else "position"
     qs, xs = [q.copy()], [x.copy()]
     for i in range(steps):
         t = i * dt
         vi = _task_velocity(v(t, q) if callable(v) else v, rows)
         x = x + vi * dt
-        task = {"planar": "planar", "xy": "xy", "position": "position"}.get(rows, "position")
         q, _ = _ik_task(arm, x, q, task, arm.n, iterations=50)
         qs.append(q.copy())
         xs.append(_task_x(arm, arm.fkine(q), rows))
