@@ -7,8 +7,10 @@ Usage (from the repository root)::
     .venv/bin/python scripts/execute_notebooks.py --build notebooks/0[1-3]*.ipynb   # rebuild from source first
     .venv/bin/python scripts/execute_notebooks.py --all --build                      # every notebook
 
-``--build`` first regenerates a notebook from its builder ``scripts/notebook_src/<stem>.py``
-(which defines ``build() -> nbformat.NotebookNode``), when that builder exists.
+``--build`` first regenerates a notebook from its source ``scripts/notebook_src/<stem>.py``, a
+jupytext percent script: ``# %%`` starts a code cell, ``# %% [markdown]`` a markdown cell (its
+lines commented with ``# ``), and ``# %% [markdown] box="erratum" heading="..."`` an erratum box
+(``box="note"`` a note box). Cell ids are derived from the file, so building is deterministic.
 
 What makes the stored outputs reproducible:
 
@@ -26,7 +28,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import runpy
+import re
 import sys
 import time
 from pathlib import Path
@@ -37,20 +39,66 @@ KERNELSPEC = {"name": "python3", "display_name": "Python 3 (ipykernel)", "langua
 
 
 def build(path: Path) -> bool:
-    """Regenerate ``path`` from ``scripts/notebook_src/<stem>.py``; False if there is no builder."""
-    builder = SRC / f"{path.stem}.py"
-    if not builder.exists():
+    """Regenerate ``path`` from ``scripts/notebook_src/<stem>.py``; False if there is no source."""
+    source = SRC / f"{path.stem}.py"
+    if not source.exists():
         return False
     import nbformat
 
-    if str(SRC) not in sys.path:  # so builders can ``from _nb import md, code, notebook``
-        sys.path.insert(0, str(SRC))
-    ns = runpy.run_path(str(builder))
-    nb = ns["build"]()
-    nbformat.validate(nb)
+    nb = notebook_from_source(source)
     path.parent.mkdir(parents=True, exist_ok=True)
     nbformat.write(nb, str(path))
     return True
+
+
+#: inline styles that make a box stand out in JupyterLab (the HTML notes use their stylesheet)
+BOX_STYLE = {
+    "erratum": ("#b4002d", "#fff3f5"),
+    "note": ("#0072b2", "#f0f6fb"),
+}
+
+
+def box_html(kind: str, title: str, body: str) -> str:
+    """The markdown of an admonition box: ``kind`` "erratum" (titled "Erratum: <title>") or "note"."""
+    if kind not in BOX_STYLE:
+        raise ValueError(f"unknown box kind {kind!r}: use one of {sorted(BOX_STYLE)}")
+    colour, background = BOX_STYLE[kind]
+    heading = f"Erratum: {title}" if kind == "erratum" else title
+    return (f'<div class="admonition {kind}" style="border-left: 6px solid {colour}; '
+            f'background-color: {background}; padding: 0.2em 1em; margin: 0.5em 0">\n'
+            f'<p class="admonition-title" style="color: {colour}; font-weight: bold">{heading}</p>\n\n'
+            f"{body.strip()}\n\n</div>")
+
+
+def notebook_from_source(source: Path):
+    """The notebook of a jupytext percent script (``# %%`` code cells, ``# %% [markdown]`` cells).
+
+    A markdown cell headed ``# %% [markdown] box="erratum" heading="..."`` (or ``box="note"``) is a
+    styled box with that title. Cell ids are derived from the file name and the cell's position,
+    and the notebook's title from its level-1 heading, so that building twice gives the same file.
+    """
+    import uuid
+
+    import jupytext
+    import nbformat
+
+    nb = jupytext.read(str(source), fmt="py:percent")
+    for i, cell in enumerate(nb.cells):
+        kind = cell.metadata.pop("box", None)
+        title = cell.metadata.pop("heading", None)
+        if kind is not None:
+            if cell.cell_type != "markdown" or not title:
+                raise ValueError(f"{source.name}, cell {i}: a box must be a markdown cell with a title")
+            cell.source = box_html(kind, title, cell.source)
+        cell.id = uuid.uuid5(uuid.NAMESPACE_URL, f"robocourse/{source.stem}/cell/{i}").hex[:8]
+    headings = [m.group(1) for c in nb.cells if c.cell_type == "markdown"
+                for m in [re.match(r"#\s+(.+)", c.source)] if m]
+    nb.metadata = {"kernelspec": dict(KERNELSPEC), "language_info": {"name": "python"}}
+    if headings:
+        nb.metadata["title"] = headings[0].strip()
+    nb.nbformat, nb.nbformat_minor = 4, 5
+    nbformat.validate(nb)
+    return nb
 
 
 def execute(path: Path, timeout: int) -> float:

@@ -191,28 +191,55 @@ def test_03_tool_velocity_matches_tool_frame_jacobian():
 
 
 # ---------------------------------------------------------------------------------------------
-# builders (scripts/notebook_src/NN-name.py) and stored notebooks must not drift apart
+# sources (scripts/notebook_src/NN-name.py, jupytext percent scripts) and stored notebooks
+# must not drift apart
 # ---------------------------------------------------------------------------------------------
 
 SRC = ROOT / "scripts" / "notebook_src"
-BUILDERS = sorted(SRC.glob("[0-9]*.py"))
+SOURCES = sorted(SRC.glob("[0-9]*.py"))
 
 
-@pytest.mark.parametrize("builder", BUILDERS, ids=[b.stem for b in BUILDERS])
-def test_stored_notebook_matches_its_builder(builder, monkeypatch):
-    """A notebook with a builder is generated from it: the stored cells must be the built cells
-    (re-run scripts/execute_notebooks.py --build after editing the builder, never edit the .ipynb)."""
+def _script():
     import runpy
 
-    stored_path = ROOT / "notebooks" / f"{builder.stem}.ipynb"
-    assert stored_path.exists(), f"{builder.name} has no stored notebook {stored_path.name}"
-    monkeypatch.syspath_prepend(str(SRC))     # builders import their helper module _nb
-    built = runpy.run_path(str(builder))["build"]()
+    return runpy.run_path(str(ROOT / "scripts" / "execute_notebooks.py"))
+
+
+@pytest.mark.parametrize("source", SOURCES, ids=[b.stem for b in SOURCES])
+def test_stored_notebook_matches_its_source(source):
+    """A notebook with a source is generated from it: the stored cells must be the built cells
+    (re-run scripts/execute_notebooks.py --build after editing the source, never edit the .ipynb)."""
+    stored_path = ROOT / "notebooks" / f"{source.stem}.ipynb"
+    assert stored_path.exists(), f"{source.name} has no stored notebook {stored_path.name}"
+    built = _script()["notebook_from_source"](source)
     stored = _read(stored_path)
     assert [c.cell_type for c in stored.cells] == [c.cell_type for c in built.cells], \
-        f"{stored_path.name}: cells differ from {builder.name}; rebuild with --build"
+        f"{stored_path.name}: cells differ from {source.name}; rebuild with --build"
     for i, (s, b) in enumerate(zip(stored.cells, built.cells)):
-        assert s.source == b.source, f"{stored_path.name} cell {i} differs from {builder.name}; rebuild"
+        assert s.source == b.source, f"{stored_path.name} cell {i} differs from {source.name}; rebuild"
+        assert s.get("id") == b.get("id"), f"{stored_path.name} cell {i}: id differs; rebuild"
+
+
+def test_sources_are_percent_scripts_and_build_deterministically(tmp_path):
+    """Every source is a jupytext percent script that builds to the same notebook twice; a box
+    cell becomes the styled erratum box, and a box without a heading is refused."""
+    script = _script()
+    for source in SOURCES:
+        text = source.read_text()
+        assert "# %% [markdown]" in text and "def build(" not in text, source.name
+        a, b = script["notebook_from_source"](source), script["notebook_from_source"](source)
+        assert nbformat.writes(a) == nbformat.writes(b), source.name
+    demo = tmp_path / "09-demo.py"
+    demo.write_text('# %% [markdown]\n# # 9. Demo\n\n# %% [markdown] box="erratum" heading="eq. (3.1)"\n'
+                    '# It is $y$.\n\n# %%\nx = 1\n')
+    nb = script["notebook_from_source"](demo)
+    assert nb.metadata["title"] == "9. Demo"
+    assert nb.cells[1].source.startswith('<div class="admonition erratum"')
+    assert "Erratum: eq. (3.1)" in nb.cells[1].source and "It is $y$." in nb.cells[1].source
+    assert "box" not in nb.cells[1].metadata and nb.cells[2].source == "x = 1"
+    demo.write_text('# %% [markdown] box="erratum"\n# no heading\n')
+    with pytest.raises(ValueError, match="title"):
+        script["notebook_from_source"](demo)
 
 
 def test_execute_script_stores_deterministic_metadata_and_widget_state(tmp_path):

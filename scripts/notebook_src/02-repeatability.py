@@ -1,306 +1,308 @@
-"""Builder for notebooks/02-repeatability.ipynb (chapter section 3.3, Example 3.2)."""
-from _nb import code, erratum, md, notebook
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+# ---
 
+# %% [markdown]
+# # 2. Predicting repeatability from joint errors
+#
+# *Chapter 3, section 3.3 and Example 3.2: how small errors at the joints show up at the
+# tool, and where in the workspace the arm is most precise.*
+#
+# ## Learning goals
+#
+# After this notebook you can
+#
+# - use the Jacobian to turn joint errors into tool errors (3.16), and say why this is a
+#   statement about *small* errors;
+# - carry out the chapter's method: evaluate all $2^n$ sign combinations of the joint
+#   errors and keep the largest tool error per component (3.18);
+# - replace that enumeration by the exact closed form $\sum_j |J_{kj}|\,|e_j|$ and
+#   explain why the two always agree;
+# - read maps of the predicted repeatability over the workspace (Figures 3.2, 3.3), explain
+#   their trends from the Jacobian, and compare the two elbow branches.
 
-def build():
-    return notebook([
-        md(r"""
-        # 2. Predicting repeatability from joint errors
+# %%
+# %matplotlib inline
+import numpy as np
+import matplotlib.pyplot as plt
+from IPython.display import Math, display
 
-        *Chapter 3, section 3.3 and Example 3.2: how small errors at the joints show up at the
-        tool, and where in the workspace the arm is most precise.*
+import course_lib as cl
+from course_lib import plotting, widgets
 
-        ## Learning goals
+np.set_printoptions(precision=4, suppress=True)
 
-        After this notebook you can
+# %% [markdown]
+# ## 2.1 From joint errors to tool errors
+#
+# A real joint never sits exactly where the controller thinks it is: gear backlash,
+# friction and the resolution of the joint sensor leave an error $e_i$ in each joint
+# variable. Errors this small behave like the differential changes $dq_i$ of (3.5), so the
+# same Jacobian predicts the resulting error of the tool's position and orientation:
+#
+# $$
+# \begin{bmatrix} e_x\\ e_y\\ e_z\\ e_{rx}\\ e_{ry}\\ e_{rz} \end{bmatrix}
+# = J(q) \begin{bmatrix} e_1\\ e_2\\ \vdots\\ e_n \end{bmatrix}
+# \tag{3.16}
+# $$
+#
+# Here $e_x, e_y, e_z$ are position errors along the base axes and $e_{rx}, e_{ry}, e_{rz}$
+# small rotation errors about them. The catch is that a measured joint *repeatability*
+# is a band, $\pm e_i$: we do not know the sign. One evaluation of (3.16) with all signs
+# positive may let two joints' effects cancel, and so underestimate the error. The
+# chapter's remedy is to evaluate (3.16) for every choice of signs, $2^n$ of them for $n$
+# joints, and keep the largest magnitude of each component:
+#
+# $$
+# e_k^{\max} = \max_{s \in \{+1,-1\}^n} \Big|\sum_{j=1}^{n} J_{kj}\, s_j e_j\Big| ,
+# \qquad k = x, y, \dots
+# \tag{3.18}
+# $$
 
-        - use the Jacobian to turn joint errors into tool errors (3.16), and say why this is a
-          statement about *small* errors;
-        - carry out the chapter's method: evaluate all $2^n$ sign combinations of the joint
-          errors and keep the largest tool error per component (3.18);
-        - replace that enumeration by the exact closed form $\sum_j |J_{kj}|\,|e_j|$ and
-          explain why the two always agree;
-        - read maps of the predicted repeatability over the workspace (Figures 3.2, 3.3), explain
-          their trends from the Jacobian, and compare the two elbow branches.
-        """),
-        code(r"""
-        %matplotlib inline
-        import numpy as np
-        import matplotlib.pyplot as plt
-        from IPython.display import Math, display
+# %% [markdown] box="erratum" heading="(3.18) is missing from the printed chapter"
+# The chapter refers to "(3.18)" for the list of the $2^n$ predicted tool errors in
+# Example 3.2 but never gives that list (or any equation) the number. Above, (3.18) is
+# the rule that list is used for: the worst case over all sign combinations.
 
-        import course_lib as cl
-        from course_lib import plotting, widgets
+# %% [markdown]
+# ## 2.2 Example 3.2(a): one configuration, eight sign combinations
+#
+# The planar 3R arm of Example 3.1 with $a_1 = a_2 = 0.5$ m, $a_3 = 0.1$ m, every joint
+# repeatable to $\pm 0.1^\circ$, at $\theta_1 = 0$, $\theta_2 = 116.6^\circ$,
+# $\theta_3 = 0$. Only the planar rows $[v_x, v_y, \omega_z]$ of $J$ matter (3.15), so the
+# tool errors are $e_x$, $e_y$ (m) and $e_{rz}$ (rad).
 
-        np.set_printoptions(precision=4, suppress=True)
-        """),
-        md(r"""
-        ## 2.1 From joint errors to tool errors
+# %%
+a1, a2, a3 = 0.5, 0.5, 0.1
+arm = cl.robots.planar_3r(a1, a2, a3)
+q_a = np.radians([0.0, 116.6, 0.0])
+e_joint = np.radians(0.1)                       # +-0.1 deg for every joint, in radians
 
-        A real joint never sits exactly where the controller thinks it is: gear backlash,
-        friction and the resolution of the joint sensor leave an error $e_i$ in each joint
-        variable. Errors this small behave like the differential changes $dq_i$ of (3.5), so the
-        same Jacobian predicts the resulting error of the tool's position and orientation:
+J_a = cl.reduce(arm.jacobian(q_a), "planar")    # rows vx, vy, wz
+rows_tex = r" \\ ".join(" & ".join(f"{v:.4f}" for v in row) for row in J_a)
+display(Math(r"J(q) = \begin{bmatrix}" + rows_tex + r"\end{bmatrix} \tag{3.17}"))
+print("joint error e =", f"{e_joint:.6f} rad")
 
-        $$
-        \begin{bmatrix} e_x\\ e_y\\ e_z\\ e_{rx}\\ e_{ry}\\ e_{rz} \end{bmatrix}
-        = J(q) \begin{bmatrix} e_1\\ e_2\\ \vdots\\ e_n \end{bmatrix}
-        \tag{3.16}
-        $$
+# %% [markdown] box="erratum" heading="Example 3.2(a), the numbers in (3.17)"
+# The printed (3.17) has $-0.5364$, $0.2312$ and $-0.2688$. At $\theta_2 = 116.6^\circ$
+# these entries are $-0.5365$, $0.2313$ and $-0.2687$ (to four decimals, as computed
+# above); the difference is rounding in the original, and the conclusions do not change.
 
-        Here $e_x, e_y, e_z$ are position errors along the base axes and $e_{rx}, e_{ry}, e_{rz}$
-        small rotation errors about them. The catch is that a measured joint *repeatability*
-        is a band, $\pm e_i$: we do not know the sign. One evaluation of (3.16) with all signs
-        positive may let two joints' effects cancel, and so underestimate the error. The
-        chapter's remedy is to evaluate (3.16) for every choice of signs, $2^n$ of them for $n$
-        joints, and keep the largest magnitude of each component:
+# %% [markdown]
+# Now apply (3.16) once per sign combination. The rows are in the chapter's order (the
+# last joint's sign changes fastest):
 
-        $$
-        e_k^{\max} = \max_{s \in \{+1,-1\}^n} \Big|\sum_{j=1}^{n} J_{kj}\, s_j e_j\Big| ,
-        \qquad k = x, y, \dots
-        \tag{3.18}
-        $$
-        """),
-        erratum("(3.18) is missing from the printed chapter", r"""
-        The chapter refers to "(3.18)" for the list of the $2^n$ predicted tool errors in
-        Example 3.2 but never gives that list (or any equation) the number. Above, (3.18) is
-        the rule that list is used for: the worst case over all sign combinations.
-        """),
-        md(r"""
-        ## 2.2 Example 3.2(a): one configuration, eight sign combinations
+# %%
+rep = cl.repeatability(J_a, e_joint)
 
-        The planar 3R arm of Example 3.1 with $a_1 = a_2 = 0.5$ m, $a_3 = 0.1$ m, every joint
-        repeatable to $\pm 0.1^\circ$, at $\theta_1 = 0$, $\theta_2 = 116.6^\circ$,
-        $\theta_3 = 0$. Only the planar rows $[v_x, v_y, \omega_z]$ of $J$ matter (3.15), so the
-        tool errors are $e_x$, $e_y$ (m) and $e_{rz}$ (rad).
-        """),
-        code(r"""
-        a1, a2, a3 = 0.5, 0.5, 0.1
-        arm = cl.robots.planar_3r(a1, a2, a3)
-        q_a = np.radians([0.0, 116.6, 0.0])
-        e_joint = np.radians(0.1)                       # +-0.1 deg for every joint, in radians
+print("  signs         e_x (m)      e_y (m)    e_rz (rad)")
+for signs, err in zip(rep.signs, rep.table):
+    label = " ".join(f"{'+' if s > 0 else '-'}e{j + 1}" for j, s in enumerate(signs))
+    print(f"  {label}   {err[0]:+.6f}   {err[1]:+.6f}   {err[2]:+.6f}")
+print()
+print(f"bounds (3.18):  e_x = +-{rep.bound[0]:.6f} m,  e_y = +-{rep.bound[1]:.6f} m,  "
+      f"e_rz = +-{rep.bound[2]:.6f} rad = +-{np.degrees(rep.bound[2]):.2f} deg")
 
-        J_a = cl.reduce(arm.jacobian(q_a), "planar")    # rows vx, vy, wz
-        rows_tex = r" \\ ".join(" & ".join(f"{v:.4f}" for v in row) for row in J_a)
-        display(Math(r"J(q) = \begin{bmatrix}" + rows_tex + r"\end{bmatrix} \tag{3.17}"))
-        print("joint error e =", f"{e_joint:.6f} rad")
-        """),
-        erratum("Example 3.2(a), the numbers in (3.17)", r"""
-        The printed (3.17) has $-0.5364$, $0.2312$ and $-0.2688$. At $\theta_2 = 116.6^\circ$
-        these entries are $-0.5365$, $0.2313$ and $-0.2687$ (to four decimals, as computed
-        above); the difference is rounding in the original, and the conclusions do not change.
-        """),
-        md(r"""
-        Now apply (3.16) once per sign combination. The rows are in the chapter's order (the
-        last joint's sign changes fastest):
-        """),
-        code(r"""
-        rep = cl.repeatability(J_a, e_joint)
+# %% [markdown] box="erratum" heading="Example 3.2(a), the list of combinations and the result"
+# * The chapter announces "the 8 combinations" but lists only seven: $[-e_1, -e_2, e_3]$ is
+#   missing (its result, the seventh line, is printed). All eight are in the table above.
+# * The fifth printed error vector, for $(-e_1, e_2, e_3)$, is $[0.0002, -0.0010, 0.0017]$;
+#   its first entry is $-0.0002$ (see the table).
+# * The result is written "$e_{zz}$"; it is $e_{rz}$, the orientation error about $z_0$.
+# * To more digits the bounds are the ones printed after the table; the chapter rounds
+#   them to $\pm0.0020$ m, $\pm0.0010$ m and $\pm0.0052$ rad $= \pm0.3^\circ$.
 
-        print("  signs         e_x (m)      e_y (m)    e_rz (rad)")
-        for signs, err in zip(rep.signs, rep.table):
-            label = " ".join(f"{'+' if s > 0 else '-'}e{j + 1}" for j, s in enumerate(signs))
-            print(f"  {label}   {err[0]:+.6f}   {err[1]:+.6f}   {err[2]:+.6f}")
-        print()
-        print(f"bounds (3.18):  e_x = +-{rep.bound[0]:.6f} m,  e_y = +-{rep.bound[1]:.6f} m,  "
-              f"e_rz = +-{rep.bound[2]:.6f} rad = +-{np.degrees(rep.bound[2]):.2f} deg")
-        """),
-        erratum("Example 3.2(a), the list of combinations and the result", r"""
-        * The chapter announces "the 8 combinations" but lists only seven: $[-e_1, -e_2, e_3]$ is
-          missing (its result, the seventh line, is printed). All eight are in the table above.
-        * The fifth printed error vector, for $(-e_1, e_2, e_3)$, is $[0.0002, -0.0010, 0.0017]$;
-          its first entry is $-0.0002$ (see the table).
-        * The result is written "$e_{zz}$"; it is $e_{rz}$, the orientation error about $z_0$.
-        * To more digits the bounds are the ones printed after the table; the chapter rounds
-          them to $\pm0.0020$ m, $\pm0.0010$ m and $\pm0.0052$ rad $= \pm0.3^\circ$.
-        """),
-        md(r"""
-        The eight predicted errors in the $(e_x, e_y)$ plane, with the box of the bounds. The
-        eight points come in pairs $\pm$ (flipping every sign flips the error), and the corners
-        of the box need not be among them:
-        """),
-        code(r"""
-        art = plotting.draw_repeatability(J_a, e_joint, annotate=True)
-        art["ax"].set_title(r"Example 3.2(a): $2^3$ predicted tool errors", fontsize=10)
-        plt.show()
-        """),
-        md(r"""
-        **Figure 2.1.** The $2^3 = 8$ tool errors of Example 3.2(a) (blue, labelled by their
-        signs) and the worst-case bounds (dashed box), in millimetres.
+# %% [markdown]
+# The eight predicted errors in the $(e_x, e_y)$ plane, with the box of the bounds. The
+# eight points come in pairs $\pm$ (flipping every sign flips the error), and the corners
+# of the box need not be among them:
 
-        ## 2.3 The exact closed form, and why it agrees
+# %%
+art = plotting.draw_repeatability(J_a, e_joint, annotate=True)
+art["ax"].set_title(r"Example 3.2(a): $2^3$ predicted tool errors", fontsize=10)
+plt.show()
 
-        Look at one row $k$ of (3.16): $e_k = \sum_j J_{kj} s_j e_j$ with $e_j \ge 0$. By the
-        triangle inequality
+# %% [markdown]
+# **Figure 2.1.** The $2^3 = 8$ tool errors of Example 3.2(a) (blue, labelled by their
+# signs) and the worst-case bounds (dashed box), in millimetres.
+#
+# ## 2.3 The exact closed form, and why it agrees
+#
+# Look at one row $k$ of (3.16): $e_k = \sum_j J_{kj} s_j e_j$ with $e_j \ge 0$. By the
+# triangle inequality
+#
+# $$
+# \Big|\sum_j J_{kj}\, s_j e_j\Big| \;\le\; \sum_j |J_{kj}|\, e_j ,
+# $$
+#
+# and the bound is *reached*: pick $s_j = \operatorname{sign}(J_{kj})$, and every term is
+# $|J_{kj}|e_j \ge 0$, nothing cancels. That choice is one of the $2^n$ combinations, so
+# the enumeration's maximum equals the closed form exactly:
+#
+# $$
+# e_k^{\max} = \sum_{j=1}^{n} |J_{kj}|\,|e_j| .
+# $$
+#
+# Two consequences. The closed form costs $n$ multiplications per row instead of $2^n$
+# evaluations (64 for a six-joint arm, with no loss of exactness). And the worst case of
+# each row comes from *its own* sign pattern: the largest $e_x$ and the largest $e_y$
+# generally happen for different joint errors, so the bounds box is a conservative
+# envelope, not one error vector that actually occurs.
 
-        $$
-        \Big|\sum_j J_{kj}\, s_j e_j\Big| \;\le\; \sum_j |J_{kj}|\, e_j ,
-        $$
+# %%
+closed = np.abs(J_a) @ np.abs(np.full(3, e_joint))
+print("enumeration (3.18):", np.array2string(rep.bound, precision=9))
+print("closed form       :", np.array2string(closed, precision=9))
+print("equal to 1e-15    :", np.allclose(rep.bound, closed, rtol=0, atol=1e-15))
+for k, name in enumerate(["e_x", "e_y", "e_rz"]):
+    s = rep.signs[rep.worst[k]]
+    pattern = " ".join(f"{'+' if v > 0 else '-'}e{j + 1}" for j, v in enumerate(s))
+    print(f"{name:>4}: worst case reached at [{pattern}]  (sign(J_k) = {np.sign(J_a[k]).astype(int)})")
 
-        and the bound is *reached*: pick $s_j = \operatorname{sign}(J_{kj})$, and every term is
-        $|J_{kj}|e_j \ge 0$, nothing cancels. That choice is one of the $2^n$ combinations, so
-        the enumeration's maximum equals the closed form exactly:
+# %% [markdown]
+# Several rows can share a pattern (here the angular row wants all signs equal, as every
+# joint turns the tool the same way), but $e_x$ and $e_y$ do not: the box's corner is not
+# one of the eight points.
+#
+# ## 2.4 Example 3.2(b): repeatability over the workspace
+#
+# How does the predicted repeatability change with the tool position? Following the
+# chapter we hold the tool orientation at $\phi = \theta_1+\theta_2+\theta_3 = 90^\circ$,
+# solve the inverse kinematics at every point of a grid (closed form for this arm, both
+# elbow branches; chapter 4 treats inverse kinematics), and evaluate the bounds there.
+#
+# With $\phi = 90^\circ$ the wrist point is $a_3$ below the tool, so the reachable tool
+# positions form a disk of radius $a_1 + a_2$ about $(0, a_3)$; since $a_1 = a_2$, the
+# inner hole $|a_1 - a_2|$ vanishes.
 
-        $$
-        e_k^{\max} = \sum_{j=1}^{n} |J_{kj}|\,|e_j| .
-        $$
+# %%
+phi = np.radians(90.0)
+xs = np.linspace(-1.05, 1.05, 141)               # symmetric in x (used below)
+ys = np.linspace(-1.0, 1.2, 149)
+X, Y = np.meshgrid(xs, ys)
+maps = {b: cl.repeatability_map(arm, X, Y, phi, e_joint, elbow=b) for b in ("down", "up")}
 
-        Two consequences. The closed form costs $n$ multiplications per row instead of $2^n$
-        evaluations (64 for a six-joint arm, with no loss of exactness). And the worst case of
-        each row comes from *its own* sign pattern: the largest $e_x$ and the largest $e_y$
-        generally happen for different joint errors, so the bounds box is a conservative
-        envelope, not one error vector that actually occurs.
-        """),
-        code(r"""
-        closed = np.abs(J_a) @ np.abs(np.full(3, e_joint))
-        print("enumeration (3.18):", np.array2string(rep.bound, precision=9))
-        print("closed form       :", np.array2string(closed, precision=9))
-        print("equal to 1e-15    :", np.allclose(rep.bound, closed, rtol=0, atol=1e-15))
-        for k, name in enumerate(["e_x", "e_y", "e_rz"]):
-            s = rep.signs[rep.worst[k]]
-            pattern = " ".join(f"{'+' if v > 0 else '-'}e{j + 1}" for j, v in enumerate(s))
-            print(f"{name:>4}: worst case reached at [{pattern}]  (sign(J_k) = {np.sign(J_a[k]).astype(int)})")
-        """),
-        md(r"""
-        Several rows can share a pattern (here the angular row wants all signs equal, as every
-        joint turns the tool the same way), but $e_x$ and $e_y$ do not: the box's corner is not
-        one of the eight points.
+reach = np.hypot(X, Y - a3) <= a1 + a2 - 1e-9
+print("grid points:", X.size, "  reachable:", int(maps["down"].reachable.sum()))
+print("reachable set == disk of radius a1+a2 about (0, a3):",
+      bool(np.all(maps["down"].reachable[reach])) and not np.any(maps["down"].reachable[np.hypot(X, Y - a3) > a1 + a2 + 1e-9]))
+print(f"e_x bound over the disk: {1e3 * np.nanmin(maps['down'].ex):.3f} .. {1e3 * np.nanmax(maps['down'].ex):.3f} mm")
+print(f"e_y bound over the disk: {1e3 * np.nanmin(maps['down'].ey):.3f} .. {1e3 * np.nanmax(maps['down'].ey):.3f} mm")
 
-        ## 2.4 Example 3.2(b): repeatability over the workspace
+# %%
+workspace = (0.0, a3, a1 + a2)
+fig, axes = plotting.draw_repeatability_maps(
+    X, Y, {("e_x", "down"): maps["down"].ex, ("e_x", "up"): maps["up"].ex},
+    workspace=workspace, figsize=(10, 4.4), cmaps=("viridis",))
+plt.show()
 
-        How does the predicted repeatability change with the tool position? Following the
-        chapter we hold the tool orientation at $\phi = \theta_1+\theta_2+\theta_3 = 90^\circ$,
-        solve the inverse kinematics at every point of a grid (closed form for this arm, both
-        elbow branches; chapter 4 treats inverse kinematics), and evaluate the bounds there.
+# %% [markdown]
+# **Figure 3.2.** Predicted repeatability $e_x$ (mm) of the tool position over the
+# workspace, $\phi = 90^\circ$, joint errors $\pm0.1^\circ$; left the chapter's
+# "elbow down" branch ($\theta_2 > 0$), right "elbow up" ($\theta_2 < 0$). The circle is the
+# workspace boundary.
 
-        With $\phi = 90^\circ$ the wrist point is $a_3$ below the tool, so the reachable tool
-        positions form a disk of radius $a_1 + a_2$ about $(0, a_3)$; since $a_1 = a_2$, the
-        inner hole $|a_1 - a_2|$ vanishes.
-        """),
-        code(r"""
-        phi = np.radians(90.0)
-        xs = np.linspace(-1.05, 1.05, 141)               # symmetric in x (used below)
-        ys = np.linspace(-1.0, 1.2, 149)
-        X, Y = np.meshgrid(xs, ys)
-        maps = {b: cl.repeatability_map(arm, X, Y, phi, e_joint, elbow=b) for b in ("down", "up")}
+# %%
+fig, axes = plotting.draw_repeatability_maps(
+    X, Y, {("e_y", "down"): maps["down"].ey, ("e_y", "up"): maps["up"].ey},
+    workspace=workspace, figsize=(10, 4.4), cmaps=("cividis",))
+plt.show()
 
-        reach = np.hypot(X, Y - a3) <= a1 + a2 - 1e-9
-        print("grid points:", X.size, "  reachable:", int(maps["down"].reachable.sum()))
-        print("reachable set == disk of radius a1+a2 about (0, a3):",
-              bool(np.all(maps["down"].reachable[reach])) and not np.any(maps["down"].reachable[np.hypot(X, Y - a3) > a1 + a2 + 1e-9]))
-        print(f"e_x bound over the disk: {1e3 * np.nanmin(maps['down'].ex):.3f} .. {1e3 * np.nanmax(maps['down'].ex):.3f} mm")
-        print(f"e_y bound over the disk: {1e3 * np.nanmin(maps['down'].ey):.3f} .. {1e3 * np.nanmax(maps['down'].ey):.3f} mm")
-        """),
-        code(r"""
-        workspace = (0.0, a3, a1 + a2)
-        fig, axes = plotting.draw_repeatability_maps(
-            X, Y, {("e_x", "down"): maps["down"].ex, ("e_x", "up"): maps["up"].ex},
-            workspace=workspace, figsize=(10, 4.4), cmaps=("viridis",))
-        plt.show()
-        """),
-        md(r"""
-        **Figure 3.2.** Predicted repeatability $e_x$ (mm) of the tool position over the
-        workspace, $\phi = 90^\circ$, joint errors $\pm0.1^\circ$; left the chapter's
-        "elbow down" branch ($\theta_2 > 0$), right "elbow up" ($\theta_2 < 0$). The circle is the
-        workspace boundary.
-        """),
-        code(r"""
-        fig, axes = plotting.draw_repeatability_maps(
-            X, Y, {("e_y", "down"): maps["down"].ey, ("e_y", "up"): maps["up"].ey},
-            workspace=workspace, figsize=(10, 4.4), cmaps=("cividis",))
-        plt.show()
-        """),
-        md(r"""
-        **Figure 3.3.** Predicted repeatability $e_y$ (mm), same conditions as Figure 3.2.
+# %% [markdown]
+# **Figure 3.3.** Predicted repeatability $e_y$ (mm), same conditions as Figure 3.2.
+#
+# ### Reading the maps
+#
+# Why these patterns? Take row $v_x$ of (3.15): $J_{1j} = -(y_{\text{tool}} - y_{j})$,
+# minus the height of the tool above joint $j$. Turning joint $j$ by a small angle moves
+# the tool at right angles to the lever from that joint to the tool, so the $x$ part of
+# the motion is proportional to the lever's $y$ extent. Summing $|J_{1j}|e$ over the
+# joints (joint positions $(0,0)$, $(a_1C_1, a_1S_1)$ and, at $\phi = 90^\circ$, the wrist
+# straight below the tool) gives a closed form, and the same argument for $v_y$:
+#
+# $$
+# e_x = e\,\big(|y| + |y - a_1 S_1| + a_3\big), \qquad
+# e_y = e\,\big(|x| + |x - a_1 C_1|\big)
+# $$
+#
+# * **$e_x$ grows with height**: the farther the tool is from the base *in $y$*, the
+#   longer the vertical levers and the larger $e_x$; it is smallest near $y \approx 0$,
+#   and never below $e\,a_3$ (the last link always contributes).
+# * **$e_y$ grows with the horizontal reach** $|x|$, by the same argument with the levers'
+#   $x$ extents, and vanishes where the tool and the elbow both sit on the $y_0$ axis.
+# * "The error in $x$ increases as the arm becomes outstretched in the $y$ direction, and
+#   vice versa", as the chapter puts it: each error component is governed by the lever
+#   arms *perpendicular* to it.
+# * **The branch matters** through the elbow's position ($a_1S_1$, $a_1C_1$): at the same
+#   tool position the two branches put the elbow on opposite sides of the line from base to
+#   wrist, and the maps differ. The elbow-up map is the elbow-down map mirrored in $x$ (for
+#   $\phi = 90^\circ$, mirroring the arm in the $y_0$ axis swaps the branches).
+#
+# All three statements are checked numerically:
 
-        ### Reading the maps
+# %%
+down, up = maps["down"], maps["up"]
+th1 = down.q[..., 0]
+ex_formula = e_joint * (np.abs(Y) + np.abs(Y - a1 * np.sin(th1)) + a3)
+ey_formula = e_joint * (np.abs(X) + np.abs(X - a1 * np.cos(th1)))
+ok = down.reachable
+print("closed form e_x matches the map:", np.allclose(ex_formula[ok], down.ex[ok], rtol=0, atol=1e-12))
+print("closed form e_y matches the map:", np.allclose(ey_formula[ok], down.ey[ok], rtol=0, atol=1e-12))
+mirrored = lambda m: m[:, ::-1]                  # x -> -x on the symmetric grid
+both = ok & mirrored(up.reachable)
+print("elbow-up map == elbow-down map mirrored in x:",
+      np.allclose(up.ex[both], mirrored(down.ex)[both], atol=1e-12)
+      and np.allclose(up.ey[both], mirrored(down.ey)[both], atol=1e-12))
+print(f"smallest e_x anywhere = {1e3 * np.nanmin(down.ex):.4f} mm, e * a3 = {1e3 * e_joint * a3:.4f} mm")
 
-        Why these patterns? Take row $v_x$ of (3.15): $J_{1j} = -(y_{\text{tool}} - y_{j})$,
-        minus the height of the tool above joint $j$. Turning joint $j$ by a small angle moves
-        the tool at right angles to the lever from that joint to the tool, so the $x$ part of
-        the motion is proportional to the lever's $y$ extent. Summing $|J_{1j}|e$ over the
-        joints (joint positions $(0,0)$, $(a_1C_1, a_1S_1)$ and, at $\phi = 90^\circ$, the wrist
-        straight below the tool) gives a closed form, and the same argument for $v_y$:
+# %% [markdown]
+# > **Repeatability, not accuracy.** These predictions concern the *random* part of the
+# > error: the scatter of the tool when the arm returns to the same commanded pose. The
+# > absolute accuracy also depends on things the joint errors do not capture: link length
+# > and joint offset calibration, deflection under load, thermal growth.
+#
+# ## 2.5 Explore: repeatability at any tool pose
+#
+# Choose the joint errors (degrees), a tool position and orientation and an elbow branch;
+# the explorer solves the inverse kinematics, draws the arm, plots the $2^3$ predicted
+# tool errors with the bounds box and lists them. Try moving the tool up and down at
+# $\phi = 90^\circ$ and watch the box stretch in $x$; then increase only $e_1$.
 
-        $$
-        e_x = e\,\big(|y| + |y - a_1 S_1| + a_3\big), \qquad
-        e_y = e\,\big(|x| + |x - a_1 C_1|\big)
-        $$
+# %%
+# NBVAL_IGNORE_OUTPUT
+rep_explorer = widgets.RepeatabilityExplorer(a=(a1, a2, a3), x=0.5, y=0.7, phi=np.radians(90.0),
+                                             joint_errors_deg=0.1, elbow="down")
+rep_explorer
 
-        * **$e_x$ grows with height**: the farther the tool is from the base *in $y$*, the
-          longer the vertical levers and the larger $e_x$; it is smallest near $y \approx 0$,
-          and never below $e\,a_3$ (the last link always contributes).
-        * **$e_y$ grows with the horizontal reach** $|x|$, by the same argument with the levers'
-          $x$ extents, and vanishes where the tool and the elbow both sit on the $y_0$ axis.
-        * "The error in $x$ increases as the arm becomes outstretched in the $y$ direction, and
-          vice versa", as the chapter puts it: each error component is governed by the lever
-          arms *perpendicular* to it.
-        * **The branch matters** through the elbow's position ($a_1S_1$, $a_1C_1$): at the same
-          tool position the two branches put the elbow on opposite sides of the line from base to
-          wrist, and the maps differ. The elbow-up map is the elbow-down map mirrored in $x$ (for
-          $\phi = 90^\circ$, mirroring the arm in the $y_0$ axis swaps the branches).
+# %% [markdown]
+# The explorer computes with the same library functions; a quick check that its bounds
+# at Example 3.2(a)'s tool pose are those found above (the pose given by its forward
+# kinematics):
 
-        All three statements are checked numerically:
-        """),
-        code(r"""
-        down, up = maps["down"], maps["up"]
-        th1 = down.q[..., 0]
-        ex_formula = e_joint * (np.abs(Y) + np.abs(Y - a1 * np.sin(th1)) + a3)
-        ey_formula = e_joint * (np.abs(X) + np.abs(X - a1 * np.cos(th1)))
-        ok = down.reachable
-        print("closed form e_x matches the map:", np.allclose(ex_formula[ok], down.ex[ok], rtol=0, atol=1e-12))
-        print("closed form e_y matches the map:", np.allclose(ey_formula[ok], down.ey[ok], rtol=0, atol=1e-12))
-        mirrored = lambda m: m[:, ::-1]                  # x -> -x on the symmetric grid
-        both = ok & mirrored(up.reachable)
-        print("elbow-up map == elbow-down map mirrored in x:",
-              np.allclose(up.ex[both], mirrored(down.ex)[both], atol=1e-12)
-              and np.allclose(up.ey[both], mirrored(down.ey)[both], atol=1e-12))
-        print(f"smallest e_x anywhere = {1e3 * np.nanmin(down.ex):.4f} mm, e * a3 = {1e3 * e_joint * a3:.4f} mm")
-        """),
-        md(r"""
-        > **Repeatability, not accuracy.** These predictions concern the *random* part of the
-        > error: the scatter of the tool when the arm returns to the same commanded pose. The
-        > absolute accuracy also depends on things the joint errors do not capture: link length
-        > and joint offset calibration, deflection under load, thermal growth.
+# %%
+T_a = arm.fkine(q_a)
+phi_a = np.arctan2(T_a[1, 0], T_a[0, 0])
+probe = widgets.RepeatabilityExplorer(a=(a1, a2, a3), render=False)   # undisplayed, no drawing
+res = probe.update(x=T_a[0, 3], y=T_a[1, 3], phi=phi_a, joint_errors=e_joint, elbow="down")
+print("tool pose of Example 3.2(a): x = %.4f m, y = %.4f m, phi = %.1f deg" % (T_a[0, 3], T_a[1, 3], np.degrees(phi_a)))
+print("explorer bounds == Example 3.2(a) bounds:", np.allclose(res.bound, rep.bound, atol=1e-12))
 
-        ## 2.5 Explore: repeatability at any tool pose
-
-        Choose the joint errors (degrees), a tool position and orientation and an elbow branch;
-        the explorer solves the inverse kinematics, draws the arm, plots the $2^3$ predicted
-        tool errors with the bounds box and lists them. Try moving the tool up and down at
-        $\phi = 90^\circ$ and watch the box stretch in $x$; then increase only $e_1$.
-        """),
-        code(r"""
-        rep_explorer = widgets.RepeatabilityExplorer(a=(a1, a2, a3), x=0.5, y=0.7, phi=np.radians(90.0),
-                                                     joint_errors_deg=0.1, elbow="down")
-        rep_explorer
-        """, ignore_output=True),
-        md(r"""
-        The explorer computes with the same library functions; a quick check that its bounds
-        at Example 3.2(a)'s tool pose are those found above (the pose given by its forward
-        kinematics):
-        """),
-        code(r"""
-        T_a = arm.fkine(q_a)
-        phi_a = np.arctan2(T_a[1, 0], T_a[0, 0])
-        probe = widgets.RepeatabilityExplorer(a=(a1, a2, a3), render=False)   # undisplayed, no drawing
-        res = probe.update(x=T_a[0, 3], y=T_a[1, 3], phi=phi_a, joint_errors=e_joint, elbow="down")
-        print("tool pose of Example 3.2(a): x = %.4f m, y = %.4f m, phi = %.1f deg" % (T_a[0, 3], T_a[1, 3], np.degrees(phi_a)))
-        print("explorer bounds == Example 3.2(a) bounds:", np.allclose(res.bound, rep.bound, atol=1e-12))
-        """),
-        md(r"""
-        ## Summary
-
-        * Small joint errors map to tool errors through the Jacobian (3.16). Because their
-          signs are unknown, the chapter evaluates all $2^n$ sign combinations and keeps the
-          largest magnitude of each component (3.18).
-        * Example 3.2(a) worked that way (bounds printed in section 2.2); the printed example
-          lists only seven of the eight combinations and has one sign wrong.
-        * The worst case is exactly $\sum_j |J_{kj}|\,|e_j|$ per row: cheap, exact, and it shows
-          that different rows peak at different sign patterns.
-        * Over the workspace (Figures 3.2, 3.3) each error component is set by the lever arms
-          perpendicular to it: $e_x$ grows with height, $e_y$ with horizontal reach. The two
-          elbow branches give mirror-image maps.
-        * Next: the Jacobian seen from other frames (notebook 3).
-        """),
-    ], title="2. Predicting repeatability from joint errors")
+# %% [markdown]
+# ## Summary
+#
+# * Small joint errors map to tool errors through the Jacobian (3.16). Because their
+#   signs are unknown, the chapter evaluates all $2^n$ sign combinations and keeps the
+#   largest magnitude of each component (3.18).
+# * Example 3.2(a) worked that way (bounds printed in section 2.2); the printed example
+#   lists only seven of the eight combinations and has one sign wrong.
+# * The worst case is exactly $\sum_j |J_{kj}|\,|e_j|$ per row: cheap, exact, and it shows
+#   that different rows peak at different sign patterns.
+# * Over the workspace (Figures 3.2, 3.3) each error component is set by the lever arms
+#   perpendicular to it: $e_x$ grows with height, $e_y$ with horizontal reach. The two
+#   elbow branches give mirror-image maps.
+# * Next: the Jacobian seen from other frames (notebook 3).

@@ -1,250 +1,250 @@
-"""Builder for notebooks/03-jacobians-other-frames.ipynb (chapter section 3.4, Example 3.3)."""
-from _nb import code, erratum, md, notebook
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+# ---
+
+# %% [markdown]
+# # 3. Jacobians in other frames
+#
+# *Chapter 3, section 3.4 and Example 3.3: the same velocities, seen from another frame.*
+#
+# ## Learning goals
+#
+# After this notebook you can
+#
+# - explain why changing the frame of a Jacobian needs only a rotation, never the
+#   translation between the frames;
+# - change the frame of a planar Jacobian (3.19) and of a spatial one (3.20);
+# - derive the tool-frame Jacobian of the planar 3R arm (Example 3.3) and use it to
+#   find the tool's velocity in its own frame;
+# - check a frame change against its definition, by differentiating the forward
+#   kinematics and rotating the result.
+
+# %%
+# %matplotlib inline
+import numpy as np
+import sympy as sp
+import matplotlib.pyplot as plt
+from IPython.display import Math, display
+
+import course_lib as cl
+from course_lib import plotting
+
+np.set_printoptions(precision=4, suppress=True)
+
+# %% [markdown]
+# ## 3.1 Only the rotation matters
+#
+# The Jacobian of notebook 1 gives the tool's velocity in base coordinates, frame {0}.
+# Often another frame is more natural: the tool's own frame (is the gripper moving along
+# its approach direction or sideways?), a camera's, or a workpiece's. Both are the *same*
+# velocity vector, only its components differ. A velocity is a free vector: moving the
+# origin of the frame does not change it, so the translation between the frames plays no
+# part; turning the axes does. If ${}^AR_B$ is the rotation part of ${}^AT_B$, the
+# components in {A} are ${}^AR_B$ times those in {B}, column by column of the Jacobian.
+#
+# For a planar arm, with rows $[v_x, v_y, \omega_z]$ and frames that differ by a rotation
+# about $z$ (the third component, $\omega_z$, is the same in both):
+#
+# $$
+# {}^{A}J(q) = {}^{A}R_{B}\;{}^{B}J(q)
+# \tag{3.19}
+# $$
+#
+# For a spatial arm both the linear and the angular velocity rotate, each with the same
+# $3\times3$ rotation:
+#
+# $$
+# {}^{A}J(q) = \begin{bmatrix} {}^{A}R_{B} & 0 \\ 0 & {}^{A}R_{B} \end{bmatrix} {}^{B}J(q)
+# \tag{3.20}
+# $$
+
+# %% [markdown] box="erratum" heading="(3.20) is missing from the printed chapter"
+# The chapter introduces "the same transformation for a spatial robot" and then prints no
+# equation. The block-diagonal form above is (3.20): the top three rows (linear velocity)
+# and the bottom three (angular velocity) are each rotated by ${}^AR_B$.
+
+# %% [markdown]
+# ## 3.2 Example 3.3: the tool-frame Jacobian of the planar 3R arm
+#
+# **(a) Derive ${}^3J$.** The tool frame is frame 3, so ${}^3R_0 = ({}^0R_3)^{-1} =
+# ({}^0R_3)^T$ (the inverse of a rotation is its transpose). We take the base-frame planar
+# Jacobian (3.15) from notebook 1 and the rotation ${}^0R_3$ (a rotation about $z_0$ by
+# $\theta_1+\theta_2+\theta_3$) from the forward kinematics, in symbols:
+
+# %%
+sym = cl.robots.planar_3r().symbolic()
+J0 = cl.reduce(sym.jacobian(), "planar")         # rows vx, vy, wz in frame {0}, eq. (3.15)
+R03 = sym.fkine()[:3, :3]
+R30 = R03.T                                      # inverse of a rotation = its transpose
+display(cl.show(J0, lhs=r"{}^{0}J"))
+display(cl.show(R30, lhs=r"{}^{3}R_{0} = ({}^{0}R_{3})^{-1}"))
+
+# %% [markdown]
+# Multiplying out, every entry is a sum of products like $C_{123}S_{12}$; the angle
+# difference formulas $S_{123}C_{12} - C_{123}S_{12} = S_3$, etc., collapse them to
+# angles measured *from the tool back*:
+
+# %%
+J3_raw = R30 * J0                                 # eq. (3.19) with A = {3}, B = {0}
+J3 = J3_raw.applyfunc(sp.fu)                      # Fu's trigonometric simplification
+display(cl.show(J3, lhs=r"{}^{3}J(q) = {}^{3}R_{0}\,{}^{0}J(q)"))
+print("simplified form == raw product (exact):", cl.is_zero(J3 - J3_raw))
+print("same as cl.change_frame(0J, 3R0):      ", cl.is_zero(cl.change_frame(J0, R30) - J3))
+
+# and the same numbers as course_lib's own tool-frame Jacobian, at random poses:
+arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
+J3_f = sp.lambdify([*sym.q, *sp.symbols("a1 a2 a3")], J3, "numpy")
+rng = np.random.default_rng(2)
+poses = rng.uniform(-np.pi, np.pi, (5, 3))
+print("same as arm.jacobian(q, frame='tool') at 5 random poses:",
+      all(np.allclose(np.array(J3_f(*qq, 0.5, 0.5, 0.1), dtype=float),
+                      cl.reduce(arm.jacobian(qq, frame="tool"), "planar")) for qq in poses))
+
+# %% [markdown]
+# Read it in the tool's frame: joint 3 moves the tool point along $y_3$ only (by $a_3$
+# per rad/s), sideways to the tool's approach direction $x_3$, as it must, since the last
+# link *is* $x_3$. The entries depend only on $\theta_2$ and $\theta_3$: how fast the tool
+# moves relative to itself does not depend on where joint 1 has turned the whole arm.
+
+# %% [markdown] box="erratum" heading="Example 3.3, the derivation of ${}^3J$"
+# The printed derivation repeats the line ${}^3R_0\,{}^0J = ({}^0R_3)^{-1}\,{}^0J$, and in
+# the next line row 1 of ${}^0J$ lacks its last entry: $-a_3S_{123}$ is dropped (the row
+# has two entries instead of three). The result printed at the end is right, as the
+# symbolic computation above confirms.
+
+# %% [markdown]
+# **(b) The tool velocity in tool coordinates** at $\theta_1 = 90^\circ$,
+# $\theta_2 = \theta_3 = 0$, with joint rates $\dot\theta_1 = -90^\circ/s$,
+# $\dot\theta_2 = 180^\circ/s$, $\dot\theta_3 = 90^\circ/s$:
+#
+# $$
+# \begin{bmatrix} v_{x_3} \\ v_{y_3} \\ \omega_{z_3} \end{bmatrix}
+# = {}^3J(q) \begin{bmatrix} \dot\theta_1 \\ \dot\theta_2 \\ \dot\theta_3 \end{bmatrix}
+# \tag{3.21}
+# $$
+#
+# The example uses the arm of Example 3.2, $a_1 = a_2 = 0.5$ m and $a_3 = 0.1$ m.
+# Everything is converted to radians and rad/s first.
+
+# %%
+lengths = {sp.Symbol("a1"): 0.5, sp.Symbol("a2"): 0.5, sp.Symbol("a3"): 0.1}
+q_b = np.radians([90.0, 0.0, 0.0])
+qdot_b = np.radians([-90.0, 180.0, 90.0])        # rad/s: -pi/2, pi, pi/2
+
+J3_num = np.array(J3.subs(lengths).subs(dict(zip(sym.q, q_b))).evalf(), dtype=float)
+v3 = J3_num @ qdot_b
+display(Math(r"{}^3J = " + cl.tex(sp.Matrix(J3_num.round(4))) + r",\quad \dot\theta = "
+             + cl.tex(sp.Matrix(qdot_b.round(4))) + r"\ \mathrm{rad/s}"))
+display(Math(r"\begin{bmatrix} v_{x_3} \\ v_{y_3} \\ \omega_{z_3} \end{bmatrix} = "
+             + cl.tex(sp.Matrix(v3.round(4))) + r" \tag{3.22}"))
+print(f"v_x3 = {v3[0]:.4f} m/s, v_y3 = {v3[1]:.4f} m/s, w_z3 = {v3[2]:.4f} rad/s")
+
+# %% [markdown] box="erratum" heading="Example 3.3, $\\dot\\theta_3$ in (3.22) and the link lengths"
+# * The link lengths are not stated in Example 3.3; they are those of Example 3.2
+#   ($0.5$, $0.5$, $0.1$ m), which are the ones that give the printed numbers.
+# * In (3.22) the joint-rate vector is printed as $[-\pi/2,\ \pi,\ 1]^T$. The last entry is
+#   $\dot\theta_3 = 90^\circ/s = \pi/2$ rad/s, not 1. With $\pi/2$ the product is the
+#   printed (correct) result; with 1 it is not (computed below).
+# * A page footer of the original notes is embedded inside the example's text.
+
+# %%
+v3_printed_rates = J3_num @ np.array([-np.pi / 2, np.pi, 1.0])
+print("with theta3dot = pi/2 rad/s:", v3)
+print("with theta3dot = 1 (as printed):", v3_printed_rates)
+
+# %% [markdown]
+# Why is $v_{x_3} = 0$? At this pose the arm is stretched out straight along $y_0$, and
+# the tool's $x_3$ axis points along the arm. Every joint axis is parallel to $z_0$, so
+# each joint can only move the tool point at right angles to the line from that joint to
+# the tool, which is the arm itself: no joint can push the tool along $x_3$. That row of
+# ${}^3J$ is zero here (it is $[a_2S_3 + a_1S_{23},\ a_2S_3,\ 0]$ with $\theta_2=\theta_3=0$).
+#
+# The picture below shows the pose, the tool frame and the tool-point velocity:
+
+# %%
+drawing = plotting.draw_arm(arm, q_b, frames=[0, 3], frame_scale=0.15,
+                            title="Example 3.3: pose, tool frame {3} and tool velocity")
+T03_b = arm.fkine(q_b)
+v0 = (arm.jacobian(q_b) @ qdot_b)[:3]           # base-frame linear velocity, m/s
+tool = T03_b[:2, 3]
+scale = 0.5                                       # metres drawn per m/s
+drawing.ax.annotate("", xy=tool + scale * v0[:2], xytext=tool,
+                    arrowprops=dict(arrowstyle="->", color=plotting.OKABE_ITO["reddish_purple"], lw=2))
+drawing.ax.annotate(r"$v$ (drawn x0.5 s)", tool + scale * v0[:2], xytext=(4, -12),
+                    textcoords="offset points", fontsize=8)
+drawing.ax.annotate(r"$x_3$", tool + 0.15 * T03_b[:2, 0], xytext=(3, 3), textcoords="offset points", fontsize=9)
+drawing.ax.annotate(r"$y_3$", tool + 0.15 * T03_b[:2, 1], xytext=(3, 3), textcoords="offset points", fontsize=9)
+drawing.ax.set_xlim(-0.6, 0.6)
+drawing.ax.set_ylim(-0.1, 1.25)
+plt.show()
+print("base-frame velocity v0 =", v0[:2], "m/s;  rotated into {3}: 3R0 v0 =", (T03_b[:3, :3].T @ v0)[:2])
 
 
-def build():
-    return notebook([
-        md(r"""
-        # 3. Jacobians in other frames
+# %% [markdown]
+# **Figure 3.A.** The arm of Example 3.3 at $\theta = (90^\circ, 0, 0)$: frames {0} and {3}
+# ($x$ vermillion, $y$ green) and the tool-point velocity (purple), which is along $-x_0$
+# in base coordinates and along $y_3$ in tool coordinates.
+#
+# ## 3.3 Checking the frame change against its definition
+#
+# "${}^3v$ is the tool velocity expressed in frame 3" has a definition that needs no
+# Jacobian: move the joints along $\dot\theta$ for a tiny time $h$, difference the tool pose
+# (central differences), and rotate the resulting base-frame velocity into frame 3. For
+# the angular velocity, $R(t+h)R(t-h)^T \approx I + 2h[\omega]_\times$ gives $\omega$ in
+# base coordinates. Compare with ${}^3J\dot\theta$, here and at random poses and rates,
+# and for the spatial elbow arm with the full (3.20):
 
-        *Chapter 3, section 3.4 and Example 3.3: the same velocities, seen from another frame.*
-
-        ## Learning goals
-
-        After this notebook you can
-
-        - explain why changing the frame of a Jacobian needs only a rotation, never the
-          translation between the frames;
-        - change the frame of a planar Jacobian (3.19) and of a spatial one (3.20);
-        - derive the tool-frame Jacobian of the planar 3R arm (Example 3.3) and use it to
-          find the tool's velocity in its own frame;
-        - check a frame change against its definition, by differentiating the forward
-          kinematics and rotating the result.
-        """),
-        code(r"""
-        %matplotlib inline
-        import numpy as np
-        import sympy as sp
-        import matplotlib.pyplot as plt
-        from IPython.display import Math, display
-
-        import course_lib as cl
-        from course_lib import plotting
-
-        np.set_printoptions(precision=4, suppress=True)
+# %%
+def velocity_by_definition(arm, q, qdot, h=1e-6):
+    # Tool linear and angular velocity in the TOOL frame, from the forward kinematics only.
+    Tp, Tm, T = arm.fkine(q + h * qdot), arm.fkine(q - h * qdot), arm.fkine(q)
+    v_base = (Tp[:3, 3] - Tm[:3, 3]) / (2 * h)
+    W = (Tp[:3, :3] @ Tm[:3, :3].T - np.eye(3)) / (2 * h)     # ~ skew(omega)
+    w_base = np.array([W[2, 1] - W[1, 2], W[0, 2] - W[2, 0], W[1, 0] - W[0, 1]]) / 2
+    R = T[:3, :3]
+    return np.concatenate([R.T @ v_base, R.T @ w_base])     # {0} -> {3}: multiply by 3R0
 
 
-        """),
-        md(r"""
-        ## 3.1 Only the rotation matters
+v_def = velocity_by_definition(arm, q_b, qdot_b)
+print("Example 3.3 by definition [vx3, vy3, wz3]:", cl.reduce(v_def[:, None], "planar").ravel())
 
-        The Jacobian of notebook 1 gives the tool's velocity in base coordinates, frame {0}.
-        Often another frame is more natural: the tool's own frame (is the gripper moving along
-        its approach direction or sideways?), a camera's, or a workpiece's. Both are the *same*
-        velocity vector, only its components differ. A velocity is a free vector: moving the
-        origin of the frame does not change it, so the translation between the frames plays no
-        part; turning the axes does. If ${}^AR_B$ is the rotation part of ${}^AT_B$, the
-        components in {A} are ${}^AR_B$ times those in {B}, column by column of the Jacobian.
+rng = np.random.default_rng(3)
+elbow = cl.robots.elbow(0.5, 0.4)
+worst = 0.0
+for robot in (arm, elbow):
+    for _ in range(5):
+        q, qd = rng.uniform(-np.pi, np.pi, 3), rng.uniform(-2, 2, 3)
+        J_tool = robot.jacobian(q, frame="tool")
+        R = robot.fkine(q)[:3, :3]
+        J_changed = cl.change_frame(robot.jacobian(q), R.T)          # (3.20), A = {n}, B = {0}
+        worst = max(worst, np.abs(J_tool @ qd - velocity_by_definition(robot, q, qd)).max(),
+                    np.abs(J_changed - J_tool).max())
+print("tool-frame J qdot == definition, and (3.20) == arm.jacobian(frame='tool'), "
+      "planar 3R and elbow, 5 random poses each (to 1e-6):", worst < 1e-6)
 
-        For a planar arm, with rows $[v_x, v_y, \omega_z]$ and frames that differ by a rotation
-        about $z$ (the third component, $\omega_z$, is the same in both):
+# %% [markdown]
+# Going back is the same rule with the inverse rotation: ${}^0J = {}^0R_3\,{}^3J$, which
+# is how the chapter suggests one could also have reached the base-frame Jacobian from a
+# directly derived ${}^3J$:
 
-        $$
-        {}^{A}J(q) = {}^{A}R_{B}\;{}^{B}J(q)
-        \tag{3.19}
-        $$
+# %%
+print("0R3 * 3J == 0J:", cl.is_zero(R03 * J3 - J0))
 
-        For a spatial arm both the linear and the angular velocity rotate, each with the same
-        $3\times3$ rotation:
-
-        $$
-        {}^{A}J(q) = \begin{bmatrix} {}^{A}R_{B} & 0 \\ 0 & {}^{A}R_{B} \end{bmatrix} {}^{B}J(q)
-        \tag{3.20}
-        $$
-        """),
-        erratum("(3.20) is missing from the printed chapter", r"""
-        The chapter introduces "the same transformation for a spatial robot" and then prints no
-        equation. The block-diagonal form above is (3.20): the top three rows (linear velocity)
-        and the bottom three (angular velocity) are each rotated by ${}^AR_B$.
-        """),
-        md(r"""
-        ## 3.2 Example 3.3: the tool-frame Jacobian of the planar 3R arm
-
-        **(a) Derive ${}^3J$.** The tool frame is frame 3, so ${}^3R_0 = ({}^0R_3)^{-1} =
-        ({}^0R_3)^T$ (the inverse of a rotation is its transpose). We take the base-frame planar
-        Jacobian (3.15) from notebook 1 and the rotation ${}^0R_3$ (a rotation about $z_0$ by
-        $\theta_1+\theta_2+\theta_3$) from the forward kinematics, in symbols:
-        """),
-        code(r"""
-        sym = cl.robots.planar_3r().symbolic()
-        J0 = cl.reduce(sym.jacobian(), "planar")         # rows vx, vy, wz in frame {0}, eq. (3.15)
-        R03 = sym.fkine()[:3, :3]
-        R30 = R03.T                                      # inverse of a rotation = its transpose
-        display(cl.show(J0, lhs=r"{}^{0}J"))
-        display(cl.show(R30, lhs=r"{}^{3}R_{0} = ({}^{0}R_{3})^{-1}"))
-        """),
-        md(r"""
-        Multiplying out, every entry is a sum of products like $C_{123}S_{12}$; the angle
-        difference formulas $S_{123}C_{12} - C_{123}S_{12} = S_3$, etc., collapse them to
-        angles measured *from the tool back*:
-        """),
-        code(r"""
-        J3_raw = R30 * J0                                 # eq. (3.19) with A = {3}, B = {0}
-        J3 = J3_raw.applyfunc(sp.fu)                      # Fu's trigonometric simplification
-        display(cl.show(J3, lhs=r"{}^{3}J(q) = {}^{3}R_{0}\,{}^{0}J(q)"))
-        print("simplified form == raw product (exact):", cl.is_zero(J3 - J3_raw))
-        print("same as cl.change_frame(0J, 3R0):      ", cl.is_zero(cl.change_frame(J0, R30) - J3))
-
-        # and the same numbers as course_lib's own tool-frame Jacobian, at random poses:
-        arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
-        J3_f = sp.lambdify([*sym.q, *sp.symbols("a1 a2 a3")], J3, "numpy")
-        rng = np.random.default_rng(2)
-        poses = rng.uniform(-np.pi, np.pi, (5, 3))
-        print("same as arm.jacobian(q, frame='tool') at 5 random poses:",
-              all(np.allclose(np.array(J3_f(*qq, 0.5, 0.5, 0.1), dtype=float),
-                              cl.reduce(arm.jacobian(qq, frame="tool"), "planar")) for qq in poses))
-        """),
-        md(r"""
-        Read it in the tool's frame: joint 3 moves the tool point along $y_3$ only (by $a_3$
-        per rad/s), sideways to the tool's approach direction $x_3$, as it must, since the last
-        link *is* $x_3$. The entries depend only on $\theta_2$ and $\theta_3$: how fast the tool
-        moves relative to itself does not depend on where joint 1 has turned the whole arm.
-        """),
-        erratum("Example 3.3, the derivation of ${}^3J$", r"""
-        The printed derivation repeats the line ${}^3R_0\,{}^0J = ({}^0R_3)^{-1}\,{}^0J$, and in
-        the next line row 1 of ${}^0J$ lacks its last entry: $-a_3S_{123}$ is dropped (the row
-        has two entries instead of three). The result printed at the end is right, as the
-        symbolic computation above confirms.
-        """),
-        md(r"""
-        **(b) The tool velocity in tool coordinates** at $\theta_1 = 90^\circ$,
-        $\theta_2 = \theta_3 = 0$, with joint rates $\dot\theta_1 = -90^\circ/s$,
-        $\dot\theta_2 = 180^\circ/s$, $\dot\theta_3 = 90^\circ/s$:
-
-        $$
-        \begin{bmatrix} v_{x_3} \\ v_{y_3} \\ \omega_{z_3} \end{bmatrix}
-        = {}^3J(q) \begin{bmatrix} \dot\theta_1 \\ \dot\theta_2 \\ \dot\theta_3 \end{bmatrix}
-        \tag{3.21}
-        $$
-
-        The example uses the arm of Example 3.2, $a_1 = a_2 = 0.5$ m and $a_3 = 0.1$ m.
-        Everything is converted to radians and rad/s first.
-        """),
-        code(r"""
-        lengths = {sp.Symbol("a1"): 0.5, sp.Symbol("a2"): 0.5, sp.Symbol("a3"): 0.1}
-        q_b = np.radians([90.0, 0.0, 0.0])
-        qdot_b = np.radians([-90.0, 180.0, 90.0])        # rad/s: -pi/2, pi, pi/2
-
-        J3_num = np.array(J3.subs(lengths).subs(dict(zip(sym.q, q_b))).evalf(), dtype=float)
-        v3 = J3_num @ qdot_b
-        display(Math(r"{}^3J = " + cl.tex(sp.Matrix(J3_num.round(4))) + r",\quad \dot\theta = "
-                     + cl.tex(sp.Matrix(qdot_b.round(4))) + r"\ \mathrm{rad/s}"))
-        display(Math(r"\begin{bmatrix} v_{x_3} \\ v_{y_3} \\ \omega_{z_3} \end{bmatrix} = "
-                     + cl.tex(sp.Matrix(v3.round(4))) + r" \tag{3.22}"))
-        print(f"v_x3 = {v3[0]:.4f} m/s, v_y3 = {v3[1]:.4f} m/s, w_z3 = {v3[2]:.4f} rad/s")
-        """),
-        erratum("Example 3.3, $\\dot\\theta_3$ in (3.22) and the link lengths", r"""
-        * The link lengths are not stated in Example 3.3; they are those of Example 3.2
-          ($0.5$, $0.5$, $0.1$ m), which are the ones that give the printed numbers.
-        * In (3.22) the joint-rate vector is printed as $[-\pi/2,\ \pi,\ 1]^T$. The last entry is
-          $\dot\theta_3 = 90^\circ/s = \pi/2$ rad/s, not 1. With $\pi/2$ the product is the
-          printed (correct) result; with 1 it is not (computed below).
-        * A page footer of the original notes is embedded inside the example's text.
-        """),
-        code(r"""
-        v3_printed_rates = J3_num @ np.array([-np.pi / 2, np.pi, 1.0])
-        print("with theta3dot = pi/2 rad/s:", v3)
-        print("with theta3dot = 1 (as printed):", v3_printed_rates)
-        """),
-        md(r"""
-        Why is $v_{x_3} = 0$? At this pose the arm is stretched out straight along $y_0$, and
-        the tool's $x_3$ axis points along the arm. Every joint axis is parallel to $z_0$, so
-        each joint can only move the tool point at right angles to the line from that joint to
-        the tool, which is the arm itself: no joint can push the tool along $x_3$. That row of
-        ${}^3J$ is zero here (it is $[a_2S_3 + a_1S_{23},\ a_2S_3,\ 0]$ with $\theta_2=\theta_3=0$).
-
-        The picture below shows the pose, the tool frame and the tool-point velocity:
-        """),
-        code(r"""
-        drawing = plotting.draw_arm(arm, q_b, frames=[0, 3], frame_scale=0.15,
-                                    title="Example 3.3: pose, tool frame {3} and tool velocity")
-        T03_b = arm.fkine(q_b)
-        v0 = (arm.jacobian(q_b) @ qdot_b)[:3]           # base-frame linear velocity, m/s
-        tool = T03_b[:2, 3]
-        scale = 0.5                                       # metres drawn per m/s
-        drawing.ax.annotate("", xy=tool + scale * v0[:2], xytext=tool,
-                            arrowprops=dict(arrowstyle="->", color=plotting.OKABE_ITO["reddish_purple"], lw=2))
-        drawing.ax.annotate(r"$v$ (drawn x0.5 s)", tool + scale * v0[:2], xytext=(4, -12),
-                            textcoords="offset points", fontsize=8)
-        drawing.ax.annotate(r"$x_3$", tool + 0.15 * T03_b[:2, 0], xytext=(3, 3), textcoords="offset points", fontsize=9)
-        drawing.ax.annotate(r"$y_3$", tool + 0.15 * T03_b[:2, 1], xytext=(3, 3), textcoords="offset points", fontsize=9)
-        drawing.ax.set_xlim(-0.6, 0.6)
-        drawing.ax.set_ylim(-0.1, 1.25)
-        plt.show()
-        print("base-frame velocity v0 =", v0[:2], "m/s;  rotated into {3}: 3R0 v0 =", (T03_b[:3, :3].T @ v0)[:2])
-        """),
-        md(r"""
-        **Figure 3.A.** The arm of Example 3.3 at $\theta = (90^\circ, 0, 0)$: frames {0} and {3}
-        ($x$ vermillion, $y$ green) and the tool-point velocity (purple), which is along $-x_0$
-        in base coordinates and along $y_3$ in tool coordinates.
-
-        ## 3.3 Checking the frame change against its definition
-
-        "${}^3v$ is the tool velocity expressed in frame 3" has a definition that needs no
-        Jacobian: move the joints along $\dot\theta$ for a tiny time $h$, difference the tool pose
-        (central differences), and rotate the resulting base-frame velocity into frame 3. For
-        the angular velocity, $R(t+h)R(t-h)^T \approx I + 2h[\omega]_\times$ gives $\omega$ in
-        base coordinates. Compare with ${}^3J\dot\theta$, here and at random poses and rates,
-        and for the spatial elbow arm with the full (3.20):
-        """),
-        code(r"""
-        def velocity_by_definition(arm, q, qdot, h=1e-6):
-            # Tool linear and angular velocity in the TOOL frame, from the forward kinematics only.
-            Tp, Tm, T = arm.fkine(q + h * qdot), arm.fkine(q - h * qdot), arm.fkine(q)
-            v_base = (Tp[:3, 3] - Tm[:3, 3]) / (2 * h)
-            W = (Tp[:3, :3] @ Tm[:3, :3].T - np.eye(3)) / (2 * h)     # ~ skew(omega)
-            w_base = np.array([W[2, 1] - W[1, 2], W[0, 2] - W[2, 0], W[1, 0] - W[0, 1]]) / 2
-            R = T[:3, :3]
-            return np.concatenate([R.T @ v_base, R.T @ w_base])     # {0} -> {3}: multiply by 3R0
-
-
-        v_def = velocity_by_definition(arm, q_b, qdot_b)
-        print("Example 3.3 by definition [vx3, vy3, wz3]:", cl.reduce(v_def[:, None], "planar").ravel())
-
-        rng = np.random.default_rng(3)
-        elbow = cl.robots.elbow(0.5, 0.4)
-        worst = 0.0
-        for robot in (arm, elbow):
-            for _ in range(5):
-                q, qd = rng.uniform(-np.pi, np.pi, 3), rng.uniform(-2, 2, 3)
-                J_tool = robot.jacobian(q, frame="tool")
-                R = robot.fkine(q)[:3, :3]
-                J_changed = cl.change_frame(robot.jacobian(q), R.T)          # (3.20), A = {n}, B = {0}
-                worst = max(worst, np.abs(J_tool @ qd - velocity_by_definition(robot, q, qd)).max(),
-                            np.abs(J_changed - J_tool).max())
-        print("tool-frame J qdot == definition, and (3.20) == arm.jacobian(frame='tool'), "
-              "planar 3R and elbow, 5 random poses each (to 1e-6):", worst < 1e-6)
-        """),
-        md(r"""
-        Going back is the same rule with the inverse rotation: ${}^0J = {}^0R_3\,{}^3J$, which
-        is how the chapter suggests one could also have reached the base-frame Jacobian from a
-        directly derived ${}^3J$:
-        """),
-        code(r"""
-        print("0R3 * 3J == 0J:", cl.is_zero(R03 * J3 - J0))
-        """),
-        md(r"""
-        ## Summary
-
-        * Velocities are free vectors, so a Jacobian changes frame by a rotation only: (3.19)
-          for planar rows $[v_x, v_y, \omega_z]$, the block-diagonal (3.20) for a spatial
-          Jacobian. The printed chapter omits (3.20).
-        * Example 3.3: ${}^3J = {}^3R_0\,{}^0J$, which simplifies to entries in $\theta_2,\theta_3$
-          only; with the lengths of Example 3.2 and $\dot\theta_3 = \pi/2$ rad/s (not 1) the tool
-          velocity in its own frame is the vector computed in (3.22), with $v_{x_3} = 0$ because the
-          stretched arm cannot move the tool along itself.
-        * A frame change can always be checked against its definition: finite differences of
-          the forward kinematics, rotated into the new frame.
-        * Next: inverting the Jacobian, and where that fails: singularities (notebook 4).
-        """),
-    ], title="3. Jacobians in other frames")
+# %% [markdown]
+# ## Summary
+#
+# * Velocities are free vectors, so a Jacobian changes frame by a rotation only: (3.19)
+#   for planar rows $[v_x, v_y, \omega_z]$, the block-diagonal (3.20) for a spatial
+#   Jacobian. The printed chapter omits (3.20).
+# * Example 3.3: ${}^3J = {}^3R_0\,{}^0J$, which simplifies to entries in $\theta_2,\theta_3$
+#   only; with the lengths of Example 3.2 and $\dot\theta_3 = \pi/2$ rad/s (not 1) the tool
+#   velocity in its own frame is the vector computed in (3.22), with $v_{x_3} = 0$ because the
+#   stretched arm cannot move the tool along itself.
+# * A frame change can always be checked against its definition: finite differences of
+#   the forward kinematics, rotated into the new frame.
+# * Next: inverting the Jacobian, and where that fails: singularities (notebook 4).

@@ -1,730 +1,730 @@
-"""Builder of notebooks/04-inverse-jacobian-singularities.ipynb (section 3.5 of the chapter).
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+# ---
 
-Run through ``scripts/execute_notebooks.py --build notebooks/04-inverse-jacobian-singularities.ipynb``.
-"""
-from _nb import box, code, md, notebook
+# %% [markdown]
+# # 4. The inverse Jacobian and singularities
+#
+# Section 3.5 of the chapter. Up to now the Jacobian answered *"the joints move like this:
+# how does the tool move?"*. A controller needs the opposite question answered, many times
+# a second: *"the tool must move like this: how fast must each joint turn?"* Answering it
+# means inverting $J(q)$, and that is exactly what fails at a **singular configuration**.
+#
+# ## Learning goals
+#
+# - State the inverse velocity problem, (3.23)-(3.24), and say when it can be solved by
+#   inverting $J$ and what replaces $J^{-1}$ when $J$ is not square.
+# - Derive $\det J = a_1 a_2 S_2$ for the RR arm (Example 3.4), write $J^{-1}$ (3.27), and
+#   compute how the demanded joint speeds blow up as the arm stretches out.
+# - Tell a workspace-**boundary** singularity from an **interior** one, and check it with
+#   `cl.classify_singularity`, including the case $a_1 = a_2$ the chapter gets wrong.
+# - Split the Jacobian of a six-joint arm with a spherical wrist into four $3\times 3$
+#   blocks, (3.29)-(3.31), and find its arm and wrist singularities separately.
+# - Derive $J_{11}$ and $\det J_{11}$ for the elbow manipulator (Example 3.5), with the
+#   sign the chapter prints wrongly, and draw both families of singular poses.
+
+# %%
+# %matplotlib inline
+import numpy as np
+import sympy as sp
+import matplotlib.pyplot as plt
+from IPython.display import Math, display
+
+import course_lib as cl
+from course_lib import figures, plotting
+
+np.set_printoptions(precision=5, suppress=True)
+rng = np.random.default_rng(2026)   # every random configuration below comes from here
+
+def tidy(x, decimals=5):
+    # round for printing, and turn -0.0 into 0.0
+    return np.round(np.asarray(x, dtype=float), decimals) + 0.0
 
 
-def build():
-    cells = [
-        md(r"""
-        # 4. The inverse Jacobian and singularities
+# %% [markdown]
+# ## 1. The inverse velocity problem
+#
+# The forward velocity relation (3.6) is $\dot{\mathbf x} = J(q)\,\dot q$, with
+# $\dot{\mathbf x} = [v_x, v_y, v_z, \omega_x, \omega_y, \omega_z]^T$. If $J(q)$ is square
+# and invertible we can multiply both sides from the left by its inverse,
+#
+# $$
+# J^{-1}(q)\,\dot{\mathbf x} = J^{-1}(q)\,J(q)\,\dot q
+# \tag{3.23}
+# $$
+#
+# and, because $J^{-1}J = I$,
+#
+# $$
+# \dot q = J^{-1}(q)\,\dot{\mathbf x}.
+# \tag{3.24}
+# $$
+#
+# Two conditions hide in that step: $J$ must be **square** (as many controlled tool
+# velocities as joints), and it must be **non-singular** at the current $q$.
 
-        Section 3.5 of the chapter. Up to now the Jacobian answered *"the joints move like this:
-        how does the tool move?"*. A controller needs the opposite question answered, many times
-        a second: *"the tool must move like this: how fast must each joint turn?"* Answering it
-        means inverting $J(q)$, and that is exactly what fails at a **singular configuration**.
+# %% [markdown] box="erratum" heading="(3.23)-(3.24) need a square Jacobian"
+# The chapter writes $J^{-1}$ for an $n$-joint arm and a six-row tool velocity. An inverse
+# only exists when $J$ is square ($n = 6$ for full spatial motion, or a reduced Jacobian
+# with as many rows as joints, as in Example 3.4). Otherwise use the
+# **pseudo-inverse** $J^{+}$ (least squares when there are more rows than joints, the
+# minimum-norm joint velocity when there are more joints than rows), and near a
+# singularity **damped least squares**
+# $\dot q = J^T (J J^T + \lambda^2 I)^{-1}\dot{\mathbf x}$, which stays finite at the price
+# of a small tracking error. `cl.joint_velocities(J, v, damping=None)` does all three.
 
-        ## Learning goals
+# %% [markdown]
+# A square case first: the planar 3R arm of Example 3.2 ($a_1 = a_2 = 0.5$ m,
+# $a_3 = 0.1$ m) at $\theta = (0, 116.6^\circ, 0)$, asked to move its tool at
+# $v_x = 0.1$ m/s while keeping $v_y = 0$ and $\omega_z = 0$. The reduced Jacobian
+# $[v_x, v_y, \omega_z]$ is $3\times 3$.
 
-        - State the inverse velocity problem, (3.23)-(3.24), and say when it can be solved by
-          inverting $J$ and what replaces $J^{-1}$ when $J$ is not square.
-        - Derive $\det J = a_1 a_2 S_2$ for the RR arm (Example 3.4), write $J^{-1}$ (3.27), and
-          compute how the demanded joint speeds blow up as the arm stretches out.
-        - Tell a workspace-**boundary** singularity from an **interior** one, and check it with
-          `cl.classify_singularity`, including the case $a_1 = a_2$ the chapter gets wrong.
-        - Split the Jacobian of a six-joint arm with a spherical wrist into four $3\times 3$
-          blocks, (3.29)-(3.31), and find its arm and wrist singularities separately.
-        - Derive $J_{11}$ and $\det J_{11}$ for the elbow manipulator (Example 3.5), with the
-          sign the chapter prints wrongly, and draw both families of singular poses.
-        """),
-        code(r"""
-        %matplotlib inline
-        import numpy as np
-        import sympy as sp
-        import matplotlib.pyplot as plt
-        from IPython.display import Math, display
+# %%
+arm3 = cl.robots.planar_3r(0.5, 0.5, 0.1)
+q_32 = np.radians([0.0, 116.6, 0.0])
+J3 = cl.reduce(arm3.jacobian(q_32), "planar")      # rows [vx, vy, wz]
+v3 = np.array([0.1, 0.0, 0.0])
+qdot3 = cl.joint_velocities(J3, v3)
+print("J =\n", J3)
+print("qdot = J^-1 v =", qdot3, "rad/s")
+print("check J qdot - v:", np.allclose(J3 @ qdot3, v3))
 
-        import course_lib as cl
-        from course_lib import figures, plotting
+# %% [markdown]
+# Now a non-square case: ask the same arm only for the tool *position* velocity
+# $[v_x, v_y]$ and leave the orientation free. $J$ is $2\times 3$: there are infinitely
+# many joint velocities that do the job (the arm is redundant for this task), and no
+# inverse. `cl.joint_velocities` returns the one with the smallest norm, which is what the
+# pseudo-inverse gives; adding any motion from the null space of $J$ changes the joint
+# velocities but not the tool velocity.
 
-        np.set_printoptions(precision=5, suppress=True)
-        rng = np.random.default_rng(2026)   # every random configuration below comes from here
+# %%
+J2x3 = cl.reduce(arm3.jacobian(q_32), "xy")          # rows [vx, vy]
+v2 = np.array([0.1, 0.0])
+qdot_mn = cl.joint_velocities(J2x3, v2)
+print("J (2x3) =\n", J2x3)
+print("minimum-norm qdot     :", qdot_mn, "rad/s")
+print("same as pinv(J) @ v   :", np.allclose(qdot_mn, np.linalg.pinv(J2x3) @ v2))
+null = np.linalg.svd(J2x3)[2][-1]                   # J @ null = 0
+qdot_other = qdot_mn + 0.5 * null
+print("another solution      :", qdot_other, "rad/s")
+print("both give v           :", np.allclose(J2x3 @ qdot_mn, v2), np.allclose(J2x3 @ qdot_other, v2))
+print("norms (rad/s)         :", round(float(np.linalg.norm(qdot_mn)), 5),
+      "<", round(float(np.linalg.norm(qdot_other)), 5))
 
-        def tidy(x, decimals=5):
-            # round for printing, and turn -0.0 into 0.0
-            return np.round(np.asarray(x, dtype=float), decimals) + 0.0
-        """),
-        md(r"""
-        ## 1. The inverse velocity problem
+# %% [markdown]
+# At a singular configuration no joint velocity produces some tool velocities at all.
+# `cl.joint_velocities` refuses to divide by (almost) zero and raises
+# `cl.SingularityError`, unless we ask for damping. The RR arm of Example 3.4 fully
+# stretched ($\theta_2 = 0$) cannot move its tool along the arm:
 
-        The forward velocity relation (3.6) is $\dot{\mathbf x} = J(q)\,\dot q$, with
-        $\dot{\mathbf x} = [v_x, v_y, v_z, \omega_x, \omega_y, \omega_z]^T$. If $J(q)$ is square
-        and invertible we can multiply both sides from the left by its inverse,
+# %%
+rr = cl.robots.planar_rr(0.5, 0.5)
+q_stretched = np.radians([30.0, 0.0])
+J_s = cl.reduce(rr.jacobian(q_stretched), "xy")
+u_along = np.array([np.cos(q_stretched[0]), np.sin(q_stretched[0])])   # along the arm
+u_across = np.array([-u_along[1], u_along[0]])                         # perpendicular to it
+v_req = 0.5 * u_along + 0.5 * u_across                                 # m/s
+try:
+    cl.joint_velocities(J_s, v_req)
+except cl.SingularityError as err:
+    print("SingularityError raised; |det J| < 1e-12:", abs(err.det) < 1e-12)
+qdot_dls = cl.joint_velocities(J_s, v_req, damping=0.05)
+v_got = J_s @ qdot_dls
+print("damped least squares (lambda = 0.05): qdot =", tidy(qdot_dls), "rad/s")
+print("requested tool velocity (along, across the arm):", tidy([v_req @ u_along, v_req @ u_across]), "m/s")
+print("produced  tool velocity (along, across the arm):", tidy([v_got @ u_along, v_got @ u_across]), "m/s")
 
-        $$
-        J^{-1}(q)\,\dot{\mathbf x} = J^{-1}(q)\,J(q)\,\dot q
-        \tag{3.23}
-        $$
+# %% [markdown]
+# The damped solution is finite. It delivers (almost all of) the component across the
+# arm and none of the component along it: that is the direction the stretched arm has
+# lost, and no joint motion can help there.
+#
+# What goes wrong at a singular configuration, in three faces of the same fact
+# ($\det J = 0$):
+#
+# 1. the tool loses one or more directions in which it can move (a degree of freedom in
+#    Cartesian space);
+# 2. for a tool velocity with a component in a lost direction, (3.24) demands joint speeds
+#    that grow without bound as the arm approaches the singularity;
+# 3. numerical inverse-kinematics and inverse-velocity solvers become ill-conditioned and
+#    "blow up" unless they are protected (damping, or steering clear).
+#
+# The chapter sorts singular configurations into two classes:
+#
+# - **workspace boundary** singularities: the arm is fully stretched out or folded back,
+#   so the tool is on the boundary of the region it can reach;
+# - **workspace interior** singularities: the tool is inside that region, usually because
+#   two joint axes have become collinear (or, as we will see, the wrist centre sits on an
+#   axis).
+#
+# Since a square matrix is singular exactly when its determinant vanishes, we look for
+# the zeros of $\det J(q)$. By hand that is easy for two or three joints and hopeless for a
+# general six-joint arm; Section 3 below shows the trick that makes it tractable.
+#
+# ## 2. Example 3.4: the RR planar arm
+#
+# Only $v_x$ and $v_y$ can be controlled, so the Jacobian is the $[v_x, v_y]$ part of the
+# full one. We let `course_lib` derive it with symbolic link lengths:
 
-        and, because $J^{-1}J = I$,
+# %%
+rr_sym = cl.robots.planar_rr()           # no lengths: a1, a2 are sympy symbols
+s_rr = rr_sym.symbolic()
+J_rr = cl.reduce(s_rr.jacobian(), "xy")
+cl.show(J_rr, lhs="J(q)")
 
-        $$
-        \dot q = J^{-1}(q)\,\dot{\mathbf x}.
-        \tag{3.24}
-        $$
+# %% [markdown]
+# which is
+#
+# $$
+# J(q) = \begin{bmatrix} -a_1 S_1 - a_2 S_{12} & -a_2 S_{12} \\ a_1 C_1 + a_2 C_{12} & a_2 C_{12} \end{bmatrix}.
+# \tag{3.25}
+# $$
+#
+# Its determinant, expanded and simplified with $\sin(\theta_a - \theta_b) =
+# S_a C_b - C_a S_b$, comes out in factored form from `cl.det_factors`:
 
-        Two conditions hide in that step: $J$ must be **square** (as many controlled tool
-        velocities as joints), and it must be **non-singular** at the current $q$.
-        """),
-        box("erratum", "Erratum: (3.23)-(3.24) need a square Jacobian", r"""
-        The chapter writes $J^{-1}$ for an $n$-joint arm and a six-row tool velocity. An inverse
-        only exists when $J$ is square ($n = 6$ for full spatial motion, or a reduced Jacobian
-        with as many rows as joints, as in Example 3.4). Otherwise use the
-        **pseudo-inverse** $J^{+}$ (least squares when there are more rows than joints, the
-        minimum-norm joint velocity when there are more joints than rows), and near a
-        singularity **damped least squares**
-        $\dot q = J^T (J J^T + \lambda^2 I)^{-1}\dot{\mathbf x}$, which stays finite at the price
-        of a small tracking error. `cl.joint_velocities(J, v, damping=None)` does all three.
-        """),
-        md(r"""
-        A square case first: the planar 3R arm of Example 3.2 ($a_1 = a_2 = 0.5$ m,
-        $a_3 = 0.1$ m) at $\theta = (0, 116.6^\circ, 0)$, asked to move its tool at
-        $v_x = 0.1$ m/s while keeping $v_y = 0$ and $\omega_z = 0$. The reduced Jacobian
-        $[v_x, v_y, \omega_z]$ is $3\times 3$.
-        """),
-        code(r"""
-        arm3 = cl.robots.planar_3r(0.5, 0.5, 0.1)
-        q_32 = np.radians([0.0, 116.6, 0.0])
-        J3 = cl.reduce(arm3.jacobian(q_32), "planar")      # rows [vx, vy, wz]
-        v3 = np.array([0.1, 0.0, 0.0])
-        qdot3 = cl.joint_velocities(J3, v3)
-        print("J =\n", J3)
-        print("qdot = J^-1 v =", qdot3, "rad/s")
-        print("check J qdot - v:", np.allclose(J3 @ qdot3, v3))
-        """),
-        md(r"""
-        Now a non-square case: ask the same arm only for the tool *position* velocity
-        $[v_x, v_y]$ and leave the orientation free. $J$ is $2\times 3$: there are infinitely
-        many joint velocities that do the job (the arm is redundant for this task), and no
-        inverse. `cl.joint_velocities` returns the one with the smallest norm, which is what the
-        pseudo-inverse gives; adding any motion from the null space of $J$ changes the joint
-        velocities but not the tool velocity.
-        """),
-        code(r"""
-        J2x3 = cl.reduce(arm3.jacobian(q_32), "xy")          # rows [vx, vy]
-        v2 = np.array([0.1, 0.0])
-        qdot_mn = cl.joint_velocities(J2x3, v2)
-        print("J (2x3) =\n", J2x3)
-        print("minimum-norm qdot     :", qdot_mn, "rad/s")
-        print("same as pinv(J) @ v   :", np.allclose(qdot_mn, np.linalg.pinv(J2x3) @ v2))
-        null = np.linalg.svd(J2x3)[2][-1]                   # J @ null = 0
-        qdot_other = qdot_mn + 0.5 * null
-        print("another solution      :", qdot_other, "rad/s")
-        print("both give v           :", np.allclose(J2x3 @ qdot_mn, v2), np.allclose(J2x3 @ qdot_other, v2))
-        print("norms (rad/s)         :", round(float(np.linalg.norm(qdot_mn)), 5),
-              "<", round(float(np.linalg.norm(qdot_other)), 5))
-        """),
-        md(r"""
-        At a singular configuration no joint velocity produces some tool velocities at all.
-        `cl.joint_velocities` refuses to divide by (almost) zero and raises
-        `cl.SingularityError`, unless we ask for damping. The RR arm of Example 3.4 fully
-        stretched ($\theta_2 = 0$) cannot move its tool along the arm:
-        """),
-        code(r"""
-        rr = cl.robots.planar_rr(0.5, 0.5)
-        q_stretched = np.radians([30.0, 0.0])
-        J_s = cl.reduce(rr.jacobian(q_stretched), "xy")
-        u_along = np.array([np.cos(q_stretched[0]), np.sin(q_stretched[0])])   # along the arm
-        u_across = np.array([-u_along[1], u_along[0]])                         # perpendicular to it
-        v_req = 0.5 * u_along + 0.5 * u_across                                 # m/s
-        try:
-            cl.joint_velocities(J_s, v_req)
-        except cl.SingularityError as err:
-            print("SingularityError raised; |det J| < 1e-12:", abs(err.det) < 1e-12)
-        qdot_dls = cl.joint_velocities(J_s, v_req, damping=0.05)
-        v_got = J_s @ qdot_dls
-        print("damped least squares (lambda = 0.05): qdot =", tidy(qdot_dls), "rad/s")
-        print("requested tool velocity (along, across the arm):", tidy([v_req @ u_along, v_req @ u_across]), "m/s")
-        print("produced  tool velocity (along, across the arm):", tidy([v_got @ u_along, v_got @ u_across]), "m/s")
-        """),
-        md(r"""
-        The damped solution is finite. It delivers (almost all of) the component across the
-        arm and none of the component along it: that is the direction the stretched arm has
-        lost, and no joint motion can help there.
+# %%
+det_rr, factors_rr = cl.det_factors(J_rr)
+display(cl.show(det_rr, lhs=r"\det J(q)"))
+print("factors whose zeros are singular:", factors_rr)
+expanded = sp.expand(J_rr[0, 0] * J_rr[1, 1] - J_rr[0, 1] * J_rr[1, 0])
+print("the 2x2 expansion simplifies to the same thing:", sp.simplify(expanded - det_rr) == 0)
 
-        What goes wrong at a singular configuration, in three faces of the same fact
-        ($\det J = 0$):
+# %% [markdown]
+# $$
+# \det J(q) = a_1 a_2 S_2
+# \tag{3.26}
+# $$
+#
+# With non-zero link lengths the arm is singular exactly when $S_2 = 0$:
+# $\theta_2 = 0$ (stretched out) or $\theta_2 = \pm 180^\circ$ (folded back), whatever
+# $\theta_1$ is. Away from those, the inverse of a $2\times 2$ matrix is the swapped and
+# negated matrix divided by the determinant:
 
-        1. the tool loses one or more directions in which it can move (a degree of freedom in
-           Cartesian space);
-        2. for a tool velocity with a component in a lost direction, (3.24) demands joint speeds
-           that grow without bound as the arm approaches the singularity;
-        3. numerical inverse-kinematics and inverse-velocity solvers become ill-conditioned and
-           "blow up" unless they are protected (damping, or steering clear).
+# %%
+adj_rr = J_rr.adjugate()                  # [[j22, -j12], [-j21, j11]]
+display(Math(r"J^{-1}(q) = \frac{1}{" + cl.tex(det_rr) + "}" + cl.tex(adj_rr)))
+print("J * adj(J) / det J == I :", sp.simplify(J_rr * adj_rr / det_rr - sp.eye(2)) == sp.zeros(2, 2))
 
-        The chapter sorts singular configurations into two classes:
+# %% [markdown]
+# $$
+# J^{-1}(q) = \frac{1}{\det J}\begin{bmatrix} j_{22} & -j_{12} \\ -j_{21} & j_{11} \end{bmatrix}
+# = \frac{1}{a_1 a_2 S_2}\begin{bmatrix} a_2 C_{12} & a_2 S_{12} \\ -a_1 C_1 - a_2 C_{12} & -a_1 S_1 - a_2 S_{12} \end{bmatrix}
+# \tag{3.27}
+# $$
+#
+# $$
+# \begin{bmatrix}\dot\theta_1 \\ \dot\theta_2\end{bmatrix} = J^{-1}(q)\begin{bmatrix} v_x \\ v_y\end{bmatrix}
+# \tag{3.28}
+# $$
+#
+# ### Approaching the stretched-out singularity
+#
+# Take $a_1 = a_2 = 0.5$ m and start at $\theta_1 = 45^\circ$, $\theta_2 = -90^\circ$. In
+# every pose of the chapter's table $\theta_1 = -\theta_2/2$, which keeps the tool on the
+# $x_0$ axis while it slides outward toward full stretch at $x = a_1 + a_2$. The tool is
+# asked to move at $v_x = 1$ m/s, $v_y = 0$. Each row below is computed from the model:
 
-        - **workspace boundary** singularities: the arm is fully stretched out or folded back,
-          so the tool is on the boundary of the region it can reach;
-        - **workspace interior** singularities: the tool is inside that region, usually because
-          two joint axes have become collinear (or, as we will see, the wrist centre sits on an
-          axis).
+# %%
+a = 0.5
+rr = cl.robots.planar_rr(a, a)
+v_ex34 = np.array([1.0, 0.0])
+theta1_table = np.array([45.0, 30.0, 15.0, 10.0, 5.0, 1.0])      # deg; theta2 = -2 theta1
+table = []
+print(f"{'theta1':>8} {'theta2':>8} | {'tool x':>7} {'tool y':>7} | {'theta1dot':>10} {'theta2dot':>10} | 1 dp")
+print(f"{'(deg)':>8} {'(deg)':>8} | {'(m)':>7} {'(m)':>7} | {'(rad/s)':>10} {'(rad/s)':>10} |")
+for t1 in theta1_table:
+    q = np.radians([t1, -2.0 * t1])
+    p = rr.fkine(q)[:2, 3]
+    qd = cl.joint_velocities(cl.reduce(rr.jacobian(q), "xy"), v_ex34)
+    table.append((t1, -2.0 * t1, *qd))
+    print(f"{t1:8.1f} {-2 * t1:8.1f} | {p[0]:7.4f} {p[1] + 0.0:7.4f} | {qd[0]:10.5f} {qd[1]:10.5f} |"
+          f" {qd[0]:6.1f} {qd[1]:6.1f}")
+table = np.array(table)
 
-        Since a square matrix is singular exactly when its determinant vanishes, we look for
-        the zeros of $\det J(q)$. By hand that is easy for two or three joints and hopeless for a
-        general six-joint arm; Section 3 below shows the trick that makes it tractable.
+# %% [markdown]
+# Rounded to one decimal place (last column) these are the chapter's numbers. The speeds
+# roughly double each time the remaining angle halves. Along this path there is even a
+# closed form: put $a_1 = a_2 = a$ and $\theta_2 = -2\theta_1$ into (3.27),
 
-        ## 2. Example 3.4: the RR planar arm
+# %%
+th1, a_ = sp.symbols("theta1 a", positive=True)
+th2 = s_rr.q[1]
+path = {s_rr.q[0]: th1, th2: -2 * th1, sp.Symbol("a1"): a_, sp.Symbol("a2"): a_}
+qdot_path = sp.simplify((adj_rr / det_rr).subs(path) * sp.Matrix([1, 0]))
+display(cl.show(qdot_path, lhs=r"\begin{bmatrix}\dot\theta_1\\ \dot\theta_2\end{bmatrix}"))
+f_path = sp.lambdify(th1, qdot_path.subs(a_, a), "numpy")
+print("closed form agrees with every table row:",
+      np.allclose(np.array([np.ravel(f_path(np.radians(t))) for t in theta1_table]), table[:, 2:]))
 
-        Only $v_x$ and $v_y$ can be controlled, so the Jacobian is the $[v_x, v_y]$ part of the
-        full one. We let `course_lib` derive it with symbolic link lengths:
-        """),
-        code(r"""
-        rr_sym = cl.robots.planar_rr()           # no lengths: a1, a2 are sympy symbols
-        s_rr = rr_sym.symbolic()
-        J_rr = cl.reduce(s_rr.jacobian(), "xy")
-        cl.show(J_rr, lhs="J(q)")
-        """),
-        md(r"""
-        which is
+# %% [markdown]
+# So $\dot\theta_1 = -1/(2a\,S_1)$ and $\dot\theta_2 = -2\dot\theta_1$: as $\theta_1 \to 0$
+# both grow like $1/\theta_1$ without bound. The plot shows the whole approach (lines) with
+# the table rows (dots), on a logarithmic axis:
 
-        $$
-        J(q) = \begin{bmatrix} -a_1 S_1 - a_2 S_{12} & -a_2 S_{12} \\ a_1 C_1 + a_2 C_{12} & a_2 C_{12} \end{bmatrix}.
-        \tag{3.25}
-        $$
+# %%
+th2_path = np.radians(np.linspace(-90.0, -0.5, 300))
+qd_path = np.array([cl.joint_velocities(cl.reduce(rr.jacobian([-t / 2, t]), "xy"), v_ex34)
+                    for t in th2_path])
+out = plotting.draw_singularity_blowup(th2_path, qd_path, logy=True,
+                                       points=(np.radians(table[:, 1]), table[:, 2:]),
+                                       title="Example 3.4: tool at 1 m/s along $x_0$")
+plt.show()
 
-        Its determinant, expanded and simplified with $\sin(\theta_a - \theta_b) =
-        S_a C_b - C_a S_b$, comes out in factored form from `cl.det_factors`:
-        """),
-        code(r"""
-        det_rr, factors_rr = cl.det_factors(J_rr)
-        display(cl.show(det_rr, lhs=r"\det J(q)"))
-        print("factors whose zeros are singular:", factors_rr)
-        expanded = sp.expand(J_rr[0, 0] * J_rr[1, 1] - J_rr[0, 1] * J_rr[1, 0])
-        print("the 2x2 expansion simplifies to the same thing:", sp.simplify(expanded - det_rr) == 0)
-        """),
-        md(r"""
-        $$
-        \det J(q) = a_1 a_2 S_2
-        \tag{3.26}
-        $$
+# %% [markdown]
+# **The blow-up of Example 3.4.** Demanded joint speeds $|\dot\theta_1|$, $|\dot\theta_2|$
+# (rad/s, log scale) against $\theta_2$ (deg) as the RR arm stretches out along the $x_0$
+# axis at $v_x = 1$ m/s. A real motor saturates long before the last table row.
 
-        With non-zero link lengths the arm is singular exactly when $S_2 = 0$:
-        $\theta_2 = 0$ (stretched out) or $\theta_2 = \pm 180^\circ$ (folded back), whatever
-        $\theta_1$ is. Away from those, the inverse of a $2\times 2$ matrix is the swapped and
-        negated matrix divided by the determinant:
-        """),
-        code(r"""
-        adj_rr = J_rr.adjugate()                  # [[j22, -j12], [-j21, j11]]
-        display(Math(r"J^{-1}(q) = \frac{1}{" + cl.tex(det_rr) + "}" + cl.tex(adj_rr)))
-        print("J * adj(J) / det J == I :", sp.simplify(J_rr * adj_rr / det_rr - sp.eye(2)) == sp.zeros(2, 2))
-        """),
-        md(r"""
-        $$
-        J^{-1}(q) = \frac{1}{\det J}\begin{bmatrix} j_{22} & -j_{12} \\ -j_{21} & j_{11} \end{bmatrix}
-        = \frac{1}{a_1 a_2 S_2}\begin{bmatrix} a_2 C_{12} & a_2 S_{12} \\ -a_1 C_1 - a_2 C_{12} & -a_1 S_1 - a_2 S_{12} \end{bmatrix}
-        \tag{3.27}
-        $$
+# %% [markdown]
+# The widget below lets you walk toward the singularity yourself: move $\theta_2$ toward
+# zero and watch the demanded joint velocities (it starts at the first table row).
 
-        $$
-        \begin{bmatrix}\dot\theta_1 \\ \dot\theta_2\end{bmatrix} = J^{-1}(q)\begin{bmatrix} v_x \\ v_y\end{bmatrix}
-        \tag{3.28}
-        $$
+# %%
+# NBVAL_IGNORE_OUTPUT
+from course_lib import widgets
+approach = widgets.SingularityApproach()
+approach
 
-        ### Approaching the stretched-out singularity
+# %% [markdown]
+# ### Boundary or interior? The folded pose when $a_1 = a_2$
+#
+# The stretched pose $\theta_2 = 0$ puts the tool at distance $a_1 + a_2$ from the base,
+# on the outer edge of the reachable annulus. The folded pose $\theta_2 = 180^\circ$ puts
+# it at distance $|a_1 - a_2|$, the inner edge. The chapter calls both boundary
+# singularities; that is right only if the inner edge exists, i.e. $a_1 \neq a_2$.
+# `cl.classify_singularity(arm, q)` decides from the model whether a singular tool
+# position is on the workspace boundary or inside it:
 
-        Take $a_1 = a_2 = 0.5$ m and start at $\theta_1 = 45^\circ$, $\theta_2 = -90^\circ$. In
-        every pose of the chapter's table $\theta_1 = -\theta_2/2$, which keeps the tool on the
-        $x_0$ axis while it slides outward toward full stretch at $x = a_1 + a_2$. The tool is
-        asked to move at $v_x = 1$ m/s, $v_y = 0$. Each row below is computed from the model:
-        """),
-        code(r"""
-        a = 0.5
-        rr = cl.robots.planar_rr(a, a)
-        v_ex34 = np.array([1.0, 0.0])
-        theta1_table = np.array([45.0, 30.0, 15.0, 10.0, 5.0, 1.0])      # deg; theta2 = -2 theta1
-        table = []
-        print(f"{'theta1':>8} {'theta2':>8} | {'tool x':>7} {'tool y':>7} | {'theta1dot':>10} {'theta2dot':>10} | 1 dp")
-        print(f"{'(deg)':>8} {'(deg)':>8} | {'(m)':>7} {'(m)':>7} | {'(rad/s)':>10} {'(rad/s)':>10} |")
-        for t1 in theta1_table:
-            q = np.radians([t1, -2.0 * t1])
-            p = rr.fkine(q)[:2, 3]
-            qd = cl.joint_velocities(cl.reduce(rr.jacobian(q), "xy"), v_ex34)
-            table.append((t1, -2.0 * t1, *qd))
-            print(f"{t1:8.1f} {-2 * t1:8.1f} | {p[0]:7.4f} {p[1] + 0.0:7.4f} | {qd[0]:10.5f} {qd[1]:10.5f} |"
-                  f" {qd[0]:6.1f} {qd[1]:6.1f}")
-        table = np.array(table)
-        """),
-        md(r"""
-        Rounded to one decimal place (last column) these are the chapter's numbers. The speeds
-        roughly double each time the remaining angle halves. Along this path there is even a
-        closed form: put $a_1 = a_2 = a$ and $\theta_2 = -2\theta_1$ into (3.27),
-        """),
-        code(r"""
-        th1, a_ = sp.symbols("theta1 a", positive=True)
-        th2 = s_rr.q[1]
-        path = {s_rr.q[0]: th1, th2: -2 * th1, sp.Symbol("a1"): a_, sp.Symbol("a2"): a_}
-        qdot_path = sp.simplify((adj_rr / det_rr).subs(path) * sp.Matrix([1, 0]))
-        display(cl.show(qdot_path, lhs=r"\begin{bmatrix}\dot\theta_1\\ \dot\theta_2\end{bmatrix}"))
-        f_path = sp.lambdify(th1, qdot_path.subs(a_, a), "numpy")
-        print("closed form agrees with every table row:",
-              np.allclose(np.array([np.ravel(f_path(np.radians(t))) for t in theta1_table]), table[:, 2:]))
-        """),
-        md(r"""
-        So $\dot\theta_1 = -1/(2a\,S_1)$ and $\dot\theta_2 = -2\dot\theta_1$: as $\theta_1 \to 0$
-        both grow like $1/\theta_1$ without bound. The plot shows the whole approach (lines) with
-        the table rows (dots), on a logarithmic axis:
-        """),
-        code(r"""
-        th2_path = np.radians(np.linspace(-90.0, -0.5, 300))
-        qd_path = np.array([cl.joint_velocities(cl.reduce(rr.jacobian([-t / 2, t]), "xy"), v_ex34)
-                            for t in th2_path])
-        out = plotting.draw_singularity_blowup(th2_path, qd_path, logy=True,
-                                               points=(np.radians(table[:, 1]), table[:, 2:]),
-                                               title="Example 3.4: tool at 1 m/s along $x_0$")
-        plt.show()
-        """),
-        md(r"""
-        **The blow-up of Example 3.4.** Demanded joint speeds $|\dot\theta_1|$, $|\dot\theta_2|$
-        (rad/s, log scale) against $\theta_2$ (deg) as the RR arm stretches out along the $x_0$
-        axis at $v_x = 1$ m/s. A real motor saturates long before the last table row.
-        """),
-        md(r"""
-        The widget below lets you walk toward the singularity yourself: move $\theta_2$ toward
-        zero and watch the demanded joint velocities (it starts at the first table row).
-        """),
-        code(r"""
-        from course_lib import widgets
-        approach = widgets.SingularityApproach()
-        approach
-        """, ignore_output=True),
-        md(r"""
-        ### Boundary or interior? The folded pose when $a_1 = a_2$
+# %%
+arms = {"a1 = a2 = 0.5 m": cl.robots.planar_rr(0.5, 0.5),
+        "a1 = 0.5 m, a2 = 0.3 m": cl.robots.planar_rr(0.5, 0.3)}
+poses = {"stretched (theta2 = 0)": np.radians([20.0, 0.0]),
+         "folded (theta2 = 180 deg)": np.radians([20.0, 180.0]),
+         "regular (theta2 = 90 deg)": np.radians([20.0, 90.0])}
+rr_class = {}
+for name, arm in arms.items():
+    for pose, q in poses.items():
+        dist = np.linalg.norm(arm.fkine(q)[:2, 3])
+        rr_class[name, pose] = cl.classify_singularity(arm, q)
+        print(f"{name:24s} {pose:27s} tool {dist:.3f} m from the base -> {rr_class[name, pose]}")
 
-        The stretched pose $\theta_2 = 0$ puts the tool at distance $a_1 + a_2$ from the base,
-        on the outer edge of the reachable annulus. The folded pose $\theta_2 = 180^\circ$ puts
-        it at distance $|a_1 - a_2|$, the inner edge. The chapter calls both boundary
-        singularities; that is right only if the inner edge exists, i.e. $a_1 \neq a_2$.
-        `cl.classify_singularity(arm, q)` decides from the model whether a singular tool
-        position is on the workspace boundary or inside it:
-        """),
-        code(r"""
-        arms = {"a1 = a2 = 0.5 m": cl.robots.planar_rr(0.5, 0.5),
-                "a1 = 0.5 m, a2 = 0.3 m": cl.robots.planar_rr(0.5, 0.3)}
-        poses = {"stretched (theta2 = 0)": np.radians([20.0, 0.0]),
-                 "folded (theta2 = 180 deg)": np.radians([20.0, 180.0]),
-                 "regular (theta2 = 90 deg)": np.radians([20.0, 90.0])}
-        rr_class = {}
-        for name, arm in arms.items():
-            for pose, q in poses.items():
-                dist = np.linalg.norm(arm.fkine(q)[:2, 3])
-                rr_class[name, pose] = cl.classify_singularity(arm, q)
-                print(f"{name:24s} {pose:27s} tool {dist:.3f} m from the base -> {rr_class[name, pose]}")
-        """),
-        box("erratum", "Erratum: Example 3.4, the folded configuration", r"""
-        The chapter classifies both $\theta_2 = 0$ and $\theta_2 = \pm180^\circ$ as workspace
-        boundary singularities, with $a_1 = a_2 = 0.5$ m. With equal links the folded arm puts
-        the tool **on the base**, and every point of the disk of radius $a_1 + a_2$ around it is
-        reachable: the folded singularity is then an **interior** one. It is a boundary
-        singularity only when $a_1 \neq a_2$ (tool on the inner circle of radius
-        $|a_1 - a_2|$). The joint-velocity table itself is right.
-        """),
-        code(r"""
-        fig, axes = plt.subplots(1, 2, figsize=(11, 5))
-        for ax, (name, arm) in zip(axes, arms.items()):
-            lengths = [abs(arm.fkine([0.0, 0.0])[0, 3]), abs(arm.fkine([0.0, np.pi])[0, 3])]
-            qs = [poses[k] for k in poses]
-            labels = [f"{k}: {rr_class[name, k]}" for k in poses]
-            figures.planar_poses(arm, qs, ax=ax, labels=labels, rings=[r for r in lengths if r > 1e-9],
-                                 title=name)
-        fig.tight_layout()
-        plt.show()
-        """),
-        md(r"""
-        **Figure 3.4 (redrawn).** The RR arm in its stretched, folded and a regular pose, with the
-        workspace boundary circles (dashed). Left: equal links, no inner circle, so the folded
-        pose is interior. Right: unequal links, the folded tool lies on the inner circle.
+# %% [markdown] box="erratum" heading="Example 3.4, the folded configuration"
+# The chapter classifies both $\theta_2 = 0$ and $\theta_2 = \pm180^\circ$ as workspace
+# boundary singularities, with $a_1 = a_2 = 0.5$ m. With equal links the folded arm puts
+# the tool **on the base**, and every point of the disk of radius $a_1 + a_2$ around it is
+# reachable: the folded singularity is then an **interior** one. It is a boundary
+# singularity only when $a_1 \neq a_2$ (tool on the inner circle of radius
+# $|a_1 - a_2|$). The joint-velocity table itself is right.
 
-        ## 3. Six joints with a spherical wrist: decoupling (3.29)-(3.31)
+# %%
+fig, axes = plt.subplots(1, 2, figsize=(11, 5))
+for ax, (name, arm) in zip(axes, arms.items()):
+    lengths = [abs(arm.fkine([0.0, 0.0])[0, 3]), abs(arm.fkine([0.0, np.pi])[0, 3])]
+    qs = [poses[k] for k in poses]
+    labels = [f"{k}: {rr_class[name, k]}" for k in poses]
+    figures.planar_poses(arm, qs, ax=ax, labels=labels, rings=[r for r in lengths if r > 1e-9],
+                         title=name)
+fig.tight_layout()
+plt.show()
 
-        For six joints $\det J$ is a large expression. Spong and Vidyasagar's trick splits the
-        problem in two when the last three joint axes meet in one point (a *spherical wrist*).
-        Partition the $6\times 6$ Jacobian into four $3\times 3$ blocks, the first three joints
-        (the arm) on the left and the wrist joints on the right:
-        """),
-        box("erratum", "Erratum: (3.29) is missing from the printed chapter", r"""
-        The chapter announces the partition but prints no equation. It is
+# %% [markdown]
+# **Figure 3.4 (redrawn).** The RR arm in its stretched, folded and a regular pose, with the
+# workspace boundary circles (dashed). Left: equal links, no inner circle, so the folded
+# pose is interior. Right: unequal links, the folded tool lies on the inner circle.
+#
+# ## 3. Six joints with a spherical wrist: decoupling (3.29)-(3.31)
+#
+# For six joints $\det J$ is a large expression. Spong and Vidyasagar's trick splits the
+# problem in two when the last three joint axes meet in one point (a *spherical wrist*).
+# Partition the $6\times 6$ Jacobian into four $3\times 3$ blocks, the first three joints
+# (the arm) on the left and the wrist joints on the right:
 
-        $$
-        J(q) = \begin{bmatrix} J_{11} & J_{12} \\ J_{21} & J_{22} \end{bmatrix}
-        \tag{3.29}
-        $$
+# %% [markdown] box="erratum" heading="(3.29) is missing from the printed chapter"
+# The chapter announces the partition but prints no equation. It is
+#
+# $$
+# J(q) = \begin{bmatrix} J_{11} & J_{12} \\ J_{21} & J_{22} \end{bmatrix}
+# \tag{3.29}
+# $$
+#
+# With the reference point of the linear velocity at the **wrist centre**,
+# $J_{12} = 0$, $J_{11} = \partial p_c / \partial(q_1, q_2, q_3)$,
+# $J_{21} = [z_0\ z_1\ z_2]$ and $J_{22} = [z_3\ z_4\ z_5]$.
 
-        With the reference point of the linear velocity at the **wrist centre**,
-        $J_{12} = 0$, $J_{11} = \partial p_c / \partial(q_1, q_2, q_3)$,
-        $J_{21} = [z_0\ z_1\ z_2]$ and $J_{22} = [z_3\ z_4\ z_5]$.
-        """),
-        md(r"""
-        Why $J_{12} = 0$: a wrist joint rotates about an axis through the wrist centre, so it
-        cannot move that point. With a zero upper-right block the determinant of the block
-        matrix is the product of the diagonal blocks' determinants,
+# %% [markdown]
+# Why $J_{12} = 0$: a wrist joint rotates about an axis through the wrist centre, so it
+# cannot move that point. With a zero upper-right block the determinant of the block
+# matrix is the product of the diagonal blocks' determinants,
+#
+# $$
+# \det J(q) = \det J_{11}\,\det J_{22}
+# \tag{3.30}
+# $$
+#
+# so the **arm singularities** are the zeros of $\det J_{11}$ and the **wrist
+# singularities** the zeros of $\det J_{22}$, where
+#
+# $$
+# J_{11}(q) = \begin{bmatrix}
+# \partial p_x/\partial q_1 & \partial p_x/\partial q_2 & \partial p_x/\partial q_3 \\
+# \partial p_y/\partial q_1 & \partial p_y/\partial q_2 & \partial p_y/\partial q_3 \\
+# \partial p_z/\partial q_1 & \partial p_z/\partial q_2 & \partial p_z/\partial q_3
+# \end{bmatrix}
+# \tag{3.31}
+# $$
+#
+# with $p = [p_x, p_y, p_z]$ the position of the wrist centre (the origin of frame 3).
+#
+# We check all of this on the elbow manipulator with a spherical wrist
+# (`cl.robots.elbow_spherical_wrist()`, lengths $a_2, a_3, d_6$ symbolic). Its DH table:
 
-        $$
-        \det J(q) = \det J_{11}\,\det J_{22}
-        \tag{3.30}
-        $$
+# %%
+arm6_sym = cl.robots.elbow_spherical_wrist()
+arm6_sym
 
-        so the **arm singularities** are the zeros of $\det J_{11}$ and the **wrist
-        singularities** the zeros of $\det J_{22}$, where
+# %%
+s6 = arm6_sym.symbolic()
+blocks = cl.wrist_decoupling(s6)
+print("wrist centre = origin of frame", arm6_sym.wrist_centre)
+print("J12 is the zero matrix:", blocks["J12"] == sp.zeros(3, 3))
+z = [s6.z(i) for i in range(6)]
+print("J21 == [z0 z1 z2]:", sp.simplify(blocks["J21"] - sp.Matrix.hstack(*z[:3])) == sp.zeros(3, 3))
+print("J22 == [z3 z4 z5]:", sp.simplify(blocks["J22"] - sp.Matrix.hstack(*z[3:])) == sp.zeros(3, 3))
+display(cl.show(blocks["J22"], lhs=r"J_{22} = [z_3\ z_4\ z_5]"))
+display(cl.show(blocks["det_J22"], lhs=r"\det J_{22}"))
+display(cl.show(blocks["det_J11"], lhs=r"\det J_{11}"))
 
-        $$
-        J_{11}(q) = \begin{bmatrix}
-        \partial p_x/\partial q_1 & \partial p_x/\partial q_2 & \partial p_x/\partial q_3 \\
-        \partial p_y/\partial q_1 & \partial p_y/\partial q_2 & \partial p_y/\partial q_3 \\
-        \partial p_z/\partial q_1 & \partial p_z/\partial q_2 & \partial p_z/\partial q_3
-        \end{bmatrix}
-        \tag{3.31}
-        $$
 
-        with $p = [p_x, p_y, p_z]$ the position of the wrist centre (the origin of frame 3).
+# %% [markdown]
+# So $\det J_{22} = -S_5$ for these wrist rows: the wrist is singular when
+# $\theta_5 = 0$ or $\pm 180^\circ$. Then $z_3$ and $z_5$ are collinear, joints 4 and 6
+# spin about the same line and the wrist loses one rotation direction. The tool can
+# still be anywhere in the arm's reach, so this is an interior singularity. ($\det J_{11}$ is
+# the arm's determinant, derived step by step in Example 3.5 below.)
+#
+# Numbers for the rest: $a_2 = 0.4$ m, $a_3 = 0.3$ m, $d_6 = 0.1$ m (the chapter gives
+# none). `arm.jacobian(q)` describes the motion of the tool point, which is $d_6$ beyond
+# the wrist centre. To refer its linear rows to the wrist centre instead, take the
+# velocity of the point of the tool body that is at the wrist centre $p_c$:
+# $v_c = v_{tool} + \omega \times (p_c - p_{tool})$. With $r = p_{tool} - p_c$ and
+# $S(r)$ the cross-product matrix ($S(r)\,\omega = r \times \omega$):
+#
+# $$
+# J_c = \begin{bmatrix} I & S(r) \\ 0 & I \end{bmatrix} J_{tool},
+# \qquad
+# J_{tool} = \begin{bmatrix} I & -S(r) \\ 0 & I \end{bmatrix} J_c .
+# $$
+#
+# The block-triangular factor has determinant 1, so $\det J_{tool} = \det J_c$, and
+# $J_c$ has $J_{12} = 0$. We check both at random configurations:
 
-        We check all of this on the elbow manipulator with a spherical wrist
-        (`cl.robots.elbow_spherical_wrist()`, lengths $a_2, a_3, d_6$ symbolic). Its DH table:
-        """),
-        code(r"""
-        arm6_sym = cl.robots.elbow_spherical_wrist()
-        arm6_sym
-        """),
-        code(r"""
-        s6 = arm6_sym.symbolic()
-        blocks = cl.wrist_decoupling(s6)
-        print("wrist centre = origin of frame", arm6_sym.wrist_centre)
-        print("J12 is the zero matrix:", blocks["J12"] == sp.zeros(3, 3))
-        z = [s6.z(i) for i in range(6)]
-        print("J21 == [z0 z1 z2]:", sp.simplify(blocks["J21"] - sp.Matrix.hstack(*z[:3])) == sp.zeros(3, 3))
-        print("J22 == [z3 z4 z5]:", sp.simplify(blocks["J22"] - sp.Matrix.hstack(*z[3:])) == sp.zeros(3, 3))
-        display(cl.show(blocks["J22"], lhs=r"J_{22} = [z_3\ z_4\ z_5]"))
-        display(cl.show(blocks["det_J22"], lhs=r"\det J_{22}"))
-        display(cl.show(blocks["det_J11"], lhs=r"\det J_{11}"))
-        """),
-        md(r"""
-        So $\det J_{22} = -S_5$ for these wrist rows: the wrist is singular when
-        $\theta_5 = 0$ or $\pm 180^\circ$. Then $z_3$ and $z_5$ are collinear, joints 4 and 6
-        spin about the same line and the wrist loses one rotation direction. The tool can
-        still be anywhere in the arm's reach, so this is an interior singularity. ($\det J_{11}$ is
-        the arm's determinant, derived step by step in Example 3.5 below.)
+# %%
+def skew(r):
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
 
-        Numbers for the rest: $a_2 = 0.4$ m, $a_3 = 0.3$ m, $d_6 = 0.1$ m (the chapter gives
-        none). `arm.jacobian(q)` describes the motion of the tool point, which is $d_6$ beyond
-        the wrist centre. To refer its linear rows to the wrist centre instead, take the
-        velocity of the point of the tool body that is at the wrist centre $p_c$:
-        $v_c = v_{tool} + \omega \times (p_c - p_{tool})$. With $r = p_{tool} - p_c$ and
-        $S(r)$ the cross-product matrix ($S(r)\,\omega = r \times \omega$):
+def refer_to(arm, q, k):
+    # the tool Jacobian with its linear rows referred to the point now at origin k
+    T = arm.transforms(q)
+    r = T[-1][:3, 3] - T[k][:3, 3]
+    shift = np.block([[np.eye(3), skew(r)], [np.zeros((3, 3)), np.eye(3)]])
+    return shift @ arm.jacobian(q)
 
-        $$
-        J_c = \begin{bmatrix} I & S(r) \\ 0 & I \end{bmatrix} J_{tool},
-        \qquad
-        J_{tool} = \begin{bmatrix} I & -S(r) \\ 0 & I \end{bmatrix} J_c .
-        $$
+arm6 = cl.robots.elbow_spherical_wrist(0.4, 0.3, 0.1)
+wc = arm6.wrist_centre
+print(f"{'config':>6} {'J12 = 0':>8} {'det J (tool point)':>19} {'det J11 * det J22':>18}  J_c == jacobian(point=wc)")
+for k, q in enumerate(rng.uniform(-np.pi, np.pi, size=(5, 6))):
+    J_c = refer_to(arm6, q, wc)
+    prod = np.linalg.det(J_c[:3, :3]) * np.linalg.det(J_c[3:, 3:])
+    print(f"{k:6d} {str(np.allclose(J_c[:3, 3:], 0.0, atol=1e-12)):>8} {np.linalg.det(arm6.jacobian(q)):19.6f} {prod:18.6f}  "
+          f"{np.allclose(J_c, arm6.jacobian(q, point=wc))}")
 
-        The block-triangular factor has determinant 1, so $\det J_{tool} = \det J_c$, and
-        $J_c$ has $J_{12} = 0$. We check both at random configurations:
-                """),
-        code(r"""
-        def skew(r):
-            return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+# %% [markdown]
+# $J_{12}$ vanishes (to round-off), and the determinant of the tool-point Jacobian equals
+# $\det J_{11}\det J_{22}$ although the tool point is **not** the wrist centre. (For this
+# arm $J_c$ is also what `arm.jacobian(q, point=3)` returns: the velocity of the origin of
+# frame 3 as a point of link 3, whose columns for joints 4-6 are zero by construction.)
 
-        def refer_to(arm, q, k):
-            # the tool Jacobian with its linear rows referred to the point now at origin k
-            T = arm.transforms(q)
-            r = T[-1][:3, 3] - T[k][:3, 3]
-            shift = np.block([[np.eye(3), skew(r)], [np.zeros((3, 3)), np.eye(3)]])
-            return shift @ arm.jacobian(q)
+# %% [markdown] box="erratum" heading="\"the origins of frames 3-6 are coincident\""
+# The chapter assumes the origins of frames 3 to 6 coincide. That is sufficient but not
+# necessary, and for this arm it is not even true (the tool frame is $d_6$ beyond the
+# wrist centre). What the decoupling needs is that the wrist axes $z_3, z_4, z_5$
+# **meet in one point** and that the blocks are taken for that point. The determinant
+# at the tool point is the same, as computed above.
 
-        arm6 = cl.robots.elbow_spherical_wrist(0.4, 0.3, 0.1)
-        wc = arm6.wrist_centre
-        print(f"{'config':>6} {'J12 = 0':>8} {'det J (tool point)':>19} {'det J11 * det J22':>18}  J_c == jacobian(point=wc)")
-        for k, q in enumerate(rng.uniform(-np.pi, np.pi, size=(5, 6))):
-            J_c = refer_to(arm6, q, wc)
-            prod = np.linalg.det(J_c[:3, :3]) * np.linalg.det(J_c[3:, 3:])
-            print(f"{k:6d} {str(np.allclose(J_c[:3, 3:], 0.0, atol=1e-12)):>8} {np.linalg.det(arm6.jacobian(q)):19.6f} {prod:18.6f}  "
-                  f"{np.allclose(J_c, arm6.jacobian(q, point=wc))}")
-        """),
-        md(r"""
-        $J_{12}$ vanishes (to round-off), and the determinant of the tool-point Jacobian equals
-        $\det J_{11}\det J_{22}$ although the tool point is **not** the wrist centre. (For this
-        arm $J_c$ is also what `arm.jacobian(q, point=3)` returns: the velocity of the origin of
-        frame 3 as a point of link 3, whose columns for joints 4-6 are zero by construction.)
-        """),
-        box("erratum", "Erratum: \"the origins of frames 3-6 are coincident\"", r"""
-        The chapter assumes the origins of frames 3 to 6 coincide. That is sufficient but not
-        necessary, and for this arm it is not even true (the tool frame is $d_6$ beyond the
-        wrist centre). What the decoupling needs is that the wrist axes $z_3, z_4, z_5$
-        **meet in one point** and that the blocks are taken for that point. The determinant
-        at the tool point is the same, as computed above.
-        """),
-        md(r"""
-        What if the wrist axes do *not* meet in one point? Give the same arm a 5 cm offset
-        $a_4 = 0.05$ m between axes 4 and 5. Then $z_3$ and $z_4$ never intersect, no point lies
-        on all three wrist axes, and referring the Jacobian to the end of link 3 leaves a
-        non-zero $J_{12}$: the product of the diagonal blocks is no longer the determinant.
-        """),
-        code(r"""
-        rows6 = [
-            {"joint": "R", "d": 0.0, "a": 0.0, "alpha": cl.pi / 2},
-            {"joint": "R", "d": 0.0, "a": 0.4, "alpha": 0.0},
-            {"joint": "R", "d": 0.0, "a": 0.3, "alpha": 0.0},
-            {"joint": "R", "d": 0.0, "a": 0.05, "alpha": -cl.pi / 2},   # offset between axes 4 and 5
-            {"joint": "R", "d": 0.0, "a": 0.0, "alpha": cl.pi / 2},
-            {"joint": "R", "d": 0.1, "a": 0.0, "alpha": 0.0},
-        ]
-        offset_wrist = cl.SerialArm.from_dh(rows6, name="elbow arm, offset wrist")
-        q = rng.uniform(-np.pi, np.pi, size=6)
-        J_o = refer_to(offset_wrist, q, 3)
-        print("largest |entry| of J12:", round(float(np.abs(J_o[:3, 3:]).max()), 4), "m")
-        print("det J (tool point) =", round(float(np.linalg.det(offset_wrist.jacobian(q))), 6))
-        print("det J11 * det J22  =", round(float(np.linalg.det(J_o[:3, :3]) * np.linalg.det(J_o[3:, 3:])), 6))
-        """),
-        md(r"""
-        ### The wrist singularity, drawn
+# %% [markdown]
+# What if the wrist axes do *not* meet in one point? Give the same arm a 5 cm offset
+# $a_4 = 0.05$ m between axes 4 and 5. Then $z_3$ and $z_4$ never intersect, no point lies
+# on all three wrist axes, and referring the Jacobian to the end of link 3 leaves a
+# non-zero $J_{12}$: the product of the diagonal blocks is no longer the determinant.
 
-        At $\theta_5 = 0$ the axes $z_3$ and $z_5$ lie on one line (green, dashed): turning
-        joint 4 one way and joint 6 the other by the same angle leaves the tool's pose unchanged.
-        """),
-        code(r"""
-        q_wrist = np.radians([30.0, 50.0, -80.0, 40.0, 0.0, 20.0])
-        T = arm6.transforms(q_wrist)
-        z3, z5 = T[3][:3, 2], T[5][:3, 2]
-        J_w = arm6.jacobian(q_wrist)
-        print("z3 x z5 = 0 (collinear):", np.allclose(np.cross(z3, z5), 0.0))
-        print("det J = 0:", abs(np.linalg.det(J_w)) < 1e-12, "| rank of J:", np.linalg.matrix_rank(J_w, tol=1e-9))
-        print("classified as:", cl.classify_singularity(arm6, q_wrist))
-        fig, ax = figures.arm_3d(arm6, q_wrist, axis_lines=(3, 5), mark_point=wc,
-                                 title=r"wrist singularity $\theta_5 = 0$")
-        ax.view_init(elev=20, azim=-60)
-        plt.show()
-        """),
-        md(r"""
-        **The wrist singularity.** Elbow arm with spherical wrist at
-        $\theta = (30^\circ, 50^\circ, -80^\circ, 40^\circ, 0, 20^\circ)$; joint axes in
-        vermillion, the common line of $z_3$ and $z_5$ dashed, the wrist centre starred.
+# %%
+rows6 = [
+    {"joint": "R", "d": 0.0, "a": 0.0, "alpha": cl.pi / 2},
+    {"joint": "R", "d": 0.0, "a": 0.4, "alpha": 0.0},
+    {"joint": "R", "d": 0.0, "a": 0.3, "alpha": 0.0},
+    {"joint": "R", "d": 0.0, "a": 0.05, "alpha": -cl.pi / 2},   # offset between axes 4 and 5
+    {"joint": "R", "d": 0.0, "a": 0.0, "alpha": cl.pi / 2},
+    {"joint": "R", "d": 0.1, "a": 0.0, "alpha": 0.0},
+]
+offset_wrist = cl.SerialArm.from_dh(rows6, name="elbow arm, offset wrist")
+q = rng.uniform(-np.pi, np.pi, size=6)
+J_o = refer_to(offset_wrist, q, 3)
+print("largest |entry| of J12:", round(float(np.abs(J_o[:3, 3:]).max()), 4), "m")
+print("det J (tool point) =", round(float(np.linalg.det(offset_wrist.jacobian(q))), 6))
+print("det J11 * det J22  =", round(float(np.linalg.det(J_o[:3, :3]) * np.linalg.det(J_o[3:, 3:])), 6))
 
-        ## 4. Example 3.5: arm singularities of the elbow manipulator
+# %% [markdown]
+# ### The wrist singularity, drawn
+#
+# At $\theta_5 = 0$ the axes $z_3$ and $z_5$ lie on one line (green, dashed): turning
+# joint 4 one way and joint 6 the other by the same angle leaves the tool's pose unchanged.
 
-        The elbow manipulator (Figure 3.5) is the first three joints of the arm above:
-        DH rows $(\theta_1, 0, 0, +90^\circ)$, $(\theta_2, 0, a_2, 0)$, $(\theta_3, 0, a_3, 0)$.
-        Its forward kinematics place the wrist centre at
-        """),
-        code(r"""
-        elbow_sym = cl.robots.elbow()
-        se = elbow_sym.symbolic()
-        p_c = se.fkine()[:3, 3]
-        cl.show(p_c, lhs=r"\begin{bmatrix}p_x\\p_y\\p_z\end{bmatrix}")
-        """),
-        md(r"""
-        the last column of
+# %%
+q_wrist = np.radians([30.0, 50.0, -80.0, 40.0, 0.0, 20.0])
+T = arm6.transforms(q_wrist)
+z3, z5 = T[3][:3, 2], T[5][:3, 2]
+J_w = arm6.jacobian(q_wrist)
+print("z3 x z5 = 0 (collinear):", np.allclose(np.cross(z3, z5), 0.0))
+print("det J = 0:", abs(np.linalg.det(J_w)) < 1e-12, "| rank of J:", np.linalg.matrix_rank(J_w, tol=1e-9))
+print("classified as:", cl.classify_singularity(arm6, q_wrist))
+fig, ax = figures.arm_3d(arm6, q_wrist, axis_lines=(3, 5), mark_point=wc,
+                         title=r"wrist singularity $\theta_5 = 0$")
+ax.view_init(elev=20, azim=-60)
+plt.show()
 
-        $$
-        {}^0T_3 = \begin{bmatrix} {}^0R_3 & p \\ 0\ 0\ 0 & 1 \end{bmatrix},\quad
-        p = \begin{bmatrix} a_2 C_1 C_2 + a_3 C_1 C_{23} \\ a_2 S_1 C_2 + a_3 S_1 C_{23} \\ a_2 S_2 + a_3 S_{23} \end{bmatrix}
-        \tag{3.32}
-        $$
+# %% [markdown]
+# **The wrist singularity.** Elbow arm with spherical wrist at
+# $\theta = (30^\circ, 50^\circ, -80^\circ, 40^\circ, 0, 20^\circ)$; joint axes in
+# vermillion, the common line of $z_3$ and $z_5$ dashed, the wrist centre starred.
+#
+# ## 4. Example 3.5: arm singularities of the elbow manipulator
+#
+# The elbow manipulator (Figure 3.5) is the first three joints of the arm above:
+# DH rows $(\theta_1, 0, 0, +90^\circ)$, $(\theta_2, 0, a_2, 0)$, $(\theta_3, 0, a_3, 0)$.
+# Its forward kinematics place the wrist centre at
 
-        (the chapter writes $C_{23}$ out as $C_2C_3 - S_2S_3$). Differentiating $p$ by
-        $\theta_1, \theta_2, \theta_3$, (3.31), gives $J_{11}$; it must equal the linear rows of
-        the geometric Jacobian:
-        """),
-        code(r"""
-        J11 = cl.reduce(se.jacobian(), "position")
-        display(cl.show(J11, lhs="J_{11}"))
-        print("equals the derivative of p:", sp.simplify(J11 - p_c.jacobian(sp.Matrix(se.q))) == sp.zeros(3, 3))
-        """),
-        md(r"""
-        $$
-        J_{11} = \begin{bmatrix}
-        -a_2 S_1 C_2 - a_3 S_1 C_{23} & -a_2 C_1 S_2 - a_3 C_1 S_{23} & -a_3 C_1 S_{23} \\
-        a_2 C_1 C_2 + a_3 C_1 C_{23} & -a_2 S_1 S_2 - a_3 S_1 S_{23} & -a_3 S_1 S_{23} \\
-        0 & a_2 C_2 + a_3 C_{23} & a_3 C_{23}
-        \end{bmatrix}
-        \tag{3.33}
-        $$
-        """),
-        code(r"""
-        det_e, factors_e = cl.det_factors(J11)
-        display(cl.show(det_e, lhs=r"\det J_{11}"))
-        print("factors:", factors_e)
-        elbow_num = cl.robots.elbow(0.4, 0.3)
-        q = rng.uniform(-np.pi, np.pi, size=3)
-        val = float(det_e.subs({sp.Symbol("a2"): 0.4, sp.Symbol("a3"): 0.3, **dict(zip(se.q, q))}))  # a2, a3 symbols
-        print("numeric check at a random q:", np.isclose(val, np.linalg.det(elbow_num.jacobian(q)[:3, :3])))
-        """),
-        box("erratum", "Erratum: equation (3.34), the sign of det J11", r"""
-        The chapter prints $\det J_{11} = a_2 a_3 S_3 (a_2 C_2 + a_3 C_{23})$. With the DH rows
-        that reproduce its own (3.32) ($\alpha_1 = +90^\circ$, $d_1 = 0$) the determinant is
+# %%
+elbow_sym = cl.robots.elbow()
+se = elbow_sym.symbolic()
+p_c = se.fkine()[:3, 3]
+cl.show(p_c, lhs=r"\begin{bmatrix}p_x\\p_y\\p_z\end{bmatrix}")
 
-        $$
-        \det J_{11} = -a_2 a_3 S_3\,(a_2 C_2 + a_3 C_{23})
-        \tag{3.34}
-        $$
+# %% [markdown]
+# the last column of
+#
+# $$
+# {}^0T_3 = \begin{bmatrix} {}^0R_3 & p \\ 0\ 0\ 0 & 1 \end{bmatrix},\quad
+# p = \begin{bmatrix} a_2 C_1 C_2 + a_3 C_1 C_{23} \\ a_2 S_1 C_2 + a_3 S_1 C_{23} \\ a_2 S_2 + a_3 S_{23} \end{bmatrix}
+# \tag{3.32}
+# $$
+#
+# (the chapter writes $C_{23}$ out as $C_2C_3 - S_2S_3$). Differentiating $p$ by
+# $\theta_1, \theta_2, \theta_3$, (3.31), gives $J_{11}$; it must equal the linear rows of
+# the geometric Jacobian:
 
-        as derived symbolically above and checked numerically. The sign does not move any zero,
-        so the singular sets (3.35) and (3.36) are unchanged.
-        """),
-        md(r"""
-        The arm is singular whenever
+# %%
+J11 = cl.reduce(se.jacobian(), "position")
+display(cl.show(J11, lhs="J_{11}"))
+print("equals the derivative of p:", sp.simplify(J11 - p_c.jacobian(sp.Matrix(se.q))) == sp.zeros(3, 3))
 
-        $$
-        S_3 = 0
-        \tag{3.35}
-        $$
+# %% [markdown]
+# $$
+# J_{11} = \begin{bmatrix}
+# -a_2 S_1 C_2 - a_3 S_1 C_{23} & -a_2 C_1 S_2 - a_3 C_1 S_{23} & -a_3 C_1 S_{23} \\
+# a_2 C_1 C_2 + a_3 C_1 C_{23} & -a_2 S_1 S_2 - a_3 S_1 S_{23} & -a_3 S_1 S_{23} \\
+# 0 & a_2 C_2 + a_3 C_{23} & a_3 C_{23}
+# \end{bmatrix}
+# \tag{3.33}
+# $$
 
-        or whenever
+# %%
+det_e, factors_e = cl.det_factors(J11)
+display(cl.show(det_e, lhs=r"\det J_{11}"))
+print("factors:", factors_e)
+elbow_num = cl.robots.elbow(0.4, 0.3)
+q = rng.uniform(-np.pi, np.pi, size=3)
+val = float(det_e.subs({sp.Symbol("a2"): 0.4, sp.Symbol("a3"): 0.3, **dict(zip(se.q, q))}))  # a2, a3 symbols
+print("numeric check at a random q:", np.isclose(val, np.linalg.det(elbow_num.jacobian(q)[:3, :3])))
 
-        $$
-        a_2 C_2 + a_3 C_{23} = 0.
-        \tag{3.36}
-        $$
+# %% [markdown] box="erratum" heading="equation (3.34), the sign of det J11"
+# The chapter prints $\det J_{11} = a_2 a_3 S_3 (a_2 C_2 + a_3 C_{23})$. With the DH rows
+# that reproduce its own (3.32) ($\alpha_1 = +90^\circ$, $d_1 = 0$) the determinant is
+#
+# $$
+# \det J_{11} = -a_2 a_3 S_3\,(a_2 C_2 + a_3 C_{23})
+# \tag{3.34}
+# $$
+#
+# as derived symbolically above and checked numerically. The sign does not move any zero,
+# so the singular sets (3.35) and (3.36) are unchanged.
 
-        **(3.35)**, $\theta_3 = 0$ or $\pm180^\circ$, is the RR arm's singularity again: links 2
-        and 3 stretched into a line or folded back on each other, for any $\theta_1, \theta_2$.
-        The wrist centre is then on the outer sphere of radius $a_2 + a_3$ or the inner one of
-        radius $|a_2 - a_3|$: boundary singularities (when $a_2 \neq a_3$, as in Example 3.4).
+# %% [markdown]
+# The arm is singular whenever
+#
+# $$
+# S_3 = 0
+# \tag{3.35}
+# $$
+#
+# or whenever
+#
+# $$
+# a_2 C_2 + a_3 C_{23} = 0.
+# \tag{3.36}
+# $$
+#
+# **(3.35)**, $\theta_3 = 0$ or $\pm180^\circ$, is the RR arm's singularity again: links 2
+# and 3 stretched into a line or folded back on each other, for any $\theta_1, \theta_2$.
+# The wrist centre is then on the outer sphere of radius $a_2 + a_3$ or the inner one of
+# radius $|a_2 - a_3|$: boundary singularities (when $a_2 \neq a_3$, as in Example 3.4).
+#
+# **(3.36)** has a geometric meaning. Look at the arm in the plane of links 2 and 3
+# (Figure 3.6): the signed horizontal distance of the wrist centre from the $z_0$ axis is
+# $r = a_2 C_2 + a_3 C_{23}$. Indeed:
 
-        **(3.36)** has a geometric meaning. Look at the arm in the plane of links 2 and 3
-        (Figure 3.6): the signed horizontal distance of the wrist centre from the $z_0$ axis is
-        $r = a_2 C_2 + a_3 C_{23}$. Indeed:
-        """),
-        code(r"""
-        a2s, a3s = sp.symbols("a2 a3")
-        r_c = a2s * sp.cos(se.q[1]) + a3s * sp.cos(se.q[1] + se.q[2])
-        print("px^2 + py^2 == (a2 C2 + a3 C23)^2 :", sp.simplify(p_c[0] ** 2 + p_c[1] ** 2 - r_c ** 2) == 0)
-        """),
-        md(r"""
-        So (3.36) says: **the wrist centre is on the $z_0$ axis.** Then joint 1 spins the arm
-        about a line through the wrist centre, which does not move it: one direction of wrist
-        centre motion (sideways, out of the arm's plane) is lost. There are infinitely many such
-        poses, and the wrist centre can be anywhere along the axis inside the reach, so these
-        are interior singularities.
+# %%
+a2s, a3s = sp.symbols("a2 a3")
+r_c = a2s * sp.cos(se.q[1]) + a3s * sp.cos(se.q[1] + se.q[2])
+print("px^2 + py^2 == (a2 C2 + a3 C23)^2 :", sp.simplify(p_c[0] ** 2 + p_c[1] ** 2 - r_c ** 2) == 0)
 
-        Below, with $a_2 = 0.4$ m, $a_3 = 0.3$ m: a regular pose (Figure 3.5), its projection
-        (Figure 3.6) and a pose on (3.36) (Figure 3.7). For (3.36) we pick $\theta_2$ and solve
-        $C_{23} = -a_2 C_2 / a_3$ for $\theta_3$.
-        """),
-        code(r"""
-        a2, a3 = 0.4, 0.3
-        def on_axis_theta3(theta2):
-            # theta3 with a2 C2 + a3 C23 = 0 (needs |a2 C2| <= a3)
-            return np.arccos(-a2 * np.cos(theta2) / a3) - theta2
+# %% [markdown]
+# So (3.36) says: **the wrist centre is on the $z_0$ axis.** Then joint 1 spins the arm
+# about a line through the wrist centre, which does not move it: one direction of wrist
+# centre motion (sideways, out of the arm's plane) is lost. There are infinitely many such
+# poses, and the wrist centre can be anywhere along the axis inside the reach, so these
+# are interior singularities.
+#
+# Below, with $a_2 = 0.4$ m, $a_3 = 0.3$ m: a regular pose (Figure 3.5), its projection
+# (Figure 3.6) and a pose on (3.36) (Figure 3.7). For (3.36) we pick $\theta_2$ and solve
+# $C_{23} = -a_2 C_2 / a_3$ for $\theta_3$.
 
-        q_regular = np.radians([35.0, 40.0, -75.0])
-        q_fig37 = np.array([np.radians(35.0), np.radians(70.0), on_axis_theta3(np.radians(70.0))])
-        for name, q in [("Figure 3.5 (regular)", q_regular), ("Figure 3.7 (on z0)", q_fig37)]:
-            pc = elbow_num.fkine(q)[:3, 3]
-            print(f"{name:22s} q = {tidy(np.degrees(q), 2)} deg, wrist centre {tidy(pc, 4)} m, "
-                  f"r = {np.hypot(pc[0], pc[1]):.4f} m, class: {cl.classify_singularity(elbow_num, q)}")
-        """),
-        code(r"""
-        fig = plt.figure(figsize=(15, 5.2))
-        ax1 = fig.add_subplot(1, 3, 1, projection="3d")
-        ax2 = fig.add_subplot(1, 3, 2)
-        ax3 = fig.add_subplot(1, 3, 3, projection="3d")
-        figures.arm_3d(elbow_num, q_regular, ax=ax1, mark_point=3, title="Figure 3.5: elbow manipulator")
-        figures.elbow_projection(elbow_num, q_regular, ax=ax2)
-        ax2.set_title("Figure 3.6: plane of links 2 and 3")
-        figures.arm_3d(elbow_num, q_fig37, ax=ax3, mark_point=3, title="Figure 3.7: wrist centre on $z_0$")
-        fig.subplots_adjust(left=0.02, right=0.97, wspace=0.3)
-        plt.show()
-        """),
-        md(r"""
-        **Figures 3.5-3.7 (redrawn from the model).** Left: the elbow manipulator at
-        $\theta = (35^\circ, 40^\circ, -75^\circ)$ with its joint axes. Middle: the same pose
-        seen in the plane of links 2 and 3; $r$ is the wrist centre's distance from the $z_0$
-        axis. Right: a pose solving (3.36), the wrist centre (star) on the $z_0$ axis.
+# %%
+a2, a3 = 0.4, 0.3
+def on_axis_theta3(theta2):
+    # theta3 with a2 C2 + a3 C23 = 0 (needs |a2 C2| <= a3)
+    return np.arccos(-a2 * np.cos(theta2) / a3) - theta2
 
-        Try it: the explorer below starts at the Figure 3.7 pose, with $J_{11}$ in symbols and
-        numbers, $\det J_{11}$ and a warning near a singularity. Move $\theta_2$ or $\theta_3$
-        and the wrist centre leaves the $z_0$ axis; set $\theta_3 = 0$ and the arm stretches out
-        onto the other family. $\theta_1$ alone never changes $\det J_{11}$. Why?
-        """),
-        code(r"""
-        elbow_explorer = widgets.ArmExplorer(elbow_num, q_fig37, sym_arm=cl.robots.elbow())
-        elbow_explorer
-        """, ignore_output=True),
-        md(r"""
+q_regular = np.radians([35.0, 40.0, -75.0])
+q_fig37 = np.array([np.radians(35.0), np.radians(70.0), on_axis_theta3(np.radians(70.0))])
+for name, q in [("Figure 3.5 (regular)", q_regular), ("Figure 3.7 (on z0)", q_fig37)]:
+    pc = elbow_num.fkine(q)[:3, 3]
+    print(f"{name:22s} q = {tidy(np.degrees(q), 2)} deg, wrist centre {tidy(pc, 4)} m, "
+          f"r = {np.hypot(pc[0], pc[1]):.4f} m, class: {cl.classify_singularity(elbow_num, q)}")
 
-        Both families at once: several stretched and folded poses (3.35) inside the two
-        workspace spheres, and several poses on (3.36) with different $\theta_1, \theta_2$.
-        """),
-        code(r"""
-        boundary_qs = [np.radians([0.0, 30.0, 0.0]), np.radians([70.0, 120.0, 0.0]),
-                       np.radians([-60.0, 20.0, 180.0]), np.radians([140.0, 60.0, 180.0])]
-        boundary_labels = ["stretched", "stretched", "folded", "folded"]
-        interior_qs = [np.array([t1, t2, on_axis_theta3(t2)]) for t1, t2 in
-                       np.radians([[0.0, 50.0], [60.0, 75.0], [150.0, 100.0], [-100.0, 120.0]])]
-        interior_labels = [f"theta1 = {np.degrees(q[0]):.0f} deg, theta2 = {np.degrees(q[1]):.0f} deg"
-                           for q in interior_qs]
-        fig, axes = figures.singular_families_3d(elbow_num, boundary_qs, interior_qs,
-                                                 boundary_labels, interior_labels,
-                                                 spheres=[((0, 0, 0), a2 + a3), ((0, 0, 0), abs(a2 - a3))])
-        plt.show()
-        """),
-        md(r"""
-        **Both singular families of the elbow arm.** Left, (3.35): links 2 and 3 in line; the
-        wrist centre (star) lies on the outer sphere $a_2 + a_3$ or the inner sphere
-        $|a_2 - a_3|$ (light wireframes). Right, (3.36): the wrist centre on the $z_0$ axis
-        (dotted).
+# %%
+fig = plt.figure(figsize=(15, 5.2))
+ax1 = fig.add_subplot(1, 3, 1, projection="3d")
+ax2 = fig.add_subplot(1, 3, 2)
+ax3 = fig.add_subplot(1, 3, 3, projection="3d")
+figures.arm_3d(elbow_num, q_regular, ax=ax1, mark_point=3, title="Figure 3.5: elbow manipulator")
+figures.elbow_projection(elbow_num, q_regular, ax=ax2)
+ax2.set_title("Figure 3.6: plane of links 2 and 3")
+figures.arm_3d(elbow_num, q_fig37, ax=ax3, mark_point=3, title="Figure 3.7: wrist centre on $z_0$")
+fig.subplots_adjust(left=0.02, right=0.97, wspace=0.3)
+plt.show()
 
-        The classification, for random members of each family (and random poses, which are
-        almost never singular):
-        """),
-        code(r"""
-        counts = {}
-        for fam in ("stretched", "folded", "on z0 axis", "random pose"):
-            found = []
-            for _ in range(4):
-                t1, t2 = rng.uniform(-np.pi, np.pi, size=2)
-                if fam == "stretched":
-                    q = [t1, t2, 0.0]
-                elif fam == "folded":
-                    q = [t1, t2, np.pi]
-                elif fam == "on z0 axis":
-                    t2 = rng.uniform(np.arccos(a3 / a2), np.pi - np.arccos(a3 / a2))
-                    q = [t1, t2, on_axis_theta3(t2)]
-                else:
-                    q = rng.uniform(-np.pi, np.pi, size=3)
-                found.append(str(cl.classify_singularity(elbow_num, np.array(q))))
-            counts[fam] = {c: found.count(c) for c in sorted(set(found))}
-            print(f"{fam:12s} -> {counts[fam]}")
-        """),
-        md(r"""
-        What does the arm lose on (3.36)? The left singular vector of $J_{11}$ with singular
-        value zero is the wrist-centre velocity no joint speed can produce. At the Figure 3.7
-        pose it is horizontal and perpendicular to the arm's plane, the direction
-        $(-S_1, C_1, 0)$ that joint 1 would normally supply:
-        """),
-        code(r"""
-        U, svals, _ = np.linalg.svd(elbow_num.jacobian(q_fig37)[:3, :3])
-        lost = U[:, -1] * np.sign(U[np.argmax(np.abs(U[:, -1])), -1])
-        t1 = q_fig37[0]
-        side = np.array([-np.sin(t1), np.cos(t1), 0.0]) * np.sign(np.cos(t1))
-        print("singular values of J11:", tidy(svals, 6))
-        print("lost direction        :", tidy(lost, 6))
-        print("(-S1, C1, 0), same sign:", tidy(side, 6))
-        """),
-        md(r"""
-        ## Summary
+# %% [markdown]
+# **Figures 3.5-3.7 (redrawn from the model).** Left: the elbow manipulator at
+# $\theta = (35^\circ, 40^\circ, -75^\circ)$ with its joint axes. Middle: the same pose
+# seen in the plane of links 2 and 3; $r$ is the wrist centre's distance from the $z_0$
+# axis. Right: a pose solving (3.36), the wrist centre (star) on the $z_0$ axis.
+#
+# Try it: the explorer below starts at the Figure 3.7 pose, with $J_{11}$ in symbols and
+# numbers, $\det J_{11}$ and a warning near a singularity. Move $\theta_2$ or $\theta_3$
+# and the wrist centre leaves the $z_0$ axis; set $\theta_3 = 0$ and the arm stretches out
+# onto the other family. $\theta_1$ alone never changes $\det J_{11}$. Why?
 
-        - The inverse velocity problem $\dot q = J^{-1}\dot{\mathbf x}$ (3.24) needs a square,
-          non-singular $J$. Otherwise the pseudo-inverse gives least-squares or minimum-norm
-          joint velocities, and damped least squares stays finite near a singularity at the cost
-          of some tracking error (`cl.joint_velocities(..., damping=...)`).
-        - A singular configuration is a zero of $\det J$. For the RR arm $\det J = a_1 a_2 S_2$
-          (3.26); approaching $\theta_2 = 0$ along Example 3.4's path the demanded speeds grow
-          like $1/\theta_1$ (computed table and plot above).
-        - Stretched and folded poses are boundary singularities only if the tool then really is
-          on the workspace boundary: with $a_1 = a_2$ the folded RR arm is an interior singularity
-          (errata).
-        - With a spherical wrist, $J_{12} = 0$ at the wrist centre and
-          $\det J = \det J_{11}\det J_{22}$ (3.30). This holds at the tool point too. What
-          matters is that $z_3, z_4, z_5$ meet in one point, not that frame origins coincide.
-          For the catalogue's wrist $\det J_{22} = -S_5$: singular at $\theta_5 = 0, \pm180^\circ$.
-        - For the elbow manipulator $\det J_{11} = -a_2 a_3 S_3 (a_2 C_2 + a_3 C_{23})$ (the print
-          has the wrong sign). $S_3 = 0$ gives stretched or folded boundary singularities, and
-          $a_2 C_2 + a_3 C_{23} = 0$ puts the wrist centre on the $z_0$ axis, an interior
-          singularity where the sideways direction is lost.
-        - Next: [Part 5](05-other-inverse-velocity-approaches.ipynb) turns (3.24) into a
-          controller and measures what it costs.
-        """),
-    ]
-    return notebook(cells, title="4. The inverse Jacobian and singularities")
+# %%
+# NBVAL_IGNORE_OUTPUT
+elbow_explorer = widgets.ArmExplorer(elbow_num, q_fig37, sym_arm=cl.robots.elbow())
+elbow_explorer
+
+# %% [markdown]
+# Both families at once: several stretched and folded poses (3.35) inside the two
+# workspace spheres, and several poses on (3.36) with different $\theta_1, \theta_2$.
+
+# %%
+boundary_qs = [np.radians([0.0, 30.0, 0.0]), np.radians([70.0, 120.0, 0.0]),
+               np.radians([-60.0, 20.0, 180.0]), np.radians([140.0, 60.0, 180.0])]
+boundary_labels = ["stretched", "stretched", "folded", "folded"]
+interior_qs = [np.array([t1, t2, on_axis_theta3(t2)]) for t1, t2 in
+               np.radians([[0.0, 50.0], [60.0, 75.0], [150.0, 100.0], [-100.0, 120.0]])]
+interior_labels = [f"theta1 = {np.degrees(q[0]):.0f} deg, theta2 = {np.degrees(q[1]):.0f} deg"
+                   for q in interior_qs]
+fig, axes = figures.singular_families_3d(elbow_num, boundary_qs, interior_qs,
+                                         boundary_labels, interior_labels,
+                                         spheres=[((0, 0, 0), a2 + a3), ((0, 0, 0), abs(a2 - a3))])
+plt.show()
+
+# %% [markdown]
+# **Both singular families of the elbow arm.** Left, (3.35): links 2 and 3 in line; the
+# wrist centre (star) lies on the outer sphere $a_2 + a_3$ or the inner sphere
+# $|a_2 - a_3|$ (light wireframes). Right, (3.36): the wrist centre on the $z_0$ axis
+# (dotted).
+#
+# The classification, for random members of each family (and random poses, which are
+# almost never singular):
+
+# %%
+counts = {}
+for fam in ("stretched", "folded", "on z0 axis", "random pose"):
+    found = []
+    for _ in range(4):
+        t1, t2 = rng.uniform(-np.pi, np.pi, size=2)
+        if fam == "stretched":
+            q = [t1, t2, 0.0]
+        elif fam == "folded":
+            q = [t1, t2, np.pi]
+        elif fam == "on z0 axis":
+            t2 = rng.uniform(np.arccos(a3 / a2), np.pi - np.arccos(a3 / a2))
+            q = [t1, t2, on_axis_theta3(t2)]
+        else:
+            q = rng.uniform(-np.pi, np.pi, size=3)
+        found.append(str(cl.classify_singularity(elbow_num, np.array(q))))
+    counts[fam] = {c: found.count(c) for c in sorted(set(found))}
+    print(f"{fam:12s} -> {counts[fam]}")
+
+# %% [markdown]
+# What does the arm lose on (3.36)? The left singular vector of $J_{11}$ with singular
+# value zero is the wrist-centre velocity no joint speed can produce. At the Figure 3.7
+# pose it is horizontal and perpendicular to the arm's plane, the direction
+# $(-S_1, C_1, 0)$ that joint 1 would normally supply:
+
+# %%
+U, svals, _ = np.linalg.svd(elbow_num.jacobian(q_fig37)[:3, :3])
+lost = U[:, -1] * np.sign(U[np.argmax(np.abs(U[:, -1])), -1])
+t1 = q_fig37[0]
+side = np.array([-np.sin(t1), np.cos(t1), 0.0]) * np.sign(np.cos(t1))
+print("singular values of J11:", tidy(svals, 6))
+print("lost direction        :", tidy(lost, 6))
+print("(-S1, C1, 0), same sign:", tidy(side, 6))
+
+# %% [markdown]
+# ## Summary
+#
+# - The inverse velocity problem $\dot q = J^{-1}\dot{\mathbf x}$ (3.24) needs a square,
+#   non-singular $J$. Otherwise the pseudo-inverse gives least-squares or minimum-norm
+#   joint velocities, and damped least squares stays finite near a singularity at the cost
+#   of some tracking error (`cl.joint_velocities(..., damping=...)`).
+# - A singular configuration is a zero of $\det J$. For the RR arm $\det J = a_1 a_2 S_2$
+#   (3.26); approaching $\theta_2 = 0$ along Example 3.4's path the demanded speeds grow
+#   like $1/\theta_1$ (computed table and plot above).
+# - Stretched and folded poses are boundary singularities only if the tool then really is
+#   on the workspace boundary: with $a_1 = a_2$ the folded RR arm is an interior singularity
+#   (errata).
+# - With a spherical wrist, $J_{12} = 0$ at the wrist centre and
+#   $\det J = \det J_{11}\det J_{22}$ (3.30). This holds at the tool point too. What
+#   matters is that $z_3, z_4, z_5$ meet in one point, not that frame origins coincide.
+#   For the catalogue's wrist $\det J_{22} = -S_5$: singular at $\theta_5 = 0, \pm180^\circ$.
+# - For the elbow manipulator $\det J_{11} = -a_2 a_3 S_3 (a_2 C_2 + a_3 C_{23})$ (the print
+#   has the wrong sign). $S_3 = 0$ gives stretched or folded boundary singularities, and
+#   $a_2 C_2 + a_3 C_{23} = 0$ puts the wrist centre on the $z_0$ axis, an interior
+#   singularity where the sideways direction is lost.
+# - Next: [Part 5](05-other-inverse-velocity-approaches.ipynb) turns (3.24) into a
+#   controller and measures what it costs.
