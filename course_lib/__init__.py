@@ -6,11 +6,6 @@ Import it as ``import course_lib as cl``. Units are SI and radians; Jacobian row
 from __future__ import annotations
 
 import math as _math
-import sys as _sys
-
-# jsonschema imports rfc3987_syntax (a Lark grammar, ~2.5 s) to check the "iri" format, which
-# notebook validation never uses; every nbformat import (grading, nbval, authoring) paid for it.
-_sys.modules.setdefault("rfc3987_syntax", None)
 
 from . import robots
 from .arm import DHRow, SerialArm, SymbolicArm

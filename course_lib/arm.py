@@ -364,7 +364,7 @@ class SerialArm:
         frames, batched, N, _ = self._frames(q)
         columns = kin.geometric_columns(frames, self.joint_types, k)
         if f:
-            columns = [_express_in(frames[f][0], col) for col in columns]
+            columns = [kin.express_in(frames[f][0], col) for col in columns]
         return _fill([[col[r] for col in columns] for r in range(6)], batched, N)
 
     def position(self, q, point=None):
@@ -387,7 +387,7 @@ class SerialArm:
         if rows is not None:
             J = reduce(J, rows)
         elif v.shape[:1] != (6,):
-            J = _auto_rows(J, v)
+            J = _auto_rows(self, J, v)
         return joint_velocities(J, v, damping=damping, q=q, **kwargs)
 
     def manipulability(self, q, rows=None):
@@ -417,30 +417,21 @@ def _plain(x):
     return x
 
 
-def _auto_rows(J, v):
+def _auto_rows(arm, J, v):
     from .reduced import reduce
+    from .tasks import vector_task
 
     m = v.shape[0] if v.ndim else 1
-    if m == 3:
-        planar = np.allclose(J[[2, 3, 4], :], 0)
-        return reduce(J, "planar" if planar else "position")
-    if m == 2:
-        return reduce(J, "xy")
+    if m in (2, 3):
+        return reduce(J, vector_task(arm, m))
     raise ValueError(
         f"v has {m} entries; give 6 ([vx, vy, vz, wx, wy, wz]) or choose rows= "
         f"('planar', 'position', 'xy' or a list of row indices)"
     )
 
 
-def _express_in(cols, column):
-    """blockdiag(R^T, R^T) column, with R given by its columns (eq. 3.20)."""
-    lin, ang = column[:3], column[3:]
-
-    def rt(vec):
-        return [kin.add(kin.add(kin.mul(c[0], vec[0]), kin.mul(c[1], vec[1])), kin.mul(c[2], vec[2]))
-                for c in cols]
-
-    return rt(lin) + rt(ang)
+#: kept for callers of the old private name; the chain helper lives in kinematics
+_express_in = kin.express_in
 
 
 def _fill(entries, batched, N):
@@ -480,9 +471,6 @@ class SymbolicArm:
             else:
                 symbols.append(sp.Symbol(f"theta{i}" if r.joint == "R" else f"d{i}"))
         self.q = tuple(symbols)
-        from .singularities import register_prismatic
-
-        register_prismatic(s for s, r in zip(self.q, arm.rows) if r.joint == "P")
 
     # delegate descriptions
     n = property(lambda self: self.arm.n)

@@ -13,18 +13,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._validate import as_float_array, check_finite, joint_values
+from .errors import SingularityError
 from .inverse import joint_velocities
 from .reduced import reduce
+from .tasks import TASK_ROWS, rotation_from_vector, row_indices, task_error, task_value
+from .tasks import vector_task as _vector_task
+from .tasks import wrap_angle
 
 __all__ = [
     "ik_planar_3r", "repeatability_map", "RepeatabilityMap", "ikine", "IKResult",
     "resolved_rate", "integrate_then_ik", "Trajectory", "rotation_from_vector", "wrap_angle",
 ]
-
-
-def wrap_angle(a):
-    """Angles wrapped to (-pi, pi]."""
-    return np.pi - np.mod(np.pi - np.asarray(a, dtype=float), 2 * np.pi)
 
 
 def ik_planar_3r(x, y, phi, a1, a2, a3, elbow="down"):
@@ -110,59 +109,14 @@ def repeatability_map(arm, x, y, phi, joint_errors, elbow="down", chunk=65536):
 # numerical inverse kinematics
 
 
-def rotation_from_vector(w):
-    """The rotation exp([w]x) (Rodrigues): about the axis w/|w| by the angle |w|."""
-    w = np.asarray(w, dtype=float)
-    th = np.linalg.norm(w)
-    if th < 1e-12:
-        K = _skew(w)
-        return np.eye(3) + K
-    k = w / th
-    K = _skew(k)
-    return np.eye(3) + np.sin(th) * K + (1 - np.cos(th)) * (K @ K)
-
-
-def _skew(w):
-    return np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
-
-
-def rotation_error(R_target, R):
-    """A rotation vector e with exp([e]x) R = R_target (base frame)."""
-    Re = R_target @ R.T
-    cos = np.clip((np.trace(Re) - 1) / 2, -1.0, 1.0)
-    angle = np.arccos(cos)
-    v = np.array([Re[2, 1] - Re[1, 2], Re[0, 2] - Re[2, 0], Re[1, 0] - Re[0, 1]])
-    if angle < 1e-9:
-        return v / 2
-    if np.pi - angle < 1e-6:
-        # near 180 degrees: axis from the symmetric part
-        M = (Re + np.eye(3)) / 2
-        axis = np.sqrt(np.clip(np.diag(M), 0, None))
-        i = int(np.argmax(axis))
-        axis = M[:, i] / np.sqrt(M[i, i])
-        return angle * axis / np.linalg.norm(axis)
-    return angle / (2 * np.sin(angle)) * v
-
-
 def _task_error(arm, q, target, task, k):
-    T = arm.transforms(q)[k]
-    if task == "xy":
-        return target - T[:2, 3]
-    if task == "position":
-        return target - T[:3, 3]
-    if task == "planar":
-        phi = np.arctan2(T[1, 0], T[0, 0])
-        return np.array([target[0] - T[0, 3], target[1] - T[1, 3], wrap_angle(target[2] - phi)])
-    return np.concatenate([target[:3, 3] - T[:3, 3], rotation_error(target[:3, :3], T[:3, :3])])
-
-
-_TASK_ROWS = {"xy": [0, 1], "planar": [0, 1, 5], "position": [0, 1, 2], "pose": list(range(6))}
+    return task_error(target, arm.transforms(q)[k], task)
 
 
 def _ik_task(arm, target, q0, task, k, iterations=200, tol=1e-10, lam0=1e-3):
     """Levenberg-Marquardt on the task error; returns (q, |error|)."""
     q = np.array(q0, dtype=float)
-    rows = _TASK_ROWS[task]
+    rows = TASK_ROWS[task]
     e = _task_error(arm, q, target, task, k)
     err = float(np.linalg.norm(e))
     lam = lam0
@@ -211,7 +165,7 @@ def ikine(arm, target, q0=None, point=None, tol=1e-9, iterations=200, restarts=5
         task = _vector_task(arm, T.shape[0])
     else:
         raise ValueError(f"target must be a 4x4 pose, a 3-vector or a 2-vector, got shape {T.shape}")
-    rows = len(_TASK_ROWS[task])
+    rows = len(TASK_ROWS[task])
     if rows > arm.n:
         raise ValueError(f"{arm.name} has {arm.n} joints; it can't reach a target with {rows} coordinates in general")
     q0 = np.zeros(arm.n) if q0 is None else joint_values(q0, arm, allow_batch=False)[0]
@@ -245,17 +199,6 @@ class Trajectory:
     x: np.ndarray
 
 
-def _vector_task(arm, m):
-    """What a task vector of m entries means for this arm: [x, y], [x, y, phi] for a planar arm,
-    else a position [x, y, z]."""
-    if m == 2:
-        return "xy"
-    from .singularities import _task
-
-    kind, _ = _task(arm, np.zeros(arm.n))
-    return "planar" if kind == "planar" else "position"
-
-
 def _task_rows(arm, rows, v):
     if rows is not None:
         return rows
@@ -268,21 +211,15 @@ def _task_rows(arm, rows, v):
 
 
 def _task_x(arm, T, rows):
-    p = T[:3, 3]
-    if rows == "planar":
-        return np.array([p[0], p[1], np.arctan2(T[1, 0], T[0, 0])])
-    if rows == "xy":
-        return p[:2].copy()
-    return p.copy()
+    """The task coordinates recorded along a trajectory: [x, y, phi], [x, y], else the position."""
+    return task_value(T, rows if rows in ("planar", "xy") else "position")
 
 
 def _task_velocity(v, rows):
     """v as a float vector; a full 6-vector is cut down to the controlled rows."""
-    from .reduced import _row_indices
-
     v = as_float_array(v, "v")
     check_finite(v, "v")
-    idx = _row_indices(rows)
+    idx = row_indices(rows)
     if v.shape == (6,) and len(idx) < 6:
         v = v[list(idx)]
     return v
@@ -295,8 +232,6 @@ def resolved_rate(arm, q0, v, dt, steps, damping=None, rows=None):
     rows of J ("planar", "position", "xy", "full"). Without ``damping`` a singular J raises
     :class:`SingularityError` (with the step); with it, damped least squares is used.
     """
-    from .errors import SingularityError
-
     q = joint_values(q0, arm, allow_batch=False)[0].copy()
     dt = float(dt)
     steps = int(steps)

@@ -22,7 +22,7 @@ import math
 from dataclasses import dataclass
 from typing import Callable
 
-__all__ = ["Backend", "NUMPY", "MATH", "SYMPY", "chain", "geometric_columns"]
+__all__ = ["Backend", "NUMPY", "MATH", "SYMPY", "chain", "geometric_columns", "express_in"]
 
 
 @dataclass(frozen=True)
@@ -223,3 +223,14 @@ def geometric_columns(frames, joint_types, point):
         ang = list(z) if kind == "R" else [0, 0, 0]
         columns.append(lin + ang)
     return columns
+
+
+def express_in(cols, column):
+    """A Jacobian column expressed in another frame: blockdiag(R^T, R^T) column (eq. 3.20),
+    with R given by its three columns (as the chain's frames carry it)."""
+    lin, ang = column[:3], column[3:]
+
+    def rt(vec):
+        return [add(add(mul(c[0], vec[0]), mul(c[1], vec[1])), mul(c[2], vec[2])) for c in cols]
+
+    return rt(lin) + rt(ang)

@@ -13,34 +13,11 @@ import numpy as np
 import sympy as sp
 
 from ._validate import as_float_array, check_finite
+from .tasks import REDUCTIONS as ROWS  # the names reduce() accepts
+from .tasks import ROW_NAMES
+from .tasks import row_indices as _row_indices
 
 __all__ = ["reduce", "change_frame", "ROWS", "ROW_NAMES"]
-
-#: names of the rows of J, in order
-ROW_NAMES = ("vx", "vy", "vz", "wx", "wy", "wz")
-
-#: the reductions of the addendum
-ROWS = {
-    "planar": (0, 1, 5),  # planar robot with three DOF: [vx, vy, wz]
-    "position": (0, 1, 2),  # spatial robot with three DOF: [vx, vy, vz]
-    "xy": (0, 1),  # planar robot with two DOF: [vx, vy]
-    "full": (0, 1, 2, 3, 4, 5),
-}
-
-
-def _row_indices(rows):
-    if isinstance(rows, str):
-        key = rows.lower()
-        if key not in ROWS:
-            raise ValueError(f"unknown reduction {rows!r}; use one of {sorted(ROWS)} or a list of row indices")
-        return ROWS[key]
-    try:
-        idx = tuple(int(r) if not isinstance(r, str) else ROW_NAMES.index(r) for r in rows)
-    except (TypeError, ValueError):
-        raise ValueError(f"rows must be a reduction name or a list of row indices/names, got {rows!r}") from None
-    if not idx or any(not 0 <= i < 6 for i in idx):
-        raise ValueError(f"row indices must be 0..5 ([vx, vy, vz, wx, wy, wz]), got {rows!r}")
-    return idx
 
 
 def reduce(J, rows):

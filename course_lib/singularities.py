@@ -17,6 +17,7 @@ import numpy as np
 import sympy as sp
 
 from ._trigfast import is_trig_product
+from . import tasks
 from ._validate import joint_values
 
 __all__ = ["det_factors", "wrist_decoupling", "classify_singularity", "is_joint_symbol"]
@@ -25,20 +26,15 @@ _JOINT_NAME = re.compile(r"^(theta|q)_?\d+$")
 
 
 def is_joint_symbol(s, joints=None):
-    """True for a joint variable: in ``joints`` if given, else named theta<i>/q<i>, or the
-    joint symbol of a prismatic joint of an arm built here (d<i> registered by SymbolicArm)."""
+    """True for a joint variable: in ``joints`` if given, else a symbol named theta<i> or q<i>.
+
+    A prismatic joint's variable (d3 of the RRP arm) can't be told from a link offset by its
+    name (the Stanford arm has both d2 and d3), so pass ``joints=`` (the arm, or its symbols)
+    to count it.
+    """
     if joints is not None:
         return s in joints
-    return bool(_JOINT_NAME.match(s.name)) or s.name in _PRISMATIC_NAMES
-
-
-#: names of prismatic joint symbols handed out by SymbolicArm (d3 for the RRP arm, ...)
-_PRISMATIC_NAMES: set = set()
-
-
-def register_prismatic(symbols):
-    """Remember prismatic joint symbols, so det_factors counts their zeros as configurations."""
-    _PRISMATIC_NAMES.update(s.name for s in symbols)
+    return bool(_JOINT_NAME.match(s.name))
 
 
 def _joint_set(joints):
@@ -103,8 +99,17 @@ def det_factors(M, joints=None):
     The determinant keeps its true sign (errata item 7: det J11 of the elbow arm is
     ``-a2 a3 S3 (a2 C2 + a3 C23)``). ``factors`` lists, once each, the factors that depend on
     joint variables: their zeros are the singular configurations. ``joints`` (an arm or a list
-    of symbols) says which symbols are joint variables; by default theta<i>, q<i> and the
-    prismatic joint symbols of the arms built by course_lib.
+    of symbols) says which symbols are joint variables; by default the symbols named theta<i>
+    or q<i>. Pass ``joints=arm`` (or ``arm.symbolic().q``) for an arm with a prismatic joint,
+    so that its variable (d3, say) counts as a joint and not as a link length:
+
+    >>> import course_lib as cl
+    >>> rrp = cl.robots.rrp_spherical().symbolic()
+    >>> Jv = cl.reduce(rrp.jacobian(), "position")
+    >>> cl.det_factors(Jv, joints=rrp)[1]
+    [sin(theta2), d3]
+    >>> cl.det_factors(Jv)[1]          # d3 taken for a constant
+    [sin(theta2)]
     """
     if not isinstance(M, sp.MatrixBase):
         try:
@@ -185,24 +190,6 @@ def wrist_decoupling(arm):
 # boundary or interior
 
 
-def _task(arm, q):
-    """Pick the task coordinates an arm controls: ('xy' | 'planar' | 'position' | 'pose', point)."""
-    rng = np.random.default_rng(0)
-    samples = np.vstack([q[None, :], rng.uniform(-np.pi, np.pi, (4, arm.n))])
-    for j, t in enumerate(arm.joint_types):
-        if t == "P":
-            samples[1:, j] = rng.uniform(0.1, 1.0, 4)
-    J = arm.jacobian(samples)
-    planar = np.allclose(J[:, [2, 3, 4], :], 0, atol=1e-9)
-    if planar:
-        return ("xy" if arm.n <= 2 else "planar"), arm.n
-    if arm.n <= 3:
-        return "position", arm.n
-    if arm.n == 6:
-        return "pose", arm.n
-    return "position", arm.n
-
-
 def classify_singularity(arm, q, tol=1e-6, point=None):
     """"boundary", "interior" or ``None`` (not singular) for a numeric arm at configuration q.
 
@@ -217,11 +204,11 @@ def classify_singularity(arm, q, tol=1e-6, point=None):
     from .ik import _ik_task
 
     q, batched = joint_values(q, arm, allow_batch=False)
-    task, k = _task(arm, q)
+    task, k = tasks.default_task(arm), arm.n
     if point is not None:
         k = arm._point(point)
         task = "position"
-    Jt = _task_jacobian(arm, q, task, k)
+    Jt = arm.jacobian(q, point=k)[list(tasks.TASK_ROWS[task]), :]
     m, n = Jt.shape
     if m > n:
         raise ValueError(f"{arm.name} has {n} joints and can't control {m} task coordinates")
@@ -229,7 +216,7 @@ def classify_singularity(arm, q, tol=1e-6, point=None):
     if sv[-1] > tol * max(sv[0], 1e-12):
         return None
     u = U[:, -1]
-    x0 = _task_value(arm, q, task, k)
+    x0 = tasks.task_value(arm.transforms(q)[k], task)
     reach = 0.0
     for (theta, d, a, _, _), qj, row in zip(arm._numeric_rows, q, arm.rows):
         reach += abs(a) + abs(qj if row.joint == "P" else d)
@@ -239,7 +226,7 @@ def classify_singularity(arm, q, tol=1e-6, point=None):
     starts += [rng.uniform(-np.pi, np.pi, arm.n) for _ in range(10)]
     reachable = []
     for sgn in (1, -1):
-        target = _task_shift(x0, sgn * eps * u, task)
+        target = tasks.task_shift(x0, sgn * eps * u, task)
         ok = False
         for q0 in starts:
             _, residual = _ik_task(arm, target, q0, task, k, iterations=300)
@@ -248,31 +235,3 @@ def classify_singularity(arm, q, tol=1e-6, point=None):
                 break
         reachable.append(ok)
     return "interior" if all(reachable) else "boundary"
-
-
-def _task_jacobian(arm, q, task, k):
-    J = arm.jacobian(q, point=k)
-    rows = {"xy": [0, 1], "planar": [0, 1, 5], "position": [0, 1, 2], "pose": list(range(6))}[task]
-    return J[rows, :]
-
-
-def _task_value(arm, q, task, k):
-    T = arm.transforms(q)[k]
-    if task == "xy":
-        return T[:2, 3].copy()
-    if task == "planar":
-        return np.array([T[0, 3], T[1, 3], np.arctan2(T[1, 0], T[0, 0])])
-    if task == "position":
-        return T[:3, 3].copy()
-    return T  # pose: the 4x4 itself
-
-
-def _task_shift(x0, du, task):
-    if task != "pose":
-        return x0 + du
-    from .ik import rotation_from_vector
-
-    T = x0.copy()
-    T[:3, 3] += du[:3]
-    T[:3, :3] = rotation_from_vector(du[3:]) @ x0[:3, :3]
-    return T

@@ -524,17 +524,33 @@ def test_ex3_3_planar_frame_change_3_19():
 
 
 def test_det_factors_keep_prismatic_joint_variables():
-    """d3 = 0 (the tool at the base) is a singular configuration of the RRP and Stanford arms."""
-    det, factors = cl.det_factors(cl.reduce(cl.robots.rrp_spherical().symbolic().jacobian(), "position"))
+    """d3 = 0 (the tool at the base) is a singular configuration of the RRP and Stanford arms,
+    once det_factors is told which symbols are joints."""
+    rrp = cl.robots.rrp_spherical().symbolic()
+    det, factors = cl.det_factors(cl.reduce(rrp.jacobian(), "position"), joints=rrp)
     assert sym_equal(det, -(d3**2) * Sn(th2))
     assert any(f.has(d3) and not f.has(th2) for f in factors), factors
-    det, factors = cl.det_factors(cl.robots.stanford().symbolic().jacobian(point=3))
+    stanford = cl.robots.stanford().symbolic()
+    det, factors = cl.det_factors(stanford.jacobian(point=3), joints=stanford.q)
     assert sym_equal(det, d3**2 * Sn(th2) * Sn(th5))
     assert _has_factor(factors, Sn(th2)) and _has_factor(factors, Sn(th5))
     assert any(f.has(d3) and not f.has(th2) for f in factors), factors
+    # the Stanford arm's offset d2 is a length, not a configuration
+    assert not any(f.free_symbols <= {sp.Symbol("d2")} for f in factors), factors
     # link lengths are not configurations: they are not listed
     _, factors = cl.det_factors(cl.reduce(cl.robots.planar_rr().symbolic().jacobian(), "xy"))
     assert not any(f.free_symbols <= {a1, a2} for f in factors), factors
+
+
+def test_det_factors_has_no_memory_of_earlier_arms():
+    """What counts as a joint depends on the call alone, not on which arms were built before."""
+    M = sp.Matrix([[d3, 0], [0, Sn(th2)]])
+    before = cl.det_factors(M)
+    for arm in (cl.robots.rrp_spherical(), cl.robots.stanford(), cl.robots.scara()):
+        arm.symbolic()
+    assert cl.det_factors(M) == before
+    assert before[1] == [Sn(th2)]                     # d3 is taken for a constant by default
+    assert set(cl.det_factors(M, joints=[th2, d3])[1]) == {d3, Sn(th2)}
 
 
 _FEW = settings(max_examples=8, deadline=None, derandomize=True, database=None)

@@ -1,0 +1,159 @@
+"""The package's structure: the import graph of course_lib has no cycle, task-space knowledge
+lives in one module, and importing course_lib changes nothing outside it."""
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+PKG = Path(__file__).resolve().parents[1] / "course_lib"
+
+
+def _module_name(path: Path) -> str:
+    rel = path.relative_to(PKG.parent).with_suffix("")
+    parts = list(rel.parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def _imports(path: Path, name: str) -> set[str]:
+    """Every course_lib module that ``path`` imports, at any depth (function-level included)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out.update(a.name for a in node.names if a.name.startswith("course_lib"))
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[: len(base) - node.level + 1]
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            if not mod.startswith("course_lib"):
+                continue
+            out.add(mod)
+            for a in node.names:  # ``from . import kinematics`` names a module
+                out.add(f"{mod}.{a.name}")
+    return out
+
+
+def import_graph() -> dict[str, set[str]]:
+    files = {_module_name(p): p for p in PKG.rglob("*.py")}
+    graph = {}
+    for name, path in files.items():
+        deps = {d for d in _imports(path, name) if d in files and d != name}
+        # a package's __init__ importing its own submodules is not a dependency of theirs
+        graph[name] = {d for d in deps if not (name == "course_lib" or d == "course_lib")}
+    return graph
+
+
+def _cycles(graph):
+    seen, stack, found = set(), [], []
+
+    def visit(u, on_path):
+        if u in on_path:
+            found.append(stack[stack.index(u):] + [u])
+            return
+        if u in seen:
+            return
+        seen.add(u)
+        on_path.add(u)
+        stack.append(u)
+        for v in sorted(graph.get(u, ())):
+            visit(v, on_path)
+        stack.pop()
+        on_path.discard(u)
+
+    for u in sorted(graph):
+        visit(u, set())
+    return found
+
+
+#: the maths core, lowest first: a module may import only modules before it in this list
+#: (matrix-level functions such as reduce or joint_velocities take J, not an arm, so they sit
+#: below the arm; the arm's convenience methods call down into them)
+CORE_LAYERS = [
+    "course_lib.errors", "course_lib._validate", "course_lib._trigfast", "course_lib.display",
+    "course_lib.kinematics", "course_lib.tasks", "course_lib.reduced", "course_lib.repeatability",
+    "course_lib.inverse", "course_lib.ik", "course_lib._codegen", "course_lib.arm",
+    "course_lib.robots", "course_lib.singularities",
+]
+
+
+def test_import_graph_has_no_cycle():
+    assert _cycles(import_graph()) == []
+
+
+def test_every_core_module_is_placed_in_a_layer():
+    graph = import_graph()
+    maths = {m for m in graph if m.count(".") == 1 and m not in CORE_LAYERS}
+    tooling = {"course_lib.plotting", "course_lib.figures", "course_lib.widgets", "course_lib.authoring",
+               "course_lib.cli", "course_lib.lab", "course_lib.pytest_plugin", "course_lib._render",
+               "course_lib.checks", "course_lib.grading", "course_lib.notes"}
+    assert maths - tooling == set(), "place the new module in CORE_LAYERS (or the tooling above it)"
+
+
+def test_the_core_never_imports_the_tooling():
+    graph = import_graph()
+    for m in CORE_LAYERS:
+        bad = {d for d in graph.get(m, ()) if d not in CORE_LAYERS}
+        assert not bad, (m, bad)
+
+
+def test_core_imports_only_go_down():
+    graph = import_graph()
+    upward = []
+    for i, m in enumerate(CORE_LAYERS):
+        for d in graph.get(m, ()):
+            if d in CORE_LAYERS and CORE_LAYERS.index(d) > i:
+                upward.append((m, d))
+    assert upward == []
+
+
+def test_task_rows_are_written_once():
+    """No module but tasks.py spells out a table of task rows such as (0, 1, 5)."""
+    offenders = []
+    for path in PKG.rglob("*.py"):
+        if path.name == "tasks.py":
+            continue
+        text = path.read_text(encoding="utf-8")
+        for spelled in ("[0, 1, 5]", "(0, 1, 5)"):
+            if spelled in text:
+                offenders.append(f"{path.relative_to(PKG)}: {spelled}")
+    assert offenders == []
+
+
+def test_import_leaves_sys_modules_alone():
+    """Importing course_lib (as a student's kernel does) blanks no other module."""
+    code = ("import sys, course_lib; "
+            "print([k for k, v in sys.modules.items() if v is None])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+
+
+def test_is_planar_agrees_with_the_jacobian():
+    """tasks.is_planar (from the DH rows) is true exactly when rows vz, wx, wy of J vanish."""
+    import numpy as np
+
+    import course_lib as cl
+    from course_lib import tasks
+
+    rng = np.random.default_rng(3)
+    arms = [cl.robots.planar_rr(0.5, 0.4), cl.robots.planar_3r(0.5, 0.5, 0.1), cl.robots.scara(),
+            cl.robots.elbow(0.5, 0.4), cl.robots.rrp_spherical(), cl.robots.puma560(),
+            cl.SerialArm.from_dh([{"joint": "R", "a": 0.3, "alpha": np.pi},
+                                  {"joint": "R", "a": 0.2, "d": 0.1}])]
+    for arm in arms:
+        arm = arm if not arm.parameters else arm.subs(**{p.name: 0.4 for p in arm.parameters})
+        q = rng.uniform(-np.pi, np.pi, (20, arm.n))
+        for j, t in enumerate(arm.joint_types):
+            if t == "P":
+                q[:, j] = rng.uniform(0.1, 1.0, 20)
+        J = arm.jacobian(q)
+        assert tasks.is_planar(arm) == bool(np.allclose(J[:, [2, 3, 4], :], 0)), arm.name
