@@ -46,7 +46,7 @@ def dh_matrix(theta, d, a, alpha):
 
 
 def ref_transforms(rows, q):
-    """All 0T_i, i = 0..n, for DH rows in the CONTRACT.md dict form (reference code)."""
+    """All 0T_i, i = 0..n, for DH rows in the dict form of docs/contract.md (reference code)."""
     T = np.eye(4)
     out = [T]
     for row, qi in zip(rows, q):
@@ -147,7 +147,7 @@ def dh_row(draw, joint=None, exact=False):
 
 @st.composite
 def dh_arms(draw, min_n=1, max_n=6, exact=False):
-    """Random standard-DH rows (CONTRACT.md dict form), mixed R/P joints.
+    """Random standard-DH rows (the dict form of docs/contract.md), mixed R/P joints.
 
     ``exact``: parameters from a few exact values (multiples of pi/2, simple lengths), as in
     the textbook arms, so that symbolic simplification stays quick."""
