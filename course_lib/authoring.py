@@ -243,6 +243,11 @@ def generate(root):
     """{exercise file name: student text} for every solution notebook; raises ValueError on
     invalid sources."""
     out, problems = {}, []
+    from course_lib.checks import find_key, load_key
+
+    key = find_key(root)
+    if key is not None:             # the hidden parts, so their check cells can be validated
+        load_key(key)
     for path in _solutions(root):
         nb = nbformat.read(path, as_version=4)
         problems += validate(nb, f"solutions/{path.name}")

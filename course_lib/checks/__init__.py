@@ -27,7 +27,10 @@ Grading API (used by :mod:`course_lib.grading`):
 
 Hidden parts are parts of their own (``hidden=True``, e.g. ``ex01.d``): their check cell
 (id ``hidden-ex01-d``) is only in ``solutions/``, the grader runs it, its points are added to
-the exercise's total, and its feedback never states the expected answer.
+the exercise's total, and its feedback never states the expected answer. They are defined in
+the instructor's answer key, ``solutions/answer_key.py``, not in this package: until
+:func:`load_key` has loaded it, :data:`PARTS` has only the visible parts (a student's
+installation never has more).
 """
 from __future__ import annotations
 
@@ -35,11 +38,12 @@ from . import exercises as _exercises  # noqa: F401  (registers the parts)
 from ._core import (NOT_ATTEMPTED, PARTS, CheckResult, Part, Progress, check, is_blank, parts_for,
                     progress, score)
 from ._serial import AnswerError, Unsupported, dump_answer, load_answer
+from ._key import find_key, load_key
 from .exercises import DATA, EXERCISES
 
 __all__ = ["PARTS", "Part", "CheckResult", "parts_for", "score", "check", "dump_answer",
            "load_answer", "is_blank", "NOT_ATTEMPTED", "EXERCISES", "DATA", "AnswerError",
-           "Unsupported", "max_points", "progress", "Progress"]
+           "Unsupported", "max_points", "progress", "Progress", "load_key", "find_key"]
 
 
 def max_points(exercise_id, include_hidden=True):

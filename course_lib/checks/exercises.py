@@ -5,8 +5,9 @@ the chapter's definitions with the independent reference code in ``_ref`` (never
 and each part lists the mistakes students commonly make, *as the answer the mistake would
 produce*, so the check can recognise them.
 
-Hidden parts (``hidden=True``) have their own part ids; their check cell exists only in
-``solutions/`` and is run by the grader, and their points are separate from the visible parts.
+Hidden parts (checked only at grading) are not defined here: they live in the instructor's
+answer key, ``solutions/answer_key.py``, which the grader loads outside the sandbox
+(:func:`course_lib.checks.load_key`). Nothing in this module computes a hidden part's answer.
 """
 from __future__ import annotations
 
@@ -168,10 +169,6 @@ _part("ex01.c", 2, "reduced Jacobian at a configuration", lambda: MatrixCheck(
     rtol=2e-3, atol=1e-6),
     answer="a 3×3 array of numbers, rows [v_x, v_y, ω_z]")
 
-_part("ex01.d", 1, "tool velocity for given joint rates", lambda: MatrixCheck(
-    _ex01_num()[PLANAR_ROWS] @ np.array(DATA["ex01"]["qdot"]), vector=True,
-    row_names=PLANAR_NAMES, rtol=2e-3, atol=1e-6, hidden=True),
-    hidden=True, answer="a 3-vector [v_x, v_y, ω_z] in m/s and rad/s")
 
 def _pen_J(offset_axis=1, with_offset=True):
     """Planar Jacobian of a point at b along y3 (offset_axis=1) or x3 (0) of the 3R arm."""
@@ -284,10 +281,6 @@ _part("ex02.c", 4, "the 6×3 Jacobian", lambda: MatrixCheck(
     what="Jacobian"),
     answer="a 6×3 sympy Matrix in theta1, theta2, d3, rows [v; ω], columns θ1, θ2, d3")
 
-_part("ex02.d", 2, "determinant of the linear block", lambda: MatrixCheck(
-    _J_rrp()[:3, :].det(), RRP_RANGES, joint_vars=("theta1", "theta2", "d3"), hidden=True,
-    what="determinant"),
-    hidden=True, answer="a sympy expression in theta1, theta2, d3")
 
 # ============================================================================ ex03
 _E3 = DATA["ex03"]
@@ -381,16 +374,6 @@ _part("ex03.e", 2, "read e_x off the repeatability map", lambda: MatrixCheck(
     answer="one number, e_x in metres")
 
 
-def _ex03_choice():
-    c = _E3["candidates"]
-    ey = {k: _ex03_map_bound(v)[1] for k, v in c.items()}
-    return max(ey, key=ey.get)
-
-
-_part("ex03.f", 1, "where is e_y largest?", lambda: ChoiceCheck(
-    _ex03_choice(), list(_E3["candidates"])), hidden=True,
-    answer="one of the letters 'A', 'B', 'C', 'D'")
-
 # ============================================================================ ex04
 _E4 = DATA["ex04"]
 
@@ -459,10 +442,6 @@ _part("ex04.c", 2, "tool-frame Jacobian of the RRP arm", lambda: MatrixCheck(
                       _ex04_rrp("R"))]),
     answer="a 6×3 array of numbers")
 
-_part("ex04.d", 1, "tool velocity in the base frame", lambda: MatrixCheck(
-    _ex04_v("base"), vector=True, rtol=2e-3, atol=1e-6, hidden=True,
-    mistakes=[Mistake("wrong frame (base vs tool)", "tool frame given", _ex04_v())]),
-    hidden=True, answer="a 3-vector [v_x, v_y, ω_z]")
 
 # ============================================================================ ex05
 _E5 = DATA["ex05"]
@@ -529,15 +508,6 @@ _part("ex05.d", 2, "joint rates approaching the singularity", lambda: MatrixChec
     answer="a 4×2 array: one row [θ̇1, θ̇2] (rad/s) per value of θ2")
 
 
-def _ex05_manip():
-    l1, l2 = _E5["a"]
-    J = numeric(_J_rr(l1, l2), _vals(["theta1", "theta2"], _rad(_E5["manip_q_deg"])))
-    return math.sqrt(np.linalg.det(J @ J.T))
-
-
-_part("ex05.e", 1, "manipulability", lambda: MatrixCheck(
-    _ex05_manip(), rtol=2e-3, atol=1e-9, hidden=True), hidden=True, answer="one number (m²)")
-
 # ============================================================================ ex06
 _E6 = DATA["ex06"]
 EL_RANGES = {**JOINTS3, "a2": LEN, "a3": LEN}
@@ -601,16 +571,6 @@ _part("ex06.d", 2, "boundary or interior?", lambda: LabelsCheck(
     answer="a dict {'A': label, ...} with labels 'boundary', 'interior' or 'none'")
 
 
-def _ex06_e():
-    a2v, a3v = _E6["a"]
-    th = ex06_theta2_C(a2v, a3v, _E6["theta3_C_deg"] * DEG)
-    return [th, th + math.pi]
-
-
-_part("ex06.e", 1, "all interior-singular θ2 for θ3 = 60°", lambda: SetCheck(
-    _ex06_e(), periodic=2 * math.pi, what="values of θ2"), hidden=True,
-    answer="a list of θ2 values in (-π, π], radians")
-
 # ============================================================================ ex07
 _E7 = DATA["ex07"]
 W_RANGES = {f"theta{i}": ANG for i in range(1, 7)} | {"a2": LEN, "a3": LEN, "d6": (0.05, 0.5)}
@@ -661,9 +621,6 @@ _part("ex07.d", 2, "det J of the whole arm", lambda: MatrixCheck(
                       _ex07_det("J22"))]),
     answer="one number")
 
-_part("ex07.e", 1, "a wrist motion that does nothing", lambda: NullVectorCheck(
-    numeric(_J22(), _ex07_vals(_E7["q_sing_deg"]))), hidden=True,
-    answer="a 3-vector [θ̇4, θ̇5, θ̇6]")
 
 # ============================================================================ ex08
 _E8 = DATA["ex08"]
@@ -737,21 +694,6 @@ _part("ex08.d", 2, "damped least squares near the singularity", lambda: MatrixCh
     answer="a 2-vector [θ̇1, θ̇2] in rad/s")
 
 
-def _ex08_two(update=True):
-    q = np.array(_rad(_E8["q0_deg"]))
-    J0 = _rr_num(q)
-    for _ in range(2):
-        J = _rr_num(q) if update else J0
-        q = q + _E8["dt"] * np.linalg.solve(J, np.array(_E8["v"]))
-    return q
-
-
-_part("ex08.e", 1, "joint angles after two steps", lambda: MatrixCheck(
-    _ex08_two(), vector=True, rtol=1e-6, atol=1e-8, hidden=True,
-    mistakes=[Mistake("Jacobian not updated", "J must be re-evaluated at each step.",
-                      _ex08_two(False))]),
-    hidden=True, answer="a 2-vector [θ1, θ2] in radians")
-
 # ============================================================================ ex09
 FLIP_ROWS = [(t1, 0, a1, pi), (t2, 0, a2, 0), (t3, 0, a3, 0)]
 
@@ -796,7 +738,3 @@ _part("ex09.c", 2, "position Jacobian of the RRP arm", lambda: MatrixCheck(
     mistakes=[Mistake("angular rows instead of linear", "These are the angular rows [ω_x, ω_y, "
                       "ω_z]; the position Jacobian keeps the linear rows.", _ex09_c(slice(3, 6)))]),
     answer="a 3×3 array of numbers, rows [v_x, v_y, v_z]")
-
-_part("ex09.d", 1, "det of the RP Jacobian", lambda: MatrixCheck(
-    _J_rp().det(), RP_RANGES, joint_vars=("theta1", "d2"), hidden=True,
-    what="determinant"), hidden=True, answer="a sympy expression in theta1, d2")
