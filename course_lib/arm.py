@@ -15,17 +15,19 @@ array([1., 0., 0.])
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from fractions import Fraction
 from functools import cached_property
 
 import numpy as np
 import sympy as sp
+from numpy.typing import ArrayLike
 
 from . import _codegen
 from . import kinematics as kin
 from ._validate import as_float_array, joint_values
+from .tasks import Frame, RowsSpec
 
 __all__ = ["DHRow", "SerialArm", "SymbolicArm"]
 
@@ -162,7 +164,8 @@ class SerialArm:
         self.wrist_centre = wrist_centre
 
     @classmethod
-    def from_dh(cls, rows, name=None, wrist_centre=None):
+    def from_dh(cls, rows: Sequence[Mapping | DHRow], name: str | None = None,
+                wrist_centre: int | None = None) -> SerialArm:
         """An arm from standard DH rows (dicts with ``joint`` "R"/"P", ``d``, ``a``, ``alpha``,
         and ``theta`` for prismatic joints; optional ``offset``). The joint's own variable is
         left out of its row."""
@@ -293,7 +296,7 @@ class SerialArm:
         frames = kin.chain(self._chain_rows(qcols), kin.MATH, frames=all_frames)
         return frames, False, 1, arr
 
-    def fkine(self, q):
+    def fkine(self, q: ArrayLike) -> np.ndarray:
         """0T_n, the pose of the last frame in the base frame.
 
         ``q`` of shape (n,) gives a (4, 4) ndarray; a batch of shape (N, n) gives (N, 4, 4).
@@ -304,7 +307,7 @@ class SerialArm:
         frames, batched, N, _ = self._frames(q, all_frames=False)
         return _homogeneous(frames[-1], batched, N)
 
-    def transforms(self, q):
+    def transforms(self, q: ArrayLike) -> np.ndarray:
         """All frames 0T_0 (identity), 0T_1, ..., 0T_n: shape (n+1, 4, 4), or (N, n+1, 4, 4)."""
         fast = _codegen.transforms(self, q)
         if fast is not None:
@@ -346,7 +349,7 @@ class SerialArm:
             raise ValueError(f"frame must be a frame index 0..{self.n}, got {frame}")
         return int(frame)
 
-    def jacobian(self, q, frame="base", point=None):
+    def jacobian(self, q: ArrayLike, frame: Frame = "base", point: int | None = None) -> np.ndarray:
         """The manipulator Jacobian, rows [vx, vy, vz, wx, wy, wz] (eqs. 3.6-3.8).
 
         Schilling's partition (3.7): column i is ``[dp/dq_i ; zeta_i z_{i-1}]``, with ``p`` the
@@ -367,12 +370,13 @@ class SerialArm:
             columns = [kin.express_in(frames[f][0], col) for col in columns]
         return _fill([[col[r] for col in columns] for r in range(6)], batched, N)
 
-    def position(self, q, point=None):
+    def position(self, q: ArrayLike, point: int | None = None) -> np.ndarray:
         """The origin of frame ``point`` (default n) in the base frame: (3,) or (N, 3)."""
         k = self._point(point)
         return self.transforms(q)[..., k, :3, 3]
 
-    def joint_velocities(self, q, v, damping=None, rows=None, **kwargs):
+    def joint_velocities(self, q: ArrayLike, v: ArrayLike, damping: float | None = None,
+                         rows: RowsSpec | None = None, **kwargs) -> np.ndarray:
         """Joint velocities for the tool velocity ``v`` at configuration q (eq. 3.24).
 
         ``rows`` picks the controlled rows ("planar", "position", "xy" or a list of row
@@ -390,7 +394,7 @@ class SerialArm:
             J = _auto_rows(self, J, v)
         return joint_velocities(J, v, damping=damping, q=q, **kwargs)
 
-    def manipulability(self, q, rows=None):
+    def manipulability(self, q: ArrayLike, rows: RowsSpec | None = None) -> float | np.ndarray:
         from .inverse import manipulability
         from .reduced import reduce
 
@@ -403,7 +407,7 @@ class SerialArm:
 
         return ikine(self, target, q0=q0, **kwargs)
 
-    def symbolic(self):
+    def symbolic(self) -> SymbolicArm:
         """The same arm with sympy joint symbols (theta1, ..., d3 for a prismatic joint 3)."""
         return SymbolicArm(self)
 
@@ -536,7 +540,7 @@ class SymbolicArm:
         k = self.arm._point(point)
         return sp.Matrix(self._frames[k][1])
 
-    def jacobian(self, frame="base", point=None, simplify=True):
+    def jacobian(self, frame: Frame = "base", point: int | None = None, simplify: bool = True) -> sp.Matrix:
         """J by Schilling's method (3.7): column i = [dp/dq_i ; zeta_i z_{i-1}].
 
         ``p`` is the origin of frame ``point`` (default n); ``frame`` as in

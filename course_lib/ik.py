@@ -9,6 +9,7 @@ general numerical solver, and the resolved-rate scheme of Section 3.6.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -16,7 +17,7 @@ from ._validate import as_float_array, check_finite, joint_values
 from .errors import SingularityError
 from .inverse import joint_velocities
 from .reduced import reduce
-from .tasks import TASK_ROWS, rotation_from_vector, row_indices, task_error, task_value
+from .tasks import TASK_ROWS, RowsSpec, rotation_from_vector, row_indices, task_error, task_value
 from .tasks import vector_task as _vector_task
 from .tasks import wrap_angle
 
@@ -26,7 +27,7 @@ __all__ = [
 ]
 
 
-def ik_planar_3r(x, y, phi, a1, a2, a3, elbow="down"):
+def ik_planar_3r(x, y, phi, a1, a2, a3, elbow: Literal["up", "down"] = "down") -> np.ndarray:
     """Joint angles of the planar 3R arm that put the tool at (x, y) with orientation phi.
 
     Vectorised over x, y (and phi): returns an array of shape ``broadcast(x, y, phi).shape + (3,)``
@@ -225,7 +226,8 @@ def _task_velocity(v, rows):
     return v
 
 
-def resolved_rate(arm, q0, v, dt, steps, damping=None, rows=None):
+def resolved_rate(arm, q0, v, dt: float, steps: int, damping: float | None = None,
+                  rows: RowsSpec | None = None) -> Trajectory:
     """Resolved-rate motion: at every step qdot = J(q)^-1 v, q <- q + qdot dt (Euler).
 
     ``v`` is a constant task velocity or a function ``v(t, q)``. ``rows`` picks the controlled
@@ -273,7 +275,7 @@ def resolved_rate(arm, q0, v, dt, steps, damping=None, rows=None):
     return Trajectory(t=np.arange(steps + 1) * dt, q=np.array(qs), qdot=np.array(qdots), x=np.array(xs))
 
 
-def integrate_then_ik(arm, q0, v, dt, steps, rows=None):
+def integrate_then_ik(arm, q0, v, dt: float, steps: int, rows: RowsSpec | None = None) -> Trajectory:
     """Section 3.6's first alternative: integrate the desired tool velocity into desired task
     positions, then solve the inverse kinematics at each step (numerically, warm-started)."""
     q = joint_values(q0, arm, allow_batch=False)[0].copy()

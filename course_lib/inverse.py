@@ -19,7 +19,7 @@ __all__ = ["joint_velocities", "manipulability", "condition_number", "COND_LIMIT
 COND_LIMIT = 1e6
 
 
-def condition_number(J):
+def condition_number(J) -> float | np.ndarray:
     """sigma_max / sigma_min of J (inf when J loses rank). Batch (N, m, n) gives (N,)."""
     arr = as_float_array(J, "J")
     if arr.ndim not in (2, 3):
@@ -36,7 +36,7 @@ def condition_number(J):
     return float(out) if arr.ndim == 2 else out
 
 
-def manipulability(J):
+def manipulability(J) -> float | np.ndarray:
     """Yoshikawa's measure sqrt(det(J J^T)); equals |det J| for square J. Batch aware; a sympy
     Matrix with symbols gives a sympy expression."""
     import sympy as sp
@@ -55,7 +55,7 @@ def manipulability(J):
     return float(out) if arr.ndim == 2 else out
 
 
-def joint_velocities(J, v, damping=None, q=None, cond_limit=COND_LIMIT):
+def joint_velocities(J, v, damping: float | None = None, q=None, cond_limit: float = COND_LIMIT) -> np.ndarray:
     """Solve J qdot = v for the joint velocities (the inverse velocity problem, eq. 3.24).
 
     * square J: ``qdot = J^-1 v`` (3.24, 3.28);

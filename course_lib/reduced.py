@@ -14,13 +14,13 @@ import sympy as sp
 
 from ._validate import as_float_array, check_finite
 from .tasks import REDUCTIONS as ROWS  # the names reduce() accepts
-from .tasks import ROW_NAMES
+from .tasks import ROW_NAMES, RowsSpec
 from .tasks import row_indices as _row_indices
 
 __all__ = ["reduce", "change_frame", "ROWS", "ROW_NAMES"]
 
 
-def reduce(J, rows):
+def reduce(J, rows: RowsSpec) -> np.ndarray | sp.Matrix:
     """Keep the rows of J that a low-DOF arm can control (addendum to Chapter 3).
 
     ``"planar"`` keeps [vx, vy, wz]: for a planar arm the wz row holds zeta_i t_i, with
@@ -42,7 +42,7 @@ def reduce(J, rows):
     return arr[..., list(idx), :]
 
 
-def change_frame(J, R_AB):
+def change_frame(J, R_AB) -> np.ndarray | sp.Matrix:
     """Express a Jacobian given in frame {B} in frame {A}, with AR_B the rotation of {B} in {A}.
 
     Spatial J (6 rows): ``AJ = blockdiag(AR_B, AR_B) BJ`` (3.20). Planar J with rows

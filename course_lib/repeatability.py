@@ -21,7 +21,7 @@ from ._validate import as_float_array, check_finite, matrix
 __all__ = ["repeatability", "Repeatability", "sign_combinations"]
 
 
-def sign_combinations(n):
+def sign_combinations(n: int) -> np.ndarray:
     """All 2^n sign vectors in the chapter's order: [+,+,+], [+,+,-], [+,-,+], ..., [-,-,-]
     (the last joint changes fastest). Shape (2^n, n), entries +1/-1."""
     if n < 1:
@@ -54,7 +54,7 @@ class Repeatability:
     worst: np.ndarray
 
 
-def repeatability(J, joint_errors):
+def repeatability(J, joint_errors) -> Repeatability:
     """The chapter's 2^n enumeration and the exact closed form, for a numeric J (rows, n).
 
     ``joint_errors`` is one value for every joint or one per joint (radians for revolute

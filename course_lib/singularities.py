@@ -12,6 +12,7 @@ boundary versus interior singularities.
 from __future__ import annotations
 
 import re
+from typing import Literal
 
 import numpy as np
 import sympy as sp
@@ -93,7 +94,7 @@ def _known_trigsimp(f):
     return None
 
 
-def det_factors(M, joints=None):
+def det_factors(M, joints=None) -> tuple[sp.Expr, list[sp.Expr]]:
     """``(det, factors)``: det M in factored textbook form and its configuration-dependent factors.
 
     The determinant keeps its true sign (errata item 7: det J11 of the elbow arm is
@@ -190,7 +191,7 @@ def wrist_decoupling(arm):
 # boundary or interior
 
 
-def classify_singularity(arm, q, tol=1e-6, point=None):
+def classify_singularity(arm, q, tol: float = 1e-6, point: int | None = None) -> Literal["boundary", "interior"] | None:
     """"boundary", "interior" or ``None`` (not singular) for a numeric arm at configuration q.
 
     At a singular q the task Jacobian loses rank: there is a direction u of tool motion that no

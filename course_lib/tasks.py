@@ -23,12 +23,13 @@ planar?" on its own.
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Literal, Union, get_args
 
 import numpy as np
 
 __all__ = [
-    "Task", "RowsSpec", "ROW_NAMES", "TASK_ROWS", "REDUCTIONS", "row_indices", "is_planar",
+    "Task", "RowsSpec", "Frame", "ROW_NAMES", "TASK_ROWS", "REDUCTIONS", "row_indices", "is_planar",
     "looks_planar", "default_task", "vector_task", "task_value", "task_error", "task_shift",
     "wrap_angle", "rotation_from_vector", "rotation_error",
 ]
@@ -38,7 +39,10 @@ Task = Literal["xy", "planar", "position", "pose"]
 
 #: what ``reduce`` and the velocity functions accept for ``rows``: a task, "full" (the six
 #: rows), or a list of row indices / row names
-RowsSpec = Union[Literal["xy", "planar", "position", "pose", "full"], "list[int | str]", "tuple[int | str, ...]"]
+RowsSpec = Union[Literal["xy", "planar", "position", "pose", "full"], Sequence[Union[int, str]]]
+
+#: the frame a Jacobian is expressed in: the base frame {0}, the tool frame {n}, or frame k
+Frame = Union[Literal["base", "tool"], int]
 
 #: names of the rows of J, in order
 ROW_NAMES = ("vx", "vy", "vz", "wx", "wy", "wz")
@@ -133,7 +137,7 @@ def wrap_angle(a):
     return np.pi - np.mod(np.pi - np.asarray(a, dtype=float), 2 * np.pi)
 
 
-def task_value(T, task: Task):
+def task_value(T, task: Task) -> np.ndarray:
     """The task coordinates of the pose T (4, 4): [x, y], [x, y, phi], [x, y, z], or T itself
     for "pose"."""
     T = np.asarray(T, dtype=float)
@@ -148,7 +152,7 @@ def task_value(T, task: Task):
     raise ValueError(f"unknown task {task!r}; use one of {list(get_args(Task))}")
 
 
-def task_error(target, T, task: Task):
+def task_error(target, T, task: Task) -> np.ndarray:
     """target - (the task coordinates of T), with the angle phi wrapped and, for "pose", the
     orientation error as a rotation vector (rows [x, y, z, wx, wy, wz])."""
     if task == "pose":

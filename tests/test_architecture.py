@@ -157,3 +157,22 @@ def test_is_planar_agrees_with_the_jacobian():
                 q[:, j] = rng.uniform(0.1, 1.0, 20)
         J = arm.jacobian(q)
         assert tasks.is_planar(arm) == bool(np.allclose(J[:, [2, 3, 4], :], 0)), arm.name
+
+
+def test_public_api_is_typed():
+    """Frames and task names are Literal types, and every annotation of the public maths API
+    resolves (so an editor and a type checker can use them)."""
+    import typing
+
+    import course_lib as cl
+    from course_lib import tasks
+
+    funcs = [cl.SerialArm.jacobian, cl.SerialArm.fkine, cl.SerialArm.joint_velocities,
+             cl.SymbolicArm.jacobian, cl.reduce, cl.joint_velocities, cl.manipulability,
+             cl.det_factors, cl.classify_singularity, cl.resolved_rate, cl.integrate_then_ik,
+             cl.ik_planar_3r, tasks.task_value, tasks.default_task]
+    for f in funcs:
+        hints = typing.get_type_hints(f)
+        assert "return" in hints, f.__qualname__
+    assert typing.get_type_hints(cl.SerialArm.jacobian)["frame"] == tasks.Frame
+    assert set(typing.get_args(tasks.Task)) == set(tasks.TASK_ROWS)
