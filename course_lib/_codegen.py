@@ -16,6 +16,11 @@ Two variants are generated from the same trace:
 * ``batch``: numpy arrays over a chunk of configurations (cache-sized, :data:`CHUNK`), the
   same operations in the same order as the generic numpy path, so results are bit-identical.
 
+A third target, :func:`javascript`, writes the same trace as the body of a JavaScript
+function (``Math.sin``/``Math.cos``, the same snapping): the browser explorers of
+:mod:`course_lib.widgets` compute with it, so the HTML notes and JupyterLab run the one
+chain and no hand-written second copy of the kinematics exists.
+
 Only input that is already clean takes the fast path (right length, finite, revolute values
 within +-2 pi); anything else falls back to the generic path, whose checks give the clear
 error messages.
@@ -41,7 +46,7 @@ import numpy as np
 from . import kinematics as kin
 from ._validate import DEGREES_LIMIT, joint_values
 
-__all__ = ["CHUNK", "jacobian", "transforms", "source"]
+__all__ = ["CHUNK", "jacobian", "transforms", "source", "javascript"]
 
 _NUMBERS = (float, int, np.floating, np.integer)
 
@@ -146,9 +151,7 @@ def _trace(arm, kind, point, frame):
     if kind == "jacobian":
         columns = kin.geometric_columns(frames, arm.joint_types, point)
         if frame:
-            from .arm import _express_in
-
-            columns = [_express_in(frames[frame][0], col) for col in columns]
+            columns = [kin.express_in(frames[frame][0], col) for col in columns]
         outputs = [col[r] for r in range(6) for col in columns]
     else:
         outputs = []
@@ -201,6 +204,47 @@ def source(arm, kind, point, frame, mode):
     # filled once by the caller) and drop every temporary after its last use, so the chunk's
     # working set stays small and numpy reuses the same (cache-hot) buffers
     return f"def _f({args}, out):\n" + "\n".join(_batch_body(rec, outputs) or ["    pass"]) + "\n"
+
+
+def javascript(arm, kind="jacobian", point=None, frame=0):
+    """The body of a JavaScript function ``(q0, ..., q{n-1}) -> flat array`` for ``arm``.
+
+    ``kind`` "jacobian" gives the 6n entries of J row by row (rows [vx, vy, vz, wx, wy, wz],
+    velocity of the origin of frame ``point``, default n; ``frame`` 0 = base, n = tool);
+    "transforms" gives 0T_0 .. 0T_n, 16 entries each, row by row. The same straight-line code
+    as the Python ``single`` target, one statement per traced operation, so a browser gets the
+    same numbers as :meth:`SerialArm.jacobian` (to the last bits, up to ``Math.sin``/``cos``).
+    Use it as ``new Function("q0", "q1", ..., body)``.
+
+    >>> import course_lib as cl
+    >>> body = javascript(cl.robots.planar_rr(1.0, 1.0))
+    >>> body.splitlines()[0]
+    'const _sin = Math.sin, _cos = Math.cos;'
+    """
+    if not arm.is_numeric:
+        raise ValueError("javascript: the arm needs numeric lengths (got symbolic ones)")
+    if kind not in ("jacobian", "transforms"):
+        raise ValueError(f"javascript: kind must be 'jacobian' or 'transforms', got {kind!r}")
+    point = arm.n if point is None else int(point)
+    rec, outputs = _trace(arm, kind, point, frame or 0)
+    lines = ["const _sin = Math.sin, _cos = Math.cos;",
+             "const _snap = (v) => (Math.abs(v) < 1e-12 ? 0 : Math.abs(v - 1) < 1e-12 ? 1 :"
+             " Math.abs(v + 1) < 1e-12 ? -1 : v);"]
+    for name, expr, k in _live(rec, outputs):
+        if k in ("sin", "cos"):
+            lines.append(f"const {name} = _snap({expr});")
+        else:
+            lines.append(f"const {name} = {expr};")
+    items = ", ".join(_js_term(o) for o in outputs)
+    lines.append(f"return [{items}];")
+    return "\n".join(lines)
+
+
+def _js_term(o):
+    if isinstance(o, _Trace):
+        return o.name
+    v = float(o)
+    return repr(v + 0.0) if v == v else "NaN"
 
 
 def _batch_body(rec, outputs):

@@ -1,28 +1,35 @@
-"""Interactive explorers for the notes (ipywidgets), with a headless path.
+"""Interactive explorers for the notes: one front end for JupyterLab and the offline HTML notes.
 
-Each explorer draws into a matplotlib Agg :class:`~matplotlib.figure.Figure` (no pyplot, no
-front end needed) and shows it as PNG bytes in an :class:`ipywidgets.Image`. Moving a slider
-calls :meth:`update`, which changes the existing artists (``set_data``, ``set_offsets``,
-``set_bounds``) and re-renders that one image: nothing is rebuilt. So the explorers run under
-``MPLBACKEND=Agg`` in a notebook executed by nbclient, in tests (call ``update`` directly) and in
-JupyterLab, where the sliders are live.
+Each explorer is a Python object that computes with course_lib (its attributes ``J``, ``det``,
+``manipulability``, ... are what a test or a notebook checks, with no front end at all) and,
+once displayed, an `anywidget <https://anywidget.dev>`_ whose JavaScript front end
+(``course_lib/data/widgets/explorers.js``) draws SVG and recomputes in the browser. The
+browser's kinematics are not a second copy: :func:`course_lib._codegen.javascript` traces the
+arm's one DH chain into straight-line JavaScript, shipped in the widget state. So the same
+widget responds to its sliders in JupyterLab and in the static HTML notes (saved widget state,
+no kernel, no network); in Lab the slider values also flow back to the Python object.
 
 * :class:`ArmExplorer` - joint sliders; the arm, J in the chapter's notation and as numbers,
-  det J, manipulability, the velocity ellipse, a near-singularity warning.
-  :func:`arm_explorer` builds one for a catalogue robot ("planar_rr", "planar_3r", "elbow", ...).
-* :class:`RepeatabilityExplorer` - joint errors and a tool position in; the 2^n predicted tool
+  det J, manipulability, the velocity ellipse (ellipsoid in 3D, rotated by dragging), a
+  near-singularity warning. :func:`arm_explorer` builds one for a catalogue robot.
+* :class:`RepeatabilityExplorer` - joint errors and a tool pose in; the 2^n predicted tool
   errors and the worst-case bounds out (Example 3.2).
 * :class:`SingularityApproach` - the RR arm moving along Example 3.4's path toward theta2 = 0,
   with the demanded joint velocities.
+* :class:`NullspaceExplorer` (:func:`nullspace_explorer`) - the planar 3R arm with a position
+  task: qdot = J+ v + (I - J+ J) z; the self-motion moves the elbow, the tool point stays.
 
-Stable hooks for browser tests: the det J readout is an HTML widget with CSS class
-``robocourse-detj``; the warning has ``robocourse-singular``; the static-HTML note has
-``robocourse-static-note``. Sliders are labelled in degrees; every method takes radians.
+The widget is built when the explorer is first displayed (or ``.widget`` is read), so an
+undisplayed probe costs no widget state. Stable hooks for browser tests: ``.robocourse-detj``
+(det J), ``.robocourse-manipulability``, ``.robocourse-singular`` (``data-near``),
+``table.robocourse-J`` (cells carry ``data-value``, the full-precision number), the root's
+``data-q`` and ``data-update-ms``. Sliders are labelled in degrees; every method takes radians.
 """
 from __future__ import annotations
 
 import html
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -32,35 +39,51 @@ __all__ = [
     "arm_explorer",
     "RepeatabilityExplorer",
     "SingularityApproach",
+    "NullspaceExplorer",
+    "nullspace_explorer",
 ]
+
+FRONT_END = Path(__file__).resolve().parent / "data" / "widgets" / "explorers.js"
 
 STATIC_NOTE = (
     "<div class='robocourse-static-note' style='font-size:90%;color:#555;'>"
-    "The sliders recompute only while a Python kernel runs this notebook (JupyterLab, "
-    "<code>robocourse lab</code>); a static copy of the page shows the state saved when the "
-    "notebook was executed."
+    "The sliders compute in the page itself (JavaScript generated from course_lib's DH chain), "
+    "so they work in JupyterLab and in the static HTML notes alike; in JupyterLab the values "
+    "also reach the Python object."
     "</div>"
 )
+
+_ROW_NAMES = ["v_x", "v_y", "v_z", r"\omega_x", r"\omega_y", r"\omega_z"]
+_ROWSETS = {"full": [0, 1, 2, 3, 4, 5], "planar": [0, 1, 5], "position": [0, 1, 2], "xy": [0, 1]}
+
+_FRONT_CLASS = None
+
+
+def _front_class():
+    """The anywidget class (defined on first use: importing course_lib needs no anywidget)."""
+    global _FRONT_CLASS
+    if _FRONT_CLASS is None:
+        import anywidget
+        import traitlets
+
+        class ExplorerFront(anywidget.AnyWidget):
+            """The browser side of every explorer; ``spec`` says which one and holds its data."""
+
+            _esm = FRONT_END.read_text(encoding="utf-8")
+            spec = traitlets.Dict().tag(sync=True)
+            q = traitlets.List(traitlets.Float()).tag(sync=True)
+            pose = traitlets.Dict().tag(sync=True)
+            theta2 = traitlets.Float(0.0).tag(sync=True)
+
+        ExplorerFront.__module__ = __name__
+        _FRONT_CLASS = ExplorerFront
+    return _FRONT_CLASS
 
 
 def _widgets():
     import ipywidgets
 
     return ipywidgets
-
-
-def _figure(figsize, ncols=1, three_d=(False,), dpi=90):
-    """An Agg figure (no pyplot) with ``ncols`` axes; 3D where ``three_d[i]``."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
-    FigureCanvasAgg(fig)
-    axes = []
-    for i in range(ncols):
-        proj = "3d" if (three_d[i] if i < len(three_d) else False) else None
-        axes.append(fig.add_subplot(1, ncols, i + 1, projection=proj))
-    return fig, axes
 
 
 def _signed(v, digits=3):
@@ -70,55 +93,48 @@ def _signed(v, digits=3):
     return f"{v:+.{digits}f}"
 
 
-def _image_widget(fig):
-    """An ipywidgets.Image shown at the figure's own pixel size (not stretched, so it stays sharp)."""
-    W = _widgets()
-    w_px = int(round(fig.get_figwidth() * fig.dpi))
-    return W.Image(format="png", layout=W.Layout(width=f"{w_px}px", max_width="100%", height="auto",
-                                                 object_fit="contain"))
+def _kin(arm, **extra):
+    """The arm's generated JavaScript: J (base frame, tool point) and all frame origins."""
+    from . import _codegen
 
-
-def _axes_key(ax):
-    key = (tuple(ax.get_position().bounds), ax.get_xlim(), ax.get_ylim())
-    if hasattr(ax, "get_zlim"):
-        key += (ax.get_zlim(), ax.elev, ax.azim)
-    return key
-
-
-def _moving_artists(fig):
-    """What an update may move: the axes' lines, collections, patches, texts and images."""
-    out = []
-    for ax in fig.axes:
-        out.extend(ax.lines)
-        out.extend(ax.collections)
-        out.extend(ax.patches)
-        out.extend(ax.texts)
-        out.extend(ax.images)
+    out = {"jacobian": _codegen.javascript(arm, "jacobian"),
+           "transforms": _codegen.javascript(arm, "transforms")}
+    for name, point in extra.items():
+        out[name] = _codegen.javascript(arm, "jacobian", point=point)
     return out
 
 
-def _matrix_tex(M, fmt="{:.4f}"):
-    M = np.atleast_2d(np.asarray(M, dtype=float))
-    rows = []
-    for r in M:
-        rows.append(" & ".join(fmt.format(0.0 if abs(v) < 5e-13 else v) for v in r))
-    return r"\begin{bmatrix}" + r" \\ ".join(rows) + r"\end{bmatrix}"
-
-
-_ROW_NAMES = ["v_x", "v_y", "v_z", r"\omega_x", r"\omega_y", r"\omega_z"]
-_ROWSETS = {"full": [0, 1, 2, 3, 4, 5], "planar": [0, 1, 5], "position": [0, 1, 2], "xy": [0, 1]}
+def _reach(arm, prismatic_max=1.0):
+    """An upper bound on how far the arm's frame origins get from the base (metres)."""
+    total = 0.0
+    for theta, d, a, _, offset in arm._numeric_rows:
+        total += abs(a) + (prismatic_max + abs(offset) if d is None else abs(d))
+    return max(total, 1e-3)
 
 
 class _Explorer:
-    """Shared display plumbing: ``.widget`` is the ipywidgets box; showing the explorer shows it.
+    """Shared plumbing: ``.widget`` (built lazily) is what a notebook shows.
 
     The text/plain form is a stable one-line description (no widget reprs, no model ids), so
     stored outputs compare cleanly under nbval.
     """
 
-    widget = None
-    #: re-render the picture on every update (False for headless probes and tests: faster)
-    render = True
+    _widget = None
+    _front = None
+    _quiet = False
+
+    @property
+    def widget(self):
+        """The ipywidgets box shown for this explorer (built on first use)."""
+        if self._widget is None:
+            self._widget = self._build()
+        return self._widget
+
+    @property
+    def front(self):
+        """The anywidget that draws and recomputes in the browser."""
+        self.widget  # noqa: B018 - builds it
+        return self._front
 
     def _repr_mimebundle_(self, include=None, exclude=None):
         bundle = self.widget._repr_mimebundle_(include=include, exclude=exclude)
@@ -131,41 +147,31 @@ class _Explorer:
     def _plain(self):
         return f"{type(self).__name__}"
 
-    def _refresh(self, force=False):
-        if self.render or force:
-            self.image.value = self._frame()
+    def _make_front(self, state, names):
+        front = _front_class()(spec=self._spec(), **state)
+        front.observe(self._from_front, names=names)
+        self._front = front
+        return front
 
-    _blit = None  # (key, background, artists) once the static part has been drawn
+    def _from_front(self, change):
+        """A slider moved in the browser (JupyterLab): recompute the Python side."""
+        if not self._quiet:
+            self._quiet = True
+            try:
+                self._front_changed(change["name"], change["new"])
+            finally:
+                self._quiet = False
 
-    def _frame(self):
-        """The picture as PNG bytes, by blitting: axes, ticks, labels and titles are drawn once
-        (layout frozen after the first frame) and only the moving artists are redrawn on top.
-        The background is drawn again whenever an axis' limits or a 3D view change."""
-        from . import _render
-
-        fig = self.fig
-        key = tuple(_axes_key(ax) for ax in fig.axes)
-        if self._blit is None or self._blit[0] != key:
-            _render.freeze_layout(fig)
-            moving = _moving_artists(fig)
-            for a in moving:
-                a.set_animated(True)
-            fig.canvas.draw()
-            self._blit = (tuple(_axes_key(ax) for ax in fig.axes), fig.canvas.copy_from_bbox(fig.bbox))
-        canvas = fig.canvas
-        canvas.restore_region(self._blit[1])
-        for a in _moving_artists(fig):
-            a.set_animated(True)
-            if a.get_visible():
-                fig.draw_artist(a)
-        return _render.png_from_canvas(canvas)
-
-    @property
-    def png(self):
-        """The current picture as PNG bytes (rendered now if ``render`` is off)."""
-        if not self.render:
-            self._refresh(force=True)
-        return self.image.value
+    def _push(self, **state):
+        """Send new values to the browser, if the widget exists."""
+        if self._front is not None and not self._quiet:
+            self._quiet = True
+            try:
+                with self._front.hold_sync():
+                    for k, v in state.items():
+                        setattr(self._front, k, v)
+            finally:
+                self._quiet = False
 
 
 # ---------------------------------------------------------------------------------------------
@@ -189,14 +195,16 @@ class ArmExplorer(_Explorer):
         below this (default 0.05).
     ellipse_scale : the velocity ellipse (tool velocities for |qdot| = 1 rad/s) is drawn at this
         scale, in metres per (m/s).
+    dims : 2 or 3, the drawing (default: 2 for a planar arm).
+    render : kept for older notebooks; the widget is built only when the explorer is shown.
     """
 
     def __init__(self, arm, q0=None, *, rows=None, symbolic=None, sym_arm=None,
-                 singular_ratio=0.05, ellipse_scale=0.3, title=None, dims=None, render=True):
+                 singular_ratio=0.05, ellipse_scale=0.3, title=None, dims=None, render=True,
+                 prismatic_range=(0.0, 1.0)):
         from . import plotting
 
         self.render = bool(render)
-        W = _widgets()
         self.arm = arm
         n = arm.n
         if q0 is None:
@@ -206,169 +214,106 @@ class ArmExplorer(_Explorer):
         q0 = np.asarray(q0, dtype=float)
         if q0.shape != (n,):
             raise ValueError(f"ArmExplorer: q0 must have {n} joint values, got shape {q0.shape}")
-        T = arm.transforms(q0)
-        planar = plotting._looks_planar(np.asarray(T))
+        planar = plotting._looks_planar(np.asarray(arm.transforms(q0)))
         if rows is None:
             rows = ("xy" if n == 2 else "planar" if n == 3 else "full") if planar else (
                 "position" if n == 3 else "full")
+        if isinstance(rows, str) and rows not in _ROWSETS:
+            raise ValueError(f"ArmExplorer: rows must be one of {sorted(_ROWSETS)} or a list of "
+                             f"row indices, got {rows!r}")
         self.rows_name = rows if isinstance(rows, str) else "custom"
         self.rows = list(_ROWSETS[rows]) if isinstance(rows, str) else [int(r) for r in rows]
+        if not self.rows or any(not 0 <= r < 6 for r in self.rows):
+            raise ValueError(f"ArmExplorer: row indices must be 0..5, got {self.rows}")
         self.square = len(self.rows) == n
         self.singular_ratio = float(singular_ratio)
         self.ellipse_scale = float(ellipse_scale)
         self.title = title or arm.name
+        self.dims = int(dims or (2 if planar else 3))
+        if self.dims not in (2, 3):
+            raise ValueError(f"ArmExplorer: dims must be 2 or 3, got {dims!r}")
+        lo, hi = (float(v) for v in prismatic_range)
+        if not lo < hi:
+            raise ValueError(f"ArmExplorer: prismatic_range must be (low, high), got {prismatic_range!r}")
+        self.prismatic_range = (lo, hi)
 
         # symbolic J block in the chapter's notation
         self.symbolic = None if symbolic is False else symbolic
         if symbolic is None:
             try:
                 sa = (sym_arm if sym_arm is not None else arm).symbolic()
-                Js = sa.jacobian()
-                self.symbolic = Js.extract(self.rows, list(range(n)))
+                self.symbolic = sa.jacobian().extract(self.rows, list(range(n)))
             except Exception:  # symbolic derivation is a bonus; the explorer works without it
                 self.symbolic = None
-        tex_sym = ""
+        self.sym_tex = ""
         if self.symbolic is not None:
             import course_lib as cl
 
-            tex_sym = cl.tex(self.symbolic)
-        lhs = r"\begin{bmatrix}" + r" \\ ".join(_ROW_NAMES[r] for r in self.rows) + r"\end{bmatrix}"
-
-        # figure
-        self.dims = dims or (2 if planar else 3)
-        self.fig, (self.ax,) = _figure((4.6, 4.4), 1, three_d=(self.dims == 3,))
-        self.drawing = plotting.draw_arm(arm, q0, ax=self.ax, dims=self.dims, frames=[0])
-        self.ax.set_title(self.title, fontsize=10)
-        if self.dims == 2:
-            (self.ellipse,) = self.ax.plot([], [], "-", color=plotting.OKABE_ITO["blue"], lw=1.6,
-                                           label=f"velocity ellipse (x{self.ellipse_scale:g})")
-            self.ellipse3 = []
-            self.ax.legend(loc="lower left", fontsize=7)
-        else:
-            self.ellipse = None
-            self.ellipse3 = [self.ax.plot([], [], [], "-", color=plotting.OKABE_ITO["blue"],
-                                          lw=1.2)[0] for _ in range(3)]
-        self.warn_text = self.ax.text2D(0.02, 0.97, "", transform=self.ax.transAxes,
-                                        color=plotting.OKABE_ITO["vermillion"], fontsize=9,
-                                        va="top") if self.dims == 3 else self.ax.text(
-            0.02, 0.97, "", transform=self.ax.transAxes, color=plotting.OKABE_ITO["vermillion"],
-            fontsize=9, va="top")
-
-        # widgets
-        self.sliders = []
-        for i, t in enumerate(arm.joint_types):
-            if t == "R":
-                s = W.FloatSlider(value=math.degrees(q0[i]), min=-180.0, max=180.0, step=0.1,
-                                  description=f"θ{i + 1} (deg)", continuous_update=True,
-                                  readout_format=".1f", style={"description_width": "70px"})
-            else:
-                s = W.FloatSlider(value=q0[i], min=0.0, max=1.0, step=0.01,
-                                  description=f"d{i + 1} (m)", continuous_update=True,
-                                  readout_format=".2f", style={"description_width": "70px"})
-            s.observe(self._on_slider, names="value")
-            self.sliders.append(s)
-        self.image = _image_widget(self.fig)
-        self.sym_html = W.HTMLMath(
-            value=(f"$${lhs} = J(q)\\,\\dot q,\\qquad J(q) = {tex_sym}$$" if tex_sym else ""))
-        self.num_html = W.HTMLMath(value="")
-        self.det_html = W.HTML(value="")
-        self.det_html.add_class("robocourse-detj")
-        self.manip_html = W.HTML(value="")
-        self.manip_html.add_class("robocourse-manipulability")
-        self.status_html = W.HTML(value="")
-        self.status_html.add_class("robocourse-singular")
-        note = W.HTML(value=STATIC_NOTE)
-        readouts = W.VBox([self.num_html, self.det_html, self.manip_html, self.status_html],
-                          layout=W.Layout(min_width="300px"))
-        self.widget = W.VBox([
-            W.HTML(value=f"<b>Arm explorer: {html.escape(self.title)}</b> "
-                         "(sliders in degrees; computations in radians)"),
-            W.HBox([W.VBox(self.sliders), readouts]),
-            self.sym_html,
-            self.image,
-            note,
-        ])
-        self._quiet = False
-        self.q = q0
+            lhs = r"\begin{bmatrix}" + r" \\ ".join(_ROW_NAMES[r] for r in self.rows) + r"\end{bmatrix}"
+            self.sym_tex = f"$${lhs} = J(q)\\,\\dot q,\\qquad J(q) = {cl.tex(self.symbolic)}$$"
         self.update(q0)
 
     def _plain(self):
         return f"ArmExplorer({self.title}, rows={self.rows_name})"
 
-    def _on_slider(self, _change):
-        if self._quiet:
-            return
-        q = np.array([math.radians(s.value) if t == "R" else s.value
-                      for s, t in zip(self.sliders, self.arm.joint_types)])
-        self._redraw(q)
+    def _spec(self):
+        return {"kind": "arm", "n": self.arm.n, "joint_types": self.arm.joint_types,
+                "rows": self.rows, "title": self.title, "dims": self.dims,
+                "reach": _reach(self.arm, self.prismatic_range[1]),
+                "ellipse_scale": self.ellipse_scale, "singular_ratio": self.singular_ratio,
+                "prismatic_range": list(self.prismatic_range), "kin": _kin(self.arm)}
+
+    def _build(self):
+        W = _widgets()
+        front = self._make_front({"q": [float(v) for v in self.q]}, ["q"])
+        parts = [front]
+        if self.sym_tex:
+            self.sym_html = W.HTMLMath(value=self.sym_tex)
+            parts.append(self.sym_html)
+        parts.append(W.HTML(value=STATIC_NOTE))
+        return W.VBox(parts)
+
+    def _front_changed(self, name, value):
+        self._compute(np.asarray(value, dtype=float))
 
     # -- public -----------------------------------------------------------------------------
     def update(self, q):
-        """Move to joint values ``q`` (radians / metres): sliders, readouts and drawing."""
+        """Move to joint values ``q`` (radians / metres): readouts here and in the browser."""
         q = np.asarray(q, dtype=float)
         if q.shape != (self.arm.n,) or not np.all(np.isfinite(q)):
             raise ValueError(f"update: q must be {self.arm.n} finite joint values, got {q!r}")
-        self._quiet = True
-        try:
-            for s, t, v in zip(self.sliders, self.arm.joint_types, q):
-                val = math.degrees(v) if t == "R" else v
-                s.value = min(max(val, s.min), s.max)
-        finally:
-            self._quiet = False
-        self._redraw(q)
+        self._compute(q)
+        self._push(q=[float(v) for v in q])
         return self
 
     @property
     def det_text(self):
-        """The det J readout as plain text (what a browser test reads from ``.robocourse-detj``)."""
-        import re
+        """The det J readout as the browser shows it (``det J = -0.1250``)."""
+        if not self.square:
+            return (f"det J: not defined (J is {len(self.rows)}\u00d7{self.arm.n}, not square)")
+        return f"det J = {self.det:.4f}"
 
-        return html.unescape(re.sub(r"<[^>]+>", "", self.det_html.value)).strip()
+    @property
+    def status_text(self):
+        return "near a singularity" if self.near_singular else "away from singularities"
+
+    @property
+    def points(self):
+        """Origins of frames 0..n at the current q, shape (n+1, 3): what the drawing joins."""
+        return np.asarray(self.arm.transforms(self.q), dtype=float)[:, :3, 3]
 
     # -- internals ---------------------------------------------------------------------------
-    def _redraw(self, q):
-        from . import plotting
-
+    def _compute(self, q):
         self.q = q
         J = np.asarray(self.arm.jacobian(q), dtype=float)
         Jb = J[self.rows, :]
-        self.J = Jb
+        self.J_full, self.J = J, Jb
         sv = np.linalg.svd(Jb, compute_uv=False)
-        ratio = float(sv[-1] / sv[0]) if sv[0] > 0 else 0.0
-        if len(self.rows) < self.arm.n:
-            ratio = float(sv[-1] / sv[0]) if len(sv) else 0.0
+        ratio = float(sv[-1] / sv[0]) if len(sv) and sv[0] > 0 else 0.0
         self.manipulability = float(np.sqrt(max(np.linalg.det(Jb @ Jb.T), 0.0)))
         self.det = float(np.linalg.det(Jb)) if self.square else None
         self.near_singular = ratio < self.singular_ratio
         self.sigma_ratio = ratio
-
-        self.num_html.value = f"$$J(q) = {_matrix_tex(Jb)}$$"
-        if self.square:
-            self.det_html.value = (f"<span class='robocourse-detj-value'>det J = {self.det:.4f}</span>")
-        else:
-            self.det_html.value = ("det J: not defined (J is "
-                                   f"{Jb.shape[0]}&times;{Jb.shape[1]}, not square)")
-        self.manip_html.value = (f"manipulability &radic;det(J J<sup>T</sup>) = "
-                                 f"{self.manipulability:.4f}; &sigma;<sub>min</sub>/&sigma;<sub>max</sub>"
-                                 f" = {ratio:.3f}")
-        if self.near_singular:
-            self.status_html.value = ("<b style='color:#D55E00'>&#9888; near a singularity</b> "
-                                      "(J loses rank: some tool velocities need huge joint rates)")
-        else:
-            self.status_html.value = "<span style='color:#009E73'>away from singularities</span>"
-
-        self.drawing.update(q)
-        colour = plotting.OKABE_ITO["vermillion"] if self.near_singular else plotting.OKABE_ITO["black"]
-        self.drawing.links.set_color(colour)
-        self.warn_text.set_text("near a singularity" if self.near_singular else "")
-        p = np.asarray(self.arm.fkine(q), dtype=float)[:3, 3]
-        if self.dims == 2:
-            pts = plotting.ellipse_points(J, p[:2], self.ellipse_scale, rows=(0, 1))
-            self.ellipse.set_data(pts[:, 0], pts[:, 1])
-        else:
-            for line, pts in zip(self.ellipse3, plotting.ellipsoid_sections(J, p, self.ellipse_scale)):
-                line.set_data_3d(pts[:, 0], pts[:, 1], pts[:, 2])
-        self._refresh()
 
 
 def arm_explorer(robot="planar_3r", lengths=None, q0=None, **kw):
@@ -397,6 +342,19 @@ def arm_explorer(robot="planar_3r", lengths=None, q0=None, **kw):
 # (b) repeatability explorer (planar 3R, Example 3.2)
 # ---------------------------------------------------------------------------------------------
 
+def _check_elbow(elbow):
+    if elbow not in ("down", "up"):
+        raise ValueError(f"elbow must be 'down' or 'up', got {elbow!r}")
+    return elbow
+
+
+def _check_lengths(a):
+    a = tuple(float(v) for v in a)
+    if len(a) != 3 or not all(math.isfinite(v) for v in a) or a[0] <= 0 or a[1] <= 0 or a[2] < 0:
+        raise ValueError(f"a must be three finite link lengths a1, a2 > 0, a3 >= 0 (m), got {a!r}")
+    return a
+
+
 class RepeatabilityExplorer(_Explorer):
     """Joint errors and a tool pose in; the 2^n predicted tool errors and the bounds out.
 
@@ -407,133 +365,79 @@ class RepeatabilityExplorer(_Explorer):
 
     def __init__(self, a=(0.5, 0.5, 0.1), x=0.5, y=0.7, phi=math.pi / 2, joint_errors_deg=0.1,
                  elbow="down", render=True):
-        from . import plotting, robots
+        from . import robots
+        from .repeatability import sign_combinations
 
         self.render = bool(render)
-        W = _widgets()
-        self.a = tuple(float(v) for v in a)
+        self.a = _check_lengths(a)
         self.arm = robots.planar_3r(*self.a)
+        self.signs = np.asarray(sign_combinations(3))
         e = np.broadcast_to(np.asarray(joint_errors_deg, dtype=float), (3,))
-        self.fig, (self.ax_arm, self.ax_err) = _figure((8.4, 4.0), 2)
-        self.drawing = plotting.draw_arm(self.arm, [0.0, 1.0, 0.5], ax=self.ax_arm, dims=2)
-        self.ax_arm.set_title("arm at the tool pose", fontsize=10)
-        J0 = np.eye(3)
-        self.rep_art = plotting.draw_repeatability(J0, np.radians(e), ax=self.ax_err)
-        self.ax_err.set_title("predicted tool errors", fontsize=10)
-        self.warn = self.ax_arm.text(0.02, 0.97, "", transform=self.ax_arm.transAxes, va="top",
-                                     color=plotting.OKABE_ITO["vermillion"], fontsize=9)
-
-        style = {"description_width": "80px"}
-        self.e_sliders = [W.FloatSlider(value=float(e[i]), min=0.0, max=0.5, step=0.01,
-                                        description=f"e{i + 1} (deg)", readout_format=".2f",
-                                        style=style) for i in range(3)]
-        reach = sum(self.a)
-        self.x_slider = W.FloatSlider(value=x, min=-reach, max=reach, step=0.01,
-                                      description="x (m)", readout_format=".2f", style=style)
-        self.y_slider = W.FloatSlider(value=y, min=-reach, max=reach, step=0.01,
-                                      description="y (m)", readout_format=".2f", style=style)
-        self.phi_slider = W.FloatSlider(value=math.degrees(phi), min=-180, max=180, step=1,
-                                        description="φ (deg)", readout_format=".0f", style=style)
-        self.elbow_buttons = W.ToggleButtons(options=["down", "up"], value=elbow,
-                                             description="elbow", style=style)
-        for w in (*self.e_sliders, self.x_slider, self.y_slider, self.phi_slider, self.elbow_buttons):
-            w.observe(self._on_change, names="value")
-        self.image = _image_widget(self.fig)
-        self.out_html = W.HTML(value="")
-        self.out_html.add_class("robocourse-repeatability")
-        self.widget = W.VBox([
-            W.HTML(value="<b>Repeatability explorer</b> (planar 3R, a = "
-                         + ", ".join(f"{v:g}" for v in self.a) + " m)"),
-            W.HBox([W.VBox(self.e_sliders), W.VBox([self.x_slider, self.y_slider,
-                                                    self.phi_slider, self.elbow_buttons])]),
-            self.image,
-            self.out_html,
-            W.HTML(value=STATIC_NOTE),
-        ])
-        self._quiet = False
+        self.pose = {"x": 0.0, "y": 0.0, "phi": 0.0, "e": [0.0, 0.0, 0.0], "elbow": "down"}
         self.update(x=x, y=y, phi=phi, joint_errors=np.radians(e), elbow=elbow)
 
     def _plain(self):
         return "RepeatabilityExplorer(planar 3R, a=" + ", ".join(f"{v:g}" for v in self.a) + " m)"
 
-    def _on_change(self, _change):
-        if self._quiet:
-            return
-        self._compute(self.x_slider.value, self.y_slider.value, math.radians(self.phi_slider.value),
-                      np.radians([s.value for s in self.e_sliders]), self.elbow_buttons.value)
+    def _spec(self):
+        return {"kind": "repeatability", "n": 3, "a": list(self.a),
+                "signs": self.signs.astype(int).tolist(), "kin": _kin(self.arm)}
+
+    def _build(self):
+        W = _widgets()
+        front = self._make_front({"pose": dict(self.pose)}, ["pose"])
+        return W.VBox([front, W.HTML(value=STATIC_NOTE)])
+
+    def _front_changed(self, name, value):
+        self._compute(dict(value))
 
     def update(self, x=None, y=None, phi=None, joint_errors=None, elbow=None):
-        """Set any of: tool position x, y (m), phi (rad), joint_errors (rad, scalar or 3), elbow."""
-        x = self.x_slider.value if x is None else float(x)
-        y = self.y_slider.value if y is None else float(y)
-        phi = math.radians(self.phi_slider.value) if phi is None else float(phi)
-        if joint_errors is None:
-            e = np.radians([s.value for s in self.e_sliders])
-        else:
+        """Set any of: tool position x, y (m), phi (rad), joint_errors (rad, scalar or 3), elbow.
+
+        Returns the :func:`course_lib.repeatability` result, or None when the pose is out of reach.
+        """
+        p = dict(self.pose)
+        for key, val in (("x", x), ("y", y), ("phi", phi)):
+            if val is not None:
+                val = float(val)
+                if not math.isfinite(val):
+                    raise ValueError(f"{key} must be finite, got {val!r}")
+                p[key] = val
+        if joint_errors is not None:
             e = np.broadcast_to(np.asarray(joint_errors, dtype=float), (3,)).copy()
-        if not np.all(np.isfinite(e)) or np.any(e < 0):
-            raise ValueError(f"joint_errors must be finite and >= 0 (radians), got {e!r}")
-        elbow = self.elbow_buttons.value if elbow is None else elbow
-        if elbow not in ("down", "up"):
-            raise ValueError(f"elbow must be 'down' or 'up', got {elbow!r}")
-        self._quiet = True
-        try:
-            self.x_slider.value, self.y_slider.value = x, y
-            self.phi_slider.value = math.degrees(phi)
-            for s, v in zip(self.e_sliders, e):
-                s.value = math.degrees(v)
-            self.elbow_buttons.value = elbow
-        finally:
-            self._quiet = False
-        return self._compute(x, y, phi, e, elbow)
+            if not np.all(np.isfinite(e)) or np.any(e < 0):
+                raise ValueError(f"joint_errors must be finite and >= 0 (radians), got {e!r}")
+            p["e"] = [float(v) for v in e]
+        if elbow is not None:
+            p["elbow"] = _check_elbow(elbow)
+        res = self._compute(p)
+        self._push(pose=dict(p))
+        return res
 
-    def _compute(self, x, y, phi, e, elbow):
+    @property
+    def message(self):
+        """What the explorer says below the table (bounds, or why the pose is out of reach)."""
+        if self.result is None:
+            return ("This tool pose is out of reach: the wrist point (x - a3 cos phi, "
+                    "y - a3 sin phi) is farther than a1 + a2 from the base (or closer than |a1 - a2|).")
+        b = self.result.bound
+        return (f"bounds: e_x = \u00b1{1000 * b[0]:.3f} mm, e_y = \u00b1{1000 * b[1]:.3f} mm, "
+                f"e_rz = \u00b1{math.degrees(b[2]):.3f} deg")
+
+    def _compute(self, p):
         import course_lib as cl
-        from . import plotting
 
-        q = np.asarray(cl.ik_planar_3r(x, y, phi, *self.a, elbow=elbow), dtype=float).reshape(-1)
+        self.pose = p
+        q = np.asarray(cl.ik_planar_3r(p["x"], p["y"], p["phi"], *self.a, elbow=p["elbow"]),
+                       dtype=float).reshape(-1)
         self.q = q
         if not np.all(np.isfinite(q)):
-            self.result = None
-            self.warn.set_text("unreachable with this orientation")
-            self.rep_art["points"].set_offsets(np.empty((0, 2)))
-            self.rep_art["box"].set_bounds(0, 0, 0, 0)
-            self.out_html.value = ("<b style='color:#D55E00'>This tool pose is out of reach</b>: "
-                                   "the wrist point (x - a3 cos&phi;, y - a3 sin&phi;) is farther "
-                                   "than a1 + a2 from the base (or closer than |a1 - a2|).")
-            self._refresh()
+            self.result = self.J = None
             return None
-        self.warn.set_text("")
         J = cl.reduce(np.asarray(self.arm.jacobian(q), dtype=float), "planar")
-        res = cl.repeatability(J, e)
-        self.J, self.result = J, res
-        table = np.asarray(res.table, dtype=float)
-        bound = np.asarray(res.bound, dtype=float)
-        self.drawing.update(q)
-        pts = 1000.0 * table[:, :2]
-        b = 1000.0 * bound[:2]
-        self.rep_art["points"].set_offsets(pts)
-        self.rep_art["box"].set_bounds(-b[0], -b[1], 2 * b[0], 2 * b[1])
-        lim = 1.25 * max(float(b.max()), 1e-6)
-        self.ax_err.set_xlim(-lim, lim)
-        self.ax_err.set_ylim(-lim, lim)
-        signs = np.asarray(res.signs)
-        rows = "".join(
-            "<tr><td style='white-space:nowrap;padding-right:1em'>" + " ".join(("+" if s > 0 else "&minus;") + f"e<sub>{j + 1}</sub>"
-                                  for j, s in enumerate(sg))
-            + "</td>" + "".join(f"<td>{_signed(v)}</td>" for v in (1000 * t[0], 1000 * t[1]))
-            + f"<td>{_signed(math.degrees(t[2]))}</td></tr>"
-            for sg, t in zip(signs, table))
-        self.out_html.value = (
-            f"<div>q = ({', '.join(f'{math.degrees(v):.1f}' for v in q)}) deg</div>"
-            "<div class='robocourse-bounds'>bounds: "
-            f"e<sub>x</sub> = &plusmn;{1000 * bound[0]:.3f} mm, "
-            f"e<sub>y</sub> = &plusmn;{1000 * bound[1]:.3f} mm, "
-            f"e<sub>rz</sub> = &plusmn;{math.degrees(bound[2]):.3f} deg</div>"
-            "<table style='font-size:85%'><tr><th>signs</th><th>e<sub>x</sub> (mm)</th>"
-            "<th>e<sub>y</sub> (mm)</th><th>e<sub>rz</sub> (deg)</th></tr>" + rows + "</table>")
-        self._refresh()
-        return res
+        self.J = J
+        self.result = cl.repeatability(J, np.asarray(p["e"]))
+        return self.result
 
 
 # ---------------------------------------------------------------------------------------------
@@ -543,109 +447,168 @@ class RepeatabilityExplorer(_Explorer):
 class SingularityApproach(_Explorer):
     """The RR arm on Example 3.4's path (theta1 = -theta2/2, tool on the x0 axis) moving at
     tool velocity v; a slider (and a play button) moves theta2 toward 0 and the plot shows the
-    demanded joint velocities growing like 1/sin(theta2).
+    demanded joint velocities growing like 1/sin(theta2). The curve is a table computed here
+    (:func:`course_lib.plotting.rr_singularity_path`); the point on it is recomputed live.
     """
 
     def __init__(self, a1=0.5, a2=0.5, v=(1.0, 0.0), theta2_deg=-90.0, closest_deg=-0.5,
                  render=True):
-        from . import plotting, robots
+        from . import robots
 
         self.render = bool(render)
-        W = _widgets()
         self.a1, self.a2 = float(a1), float(a2)
         self.v = np.asarray(v, dtype=float)
+        if self.v.shape != (2,) or not np.all(np.isfinite(self.v)):
+            raise ValueError(f"v must be a finite (vx, vy) in m/s, got {v!r}")
+        if not -90.0 < float(closest_deg) < 0.0:
+            raise ValueError(f"closest_deg must be between -90 and 0, got {closest_deg!r}")
+        self.closest_deg = float(closest_deg)
         self.arm = robots.planar_rr(self.a1, self.a2)
-        self.fig, (self.ax_arm, self.ax_qd) = _figure((8.8, 3.8), 2)
-        th2_curve = np.radians(np.linspace(-90.0, closest_deg, 400))
-        _, qd_curve = plotting.rr_singularity_path(th2_curve, self.a1, self.a2, self.v)
-        plotting.draw_singularity_blowup(th2_curve, qd_curve, ax=self.ax_qd, logy=True,
-                                         title="demanded joint speeds")
-        self.markers = [self.ax_qd.plot([], [], "o", color=plotting.LINE_CYCLE[k], mec="black",
-                                        ms=8, zorder=5)[0] for k in range(2)]
-        self.drawing = plotting.draw_arm(self.arm, [0.0, 0.0], ax=self.ax_arm, dims=2)
-        self.ax_arm.set_title(f"RR arm, v = ({self.v[0]:g}, {self.v[1]:g}) m/s", fontsize=10)
-        (self.ellipse,) = self.ax_arm.plot([], [], "-", color=plotting.OKABE_ITO["blue"], lw=1.4,
-                                           label="velocity ellipse (x0.3)")
-        self.ax_arm.legend(loc="lower left", fontsize=7)
-
-        self.slider = W.FloatSlider(value=theta2_deg, min=-90.0, max=closest_deg, step=0.5,
-                                    description="θ2 (deg)", readout_format=".1f",
-                                    style={"description_width": "70px"})
-        self.slider.observe(self._on_slider, names="value")
-        n_steps = int(round((closest_deg + 90.0) / 0.5))
-        self.play = W.Play(value=0, min=0, max=n_steps, step=1, interval=80, description="play")
-        self.play.observe(self._on_play, names="value")
-        self.image = _image_widget(self.fig)
-        self.out_html = W.HTML(value="")
-        self.out_html.add_class("robocourse-qdot")
-        self.det_html = W.HTML(value="")
-        self.det_html.add_class("robocourse-detj")
-        self.widget = W.VBox([
-            W.HTML(value="<b>Approaching the singularity &theta;<sub>2</sub> = 0</b> "
-                         "(RR arm, &theta;<sub>1</sub> = &minus;&theta;<sub>2</sub>/2)"),
-            W.HBox([self.play, self.slider]),
-            W.HBox([self.det_html, self.out_html]),
-            self.image,
-            W.HTML(value=STATIC_NOTE),
-        ])
-        self._quiet = False
         self.update(math.radians(theta2_deg))
 
     def _plain(self):
         return f"SingularityApproach(RR arm, a1={self.a1:g} m, a2={self.a2:g} m)"
 
-    def _on_slider(self, _change):
-        if not self._quiet:
-            self._compute(math.radians(self.slider.value))
+    def _spec(self):
+        from . import plotting
+        from .inverse import COND_LIMIT
 
-    def _on_play(self, change):
-        self.slider.value = min(self.slider.min + 0.5 * change["new"], self.slider.max)
+        th2 = np.linspace(-90.0, self.closest_deg, 200)
+        _, qd = plotting.rr_singularity_path(np.radians(th2), self.a1, self.a2, self.v)
+        qabs = np.abs(qd)
+        positive = qabs[qabs > 0]
+        return {"kind": "singularity", "n": 2, "a": [self.a1, self.a2], "v": self.v.tolist(),
+                "range": [-90.0, self.closest_deg], "step": 0.5, "cond_limit": COND_LIMIT,
+                "curve": {"theta2_deg": [round(float(t), 4) for t in th2],
+                          "qdot_abs": [[float(f"{v:.6g}") for v in qabs[:, k]] for k in range(2)]},
+                "ylim": [float(positive.min()) * 0.5, float(positive.max()) * 2.0],
+                "kin": _kin(self.arm)}
+
+    def _build(self):
+        W = _widgets()
+        front = self._make_front({"theta2": float(self.q[1])}, ["theta2"])
+        return W.VBox([front, W.HTML(value=STATIC_NOTE)])
+
+    def _front_changed(self, name, value):
+        self._compute(float(value))
 
     @property
     def det_text(self):
-        import re
-
-        return html.unescape(re.sub(r"<[^>]+>", "", self.det_html.value)).strip()
+        return f"det J = {self.det:.5f}"
 
     def update(self, theta2):
-        """Move to theta2 (radians); theta1 = -theta2/2."""
+        """Move to theta2 (radians); theta1 = -theta2/2. Returns qdot, or None when singular."""
         theta2 = float(theta2)
         if not math.isfinite(theta2):
             raise ValueError(f"theta2 must be finite, got {theta2!r}")
-        self._quiet = True
-        try:
-            self.slider.value = min(max(math.degrees(theta2), self.slider.min), self.slider.max)
-        finally:
-            self._quiet = False
-        return self._compute(theta2)
+        out = self._compute(theta2)
+        self._push(theta2=theta2)
+        return out
 
     def _compute(self, theta2):
         import course_lib as cl
-        from . import plotting
 
         q = np.array([-theta2 / 2.0, theta2])
         J = np.asarray(self.arm.jacobian(q), dtype=float)[:2, :]
         self.q, self.J = q, J
         self.det = float(np.linalg.det(J))
-        self.det_html.value = f"<span class='robocourse-detj-value'>det J = {self.det:.5f}</span>&nbsp;&nbsp;"
         try:
-            qd = np.asarray(cl.joint_velocities(J, self.v), dtype=float)
-            self.qdot = qd
-            self.out_html.value = (f"&theta;<sub>1</sub> = {math.degrees(q[0]):.1f}&deg;, "
-                                   f"&theta;<sub>2</sub> = {math.degrees(q[1]):.1f}&deg;: "
-                                   f"&theta;&#775;<sub>1</sub> = {qd[0]:.2f} rad/s, "
-                                   f"&theta;&#775;<sub>2</sub> = {qd[1]:.2f} rad/s")
-            for k, m in enumerate(self.markers):
-                m.set_data([math.degrees(theta2)], [abs(qd[k])])
+            self.qdot = np.asarray(cl.joint_velocities(J, self.v), dtype=float)
+            self.singular_message = None
         except cl.SingularityError as exc:
             self.qdot = None
-            self.out_html.value = (f"<b style='color:#D55E00'>singular: J cannot be inverted</b> "
-                                   f"({html.escape(str(exc))[:160]})")
-            for m in self.markers:
-                m.set_data([], [])
-        self.drawing.update(q)
-        p = np.asarray(self.arm.fkine(q), dtype=float)[:3, 3]
-        pts = plotting.ellipse_points(J, p[:2], 0.3)
-        self.ellipse.set_data(pts[:, 0], pts[:, 1])
-        self._refresh()
+            self.singular_message = f"singular: J cannot be inverted ({exc})"
         return self.qdot
+
+
+# ---------------------------------------------------------------------------------------------
+# (d) null-space motion (planar 3R, position task)
+# ---------------------------------------------------------------------------------------------
+
+class NullspaceExplorer(_Explorer):
+    """Self-motion of a redundant arm: the planar 3R arm with a position-only task.
+
+    The task is the tool point (rows vx, vy of J, a 2x3 block), so one joint direction is
+    free: qdot = J+ v + (I - J+ J) z moves the joints without moving the tool point for any
+    z. Configurations with the tool at (x, y) form a one-parameter family; the explorer's
+    self-motion parameter is phi = theta1 + theta2 + theta3 (the last link's angle), solved
+    by :func:`course_lib.ik_planar_3r`. Shown: J, the null-space direction
+    n = (I - J+ J) z / |(I - J+ J) z| for z = (0, 0, 1), J n (zero), the manipulability
+    sqrt(det(J J^T)), and the velocity of the elbow (joint 2, the origin of frame 1) for
+    qdot = n, with the elbow's path over the whole self-motion.
+    """
+
+    def __init__(self, a=(0.5, 0.4, 0.3), x=0.6, y=0.3, phi=0.0, elbow="down",
+                 singular_ratio=0.05, render=True):
+        from . import robots
+
+        self.render = bool(render)
+        self.a = _check_lengths(a)
+        if self.a[2] <= 0:
+            raise ValueError("NullspaceExplorer: a3 must be > 0 (with a3 = 0 there is no self-motion)")
+        self.arm = robots.planar_3r(*self.a)
+        self.singular_ratio = float(singular_ratio)
+        self.pose = {"x": 0.0, "y": 0.0, "phi": 0.0, "elbow": "down"}
+        self.update(x=x, y=y, phi=phi, elbow=elbow)
+
+    def _plain(self):
+        return "NullspaceExplorer(planar 3R, a=" + ", ".join(f"{v:g}" for v in self.a) + " m)"
+
+    def _spec(self):
+        return {"kind": "nullspace", "n": 3, "a": list(self.a), "singular_ratio": self.singular_ratio,
+                "kin": _kin(self.arm, J_elbow=1)}
+
+    def _build(self):
+        W = _widgets()
+        front = self._make_front({"pose": dict(self.pose)}, ["pose"])
+        return W.VBox([front, W.HTML(value=STATIC_NOTE)])
+
+    def _front_changed(self, name, value):
+        self._compute(dict(value))
+
+    def update(self, phi=None, x=None, y=None, elbow=None):
+        """Set the self-motion parameter phi (rad) and/or the tool point x, y (m), elbow branch.
+
+        Returns the joint values q, or None when the tool point is out of reach for this phi.
+        """
+        p = dict(self.pose)
+        for key, val in (("x", x), ("y", y), ("phi", phi)):
+            if val is not None:
+                val = float(val)
+                if not math.isfinite(val):
+                    raise ValueError(f"{key} must be finite, got {val!r}")
+                p[key] = val
+        if elbow is not None:
+            p["elbow"] = _check_elbow(elbow)
+        out = self._compute(p)
+        self._push(pose=dict(p))
+        return out
+
+    def _compute(self, p):
+        import course_lib as cl
+
+        self.pose = p
+        q = np.asarray(cl.ik_planar_3r(p["x"], p["y"], p["phi"], *self.a, elbow=p["elbow"]),
+                       dtype=float).reshape(-1)
+        if not np.all(np.isfinite(q)):
+            self.q = self.J = self.pinv = self.projector = self.null = None
+            self.manipulability = None
+            return None
+        self.q = q
+        J = cl.reduce(np.asarray(self.arm.jacobian(q), dtype=float), "xy")
+        self.J = J
+        self.pinv = np.linalg.pinv(J)
+        self.projector = np.eye(3) - self.pinv @ J
+        z = self.projector @ np.array([0.0, 0.0, 1.0])
+        self.null = z / np.linalg.norm(z)
+        self.manipulability = float(cl.manipulability(J))
+        sv = np.linalg.svd(J, compute_uv=False)
+        self.near_singular = bool(sv[-1] / sv[0] < self.singular_ratio)
+        Je = np.asarray(self.arm.jacobian(q, point=1), dtype=float)[:2]  # the elbow, joint 2
+        self.elbow_velocity = Je @ self.null
+        return q
+
+
+def nullspace_explorer(a=(0.5, 0.4, 0.3), x=0.6, y=0.3, phi=0.0, elbow="down", **kw):
+    """A :class:`NullspaceExplorer`: the planar 3R arm's self-motion with the tool point fixed."""
+    return NullspaceExplorer(a=a, x=x, y=y, phi=phi, elbow=elbow, **kw)

@@ -3,8 +3,10 @@
 The site is built with Sphinx + myst-nb + sphinx-book-theme from the notebooks in
 ``notebooks/`` using their stored (nbval-validated) outputs: nothing is executed unless
 ``--execute`` asks for it. Everything a page needs is served from the site itself:
-MathJax (sphinx-mathjax-offline), require.js and the ipywidgets HTML manager (vendored
-in ``course_lib/data/notes/_static/vendor``), so the notes work with no network.
+MathJax (sphinx-mathjax-offline), require.js, the ipywidgets HTML manager and anywidget's
+front end (vendored in ``course_lib/data/notes/_static/vendor``), so the notes work with no
+network, and the course's explorers (anywidgets whose code is in the saved widget state)
+recompute in the reader's browser.
 
 The build fails loudly (``NotesBuildError``) when a notebook holds an error output (other
 than a cell marked ``# NBVAL_RAISES_EXCEPTION``), has a code cell that was never run, or
@@ -40,6 +42,7 @@ STATIC_DIR = DATA_DIR / "_static"
 REQUIRE_JS = "vendor/requirejs/require.min.js"
 WIDGETS_JS = "vendor/html-manager/embed-amd.js"
 SETUP_JS = "widgets-setup.js"
+ANYWIDGET_JS = "vendor/anywidget/index.js"
 RAISES_MARK = "NBVAL_RAISES_EXCEPTION"
 _ANSI_RE = re.compile(r"\x1b\[[0-9;]*m")
 
@@ -251,10 +254,13 @@ def _index_md(notebooks, exercises) -> str:
         "",
         "## About the interactive parts",
         "",
-        "The sliders on these pages are saved copies of the notebook widgets: they show the "
-        "state the notebook was saved in and cannot recompute anything, because there is no "
-        "Python behind a static page. Each one has a link to its notebook; run it in "
-        "JupyterLab to explore.",
+        "The explorers on these pages (the arm explorer, the repeatability explorer, the "
+        "singularity approach, null-space motion) are live: they compute in your browser, "
+        "offline, with JavaScript that course_lib generated from each arm's DH chain, so "
+        "moving a slider redraws the arm and updates J, det J, the manipulability, the "
+        "velocity ellipse and the warnings (drag a 3D view to rotate it). The code cells "
+        "themselves show what the notebook printed when it ran; to change them, open the "
+        "notebook in JupyterLab. Any other widget is a saved copy, marked as such.",
         "",
         "```{toctree}",
         ":hidden:",
@@ -341,7 +347,7 @@ def build_notes(out=None, course=None, execute=False, strict=False, timeout=120,
     outdir = Path(out).expanduser().resolve() if out else root / "site"
     if outdir == root or outdir in root.parents:
         raise NotesBuildError(f"--out {outdir} would overwrite the course folder")
-    for vendored in (REQUIRE_JS, SETUP_JS, WIDGETS_JS):
+    for vendored in (REQUIRE_JS, SETUP_JS, WIDGETS_JS, ANYWIDGET_JS):
         if not (STATIC_DIR / vendored).is_file():
             raise NotesBuildError(f"vendored file missing from the package: {STATIC_DIR / vendored}")
 

@@ -7,14 +7,16 @@ What it adds to the pages myst-nb makes from the chapter notebooks:
   ``(3.7)`` exactly as in JupyterLab; each tagged block gets the anchor ``eq-3-7``;
 * a "source notebook" line under each page title, linking the ``.ipynb`` copied next
   to the page;
-* next to every saved widget, a note that the static copy cannot recompute, with a
-  link to the notebook;
+* next to every saved widget, a note on what it does in the page: the course's explorers
+  (anywidgets of :mod:`course_lib.widgets`) recompute in the browser, offline; any other
+  widget is a static copy that cannot recompute; both link to the notebook;
 * ``# NBVAL_...`` marker lines are left out of the code shown on the pages;
 * the course stylesheet (erratum boxes, the notes above); inline styles that notebooks
   put on erratum boxes for JupyterLab's sake are dropped in favour of it.
 """
 from __future__ import annotations
 
+import json
 import posixpath
 import re
 
@@ -74,6 +76,49 @@ def _source_line(nb_file: str) -> nodes.paragraph:
     return para
 
 
+def _live_note(nb_file: str) -> nodes.container:
+    box = nodes.container(classes=["widget-static-note", "widget-live-note"])
+    para = nodes.paragraph()
+    para += nodes.strong("", "Live in this page. ")
+    para += nodes.Text(
+        "This explorer computes in your browser, with no Python kernel and no network: its "
+        "kinematics were generated from course_lib's DH chain into JavaScript when the notebook "
+        "ran, so the drawing, J, det J, the manipulability, the velocity ellipse and the "
+        "warnings follow the sliders (drag a 3D view to rotate it). The code cells around it "
+        "are as saved; to change them, open "
+    )
+    ref = nodes.reference("", "", refuri=nb_file, classes=["nb-source"])
+    ref += nodes.literal(nb_file, nb_file)
+    para += ref
+    para += nodes.Text(" in JupyterLab (robocourse lab).")
+    box += para
+    return box
+
+
+#: the anywidget class of course_lib.widgets (its ``_anywidget_id`` in the saved state)
+EXPLORER_ID = "course_lib.widgets.ExplorerFront"
+_MODEL_REF = re.compile(r"IPY_MODEL_([0-9a-f]{32})")
+
+
+def _explorer_views(env, docname: str) -> set:
+    """Model ids of the saved widgets that are (or hold) a course explorer."""
+    try:
+        nb = json.loads(open(env.doc2path(docname), encoding="utf-8").read())
+        models = nb["metadata"]["widgets"]["application/vnd.jupyter.widget-state+json"]["state"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return set()
+    live = {mid for mid, m in models.items()
+            if m.get("state", {}).get("_anywidget_id") == EXPLORER_ID}
+    changed = True
+    while changed:  # boxes that hold an explorer, at any depth
+        changed = False
+        for mid, m in models.items():
+            if mid not in live and set(_MODEL_REF.findall(json.dumps(m.get("state", {})))) & live:
+                live.add(mid)
+                changed = True
+    return live
+
+
 def _widget_note(nb_file: str) -> nodes.container:
     box = nodes.container(classes=["widget-static-note"])
     para = nodes.paragraph()
@@ -91,7 +136,7 @@ def _widget_note(nb_file: str) -> nodes.container:
     return box
 
 
-def _add_source_links(doctree: nodes.document, nb_file: str) -> None:
+def _add_source_links(doctree: nodes.document, nb_file: str, live=frozenset()) -> None:
     section = next(iter(doctree.findall(nodes.section)), None)
     if section is not None and section.children and isinstance(section[0], nodes.title):
         section.insert(1, _source_line(nb_file))
@@ -110,7 +155,9 @@ def _add_source_links(doctree: nodes.document, nb_file: str) -> None:
             continue
         done.add(id(holder))
         parent = holder.parent
-        parent.insert(parent.index(holder) + 1, _widget_note(nb_file))
+        ids = set(re.findall(r'"model_id":\s*"([0-9a-f]+)"', raw.astext()))
+        note = _live_note(nb_file) if ids and ids <= live else _widget_note(nb_file)
+        parent.insert(parent.index(holder) + 1, note)
 
 
 _BOX_RE = re.compile(r'class="[^"]*\b(admonition|admonition-title)\b')
@@ -149,7 +196,7 @@ def on_doctree_read(app, doctree) -> None:
     _hide_nbval_markers(doctree)
     nb_file = _notebook_name(app.env, app.env.docname)
     if nb_file:
-        _add_source_links(doctree, nb_file)
+        _add_source_links(doctree, nb_file, _explorer_views(app.env, app.env.docname))
 
 
 def setup(app):

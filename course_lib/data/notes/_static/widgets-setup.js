@@ -15,7 +15,13 @@
     // the manager's own modules and the widget modules it defines (controls, base,
     // output) all resolve to the vendored folder, which holds the icon fonts
     window.require.config({
-      paths: { "@jupyter-widgets/html-manager/dist": base, "@jupyter-widgets": base }
+      paths: {
+        "@jupyter-widgets/html-manager/dist": base,
+        "@jupyter-widgets": base,
+        // anywidget's front end (the course's explorers are anywidgets): the AMD build
+        // that the anywidget Python package ships for the classic notebook
+        "anywidget": me.substring(0, me.lastIndexOf("/")) + "/vendor/anywidget/index"
+      }
     });
   }
   function hub() {
