@@ -203,27 +203,124 @@ def test_resolved_rate_drift_numbers(nbs):
     assert 30 <= factor <= 300, factor
 
 
-def test_damping_table(nbs):
-    text = stdout(cell_with(nbs["05"], "rr_runs = {\"no damping"))
-    rr = cl.robots.planar_rr(0.5, 0.5)
-    q0 = np.radians([45.0, -90.0])
+RR = cl.robots.planar_rr(0.5, 0.5)
+Q0_RR = np.radians([45.0, -90.0])
+
+
+def _sign_changes(x):
+    return int(np.sum(np.sign(x[1:]) != np.sign(x[:-1])))
+
+
+def test_damping_table_and_chatter(nbs):
+    text = stdout(cell_with(nbs["05"], "i25 = int(round(0.25 / dt_rr))"))
+    x0 = RR.fkine(Q0_RR)[:2, 3]
     for lam in (0.01, 0.05):
         line = lines_after(text, f"damped, lambda = {lam:g} m")[0]
-        max_speed = float(line.split()[5])
-        traj = cl.resolved_rate(rr, q0, [1.0, 0.0], dt=0.001, steps=400, damping=lam, rows="xy")
+        max_speed, err25, flips = (float(v) for v in line.split()[5:8])
+        traj = cl.resolved_rate(RR, Q0_RR, [1.0, 0.0], dt=0.001, steps=400, damping=lam, rows="xy")
+        err = np.linalg.norm(traj.x - (x0 + np.outer(traj.t, [1.0, 0.0])), axis=1)
         assert abs(np.abs(traj.qdot).max() - max_speed) <= 0.006
-    # without damping cl.resolved_rate gives up at the singularity (det J changes sign)
-    stop = stdout(cell_with(nbs["05"], "last completed step"))
-    assert "stopped with SingularityError" in stop
-    try:
-        cl.resolved_rate(rr, q0, [1.0, 0.0], dt=0.001, steps=400, rows="xy")
-        raised = False
-    except cl.SingularityError:
-        raised = True
-    assert raised
-    # damping bounds the speeds: larger lambda, lower peak
-    peaks = [float(lines_after(text, f"damped, lambda = {lam:g} m")[0].split()[5]) for lam in (0.01, 0.05)]
-    assert peaks[1] < peaks[0]
+        assert abs(err[250] * 1000 - err25) <= 6e-4
+        assert flips == _sign_changes(traj.q[:, 1])
+        if lam == 0.01:   # error 1 of the review: the small damping chatters on every tick at the end
+            assert flips > 50 and np.all(np.sign(traj.q[-20:, 1][1:]) != np.sign(traj.q[-20:, 1][:-1]))
+        else:
+            assert flips == 0
+
+
+def test_undamped_stop_is_the_det_sign_rule_at_an_invertible_J(nbs):
+    text = stdout(cell_with(nbs["05"], 'print("cl.resolved_rate stopped:", stop)'))
+    assert "det J changed sign" in text
+    with pytest.raises(cl.SingularityError, match="changed sign") as info:
+        cl.resolved_rate(RR, Q0_RR, [1.0, 0.0], dt=0.001, steps=400, rows="xy")
+    q_stop = info.value.q
+    deg = float(re.search(r"at the stop theta2 = (-?\d+\.\d+) deg", text).group(1))
+    assert deg == pytest.approx(np.degrees(q_stop[1]), abs=6e-4)
+    s = np.linalg.svd(cl.reduce(RR.jacobian(q_stop), "xy"), compute_uv=False)
+    assert s.min() > 1e-3          # J is invertible where the run stops
+    # the longest run that completes stops one step earlier (the check the notes used to bisect for)
+    cl.resolved_rate(RR, Q0_RR, [1.0, 0.0], dt=0.001, steps=295, rows="xy")
+    with pytest.raises(cl.SingularityError):
+        cl.resolved_rate(RR, Q0_RR, [1.0, 0.0], dt=0.001, steps=296, rows="xy")
+
+
+def test_tick_multipliers_and_damping_limit(nbs):
+    text = stdout(cell_with(nbs["05"], "def tick_multipliers("))
+    dt, v = 0.001, np.array([1.0, 0.0])
+
+    def multipliers(lam, h=1e-7):
+        def tick(q):
+            return q + dt * cl.joint_velocities(cl.reduce(RR.jacobian(q), "xy"), v, damping=lam)
+        F = np.column_stack([(tick(h * e) - tick(-h * e)) / (2 * h) for e in np.eye(2)])
+        return np.sort(np.linalg.eigvals(F).real)
+
+    assert multipliers(0.01)[0] == pytest.approx(-1.0, abs=1e-3)    # marginal: the limit cycle
+    assert abs(multipliers(0.05)[0]) < 1 and abs(multipliers(0.009)[0]) > 1
+    lam_min = float(re.search(r"lambda_min = (\d\.\d+) m", text).group(1))
+    c = (1 - multipliers(0.05)[0]) * 0.05 ** 2 / dt
+    assert lam_min == pytest.approx(np.sqrt(c * dt / 2), abs=6e-5)
+    # the limit separates stable from unstable ticks
+    assert abs(multipliers(1.05 * lam_min)[0]) < 1 < abs(multipliers(0.95 * lam_min)[0])
+
+
+def test_scheduled_damping_beats_both_constants(nbs):
+    text = stdout(cell_with(nbs["05"], "def scheduled_lambda("))
+    rows = {ln.split()[0] + ln.split()[3]: ln.split() for ln in text.splitlines()
+            if ln.startswith(("damped", "scheduled"))}
+    sched = next(v for k, v in rows.items() if k.startswith("scheduled"))
+    small = rows["damped,0.01"]
+    large = rows["damped,0.05"]
+    speed, err25, flips = float(sched[-3]), float(sched[-2]), int(sched[-1])
+    assert flips == 0
+    assert speed < float(small[-3])                 # lower peak than the chattering run
+    assert err25 < float(large[-2]) / 10            # and far better tracking than constant 0.05
+    undamped = cl.resolved_rate(RR, Q0_RR, [1.0, 0.0], dt=0.001, steps=250, rows="xy")
+    x0 = RR.fkine(Q0_RR)[:2, 3]
+    e_undamped = np.linalg.norm(undamped.x[-1] - (x0 + np.array([0.25, 0.0])))
+    assert err25 == pytest.approx(e_undamped * 1000, abs=6e-4)   # no damping yet at 0.25 s
+
+
+def test_nullspace_motion_keeps_the_tool_and_raises_manipulability(nbs):
+    text = stdout(cell_with(nbs["05"], "def J_pos(q):"))
+    arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
+    q_start = cl.ik_planar_3r(0.9, 0.2, np.radians(-125.0), 0.5, 0.5, 0.1, elbow="down")
+    w0 = cl.manipulability(cl.reduce(arm.jacobian(q_start), "xy"))
+    m = re.search(r"manipulability w: (\d\.\d+) -> (\d\.\d+)", text)
+    assert float(m.group(1)) == pytest.approx(w0, abs=6e-5)
+    assert float(m.group(2)) > 3 * w0
+    drift = float(re.search(r"from its goal during the motion: (\d+\.\d+) mm", text).group(1))
+    elbow = float(re.search(r"the elbow moved (\d+) mm", text).group(1))
+    assert drift < 1.0 and elbow > 100 * drift
+    # the projector really annihilates tool motion
+    J = cl.reduce(arm.jacobian(q_start), "xy")
+    P = np.eye(3) - np.linalg.pinv(J) @ J
+    np.testing.assert_allclose(J @ P, 0.0, atol=1e-12)
+
+
+def test_omega_is_not_the_rate_of_euler_angles(nbs):
+    text = stdout(cell_with(nbs["05"], "def zyx_angles(R):"))
+    arm6 = cl.robots.elbow_spherical_wrist(0.4, 0.3, 0.1)
+    q = np.radians([20.0, 40.0, -60.0, 30.0, 50.0, 10.0])
+    qd = np.array([0.3, -0.2, 0.5, 1.0, -0.4, 0.8])
+    omega = (arm6.jacobian(q) @ qd)[3:]
+    printed = [float(v) for v in re.search(r"omega = J qdot, angular rows\s*: \[([^\]]+)\]", text).group(1).split()]
+    np.testing.assert_allclose(printed, omega, atol=6e-5)
+    rates = [float(v) for v in re.search(r"d/dt \(yaw, pitch, roll\)\s*: \[([^\]]+)\]", text).group(1).split()]
+    assert np.abs(np.array(rates) - omega[::-1]).max() > 0.1
+
+
+def test_integrate_then_ik_matches_the_closed_form_path():
+    """Moved out of notebook 05: numerical and closed-form IK give the same joint path."""
+    arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
+    q0 = np.radians([0.0, 116.6, 0.0])
+    T = arm.fkine(q0)
+    x0 = np.array([T[0, 3], T[1, 3], np.arctan2(T[1, 0], T[0, 0])])
+    dt, v = 0.005, np.array([0.3, 0.0, 0.0])
+    traj = cl.integrate_then_ik(arm, q0, v, dt=dt, steps=200, rows="planar")
+    xd = x0 + np.outer(traj.t, v)
+    q_ik = cl.ik_planar_3r(xd[:, 0], xd[:, 1], xd[:, 2], 0.5, 0.5, 0.1, elbow="down")
+    assert np.all(np.isfinite(q_ik))
+    np.testing.assert_allclose(traj.q, q_ik, atol=1e-6)
 
 
 def test_timing_cell_is_excluded_from_comparison(nbs):
@@ -234,6 +331,7 @@ def test_timing_cell_is_excluded_from_comparison(nbs):
     assert lines and all(ln.endswith((": True", ": False")) for ln in lines), verdict
     assert not re.search(r"\d\.\d+\s*(ns|us|µs|ms|s)\b", verdict), "no measured timings in a compared cell"
     assert lines[0].endswith("True"), "one J + solve cycle should fit in 1 ms"
+    assert len(lines) == 2, verdict
 
 
 # --------------------------------------------------------------------------------------------
