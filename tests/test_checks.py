@@ -356,8 +356,14 @@ def test_hint_elbow_branch_and_damping():
 
 
 def test_sets_labels_and_null_vectors():
-    assert score("ex05.c", [-np.pi, 0]).status == "pass"                # -pi is pi
-    assert score("ex05.c", np.array([0.0, np.pi, 2 * np.pi])).status == "pass"
+    # compared on the circle; the stated range (-pi, pi] applies to the value as reported
+    for ok in ([0, 3.1416], [np.float32(np.pi), 0.0], [np.pi + 1e-8, -1e-9], [0.0, np.pi, np.pi]):
+        assert score("ex05.c", ok).status == "pass", ok
+    for outside, shown in (([-np.pi, 0], "-3.142"), ([0.0, np.pi, 2 * np.pi], "6.283")):
+        r = score("ex05.c", outside)
+        assert r.status == "fail" and "outside the range" in r.mistakes and shown in r.message
+    r = score("ex05.c", [0, 1.0])
+    assert "Not correct: 1." in r.message and "-3.142" not in r.message
     r = score("ex05.c", [0.0])
     assert r.status == "fail" and r.points == 0.5 and "missing value" in r.mistakes
     assert "extra value" in score("ex05.c", [0, np.pi, 1.0]).mistakes
@@ -419,7 +425,8 @@ def test_score_never_raises_property(answer, pid):
 
 def test_answer_that_raised_is_reported_without_traceback():
     r = score("ex01.b", checks.AnswerError("ZeroDivisionError", "division by zero"))
-    assert r.status == "fail" and "ZeroDivisionError" in r.message and "Traceback" not in r.message
+    assert r.status == "fail" and "division by zero" in r.message
+    assert "ZeroDivisionError" not in r.message and "Traceback" not in r.message
 
 
 # ------------------------------------------------------------------ check() in a notebook
@@ -431,13 +438,19 @@ def test_check_prints_text_and_writes_the_answer(tmp_path, monkeypatch, capsys):
     out = capsys.readouterr().out
     assert out.startswith("✓ ex01.b") and "4/4 points" in out
     assert score("ex01.b", load_answer(tmp_path / "ex01.b.json")).status == "pass"
+    # a name that is not defined is not "not attempted": its cell was not run or raised
     check("ex01.a", lambda: undefined_name)  # noqa: F821
-    assert "○ ex01.a" in capsys.readouterr().out
-    assert load_answer(tmp_path / "ex01.a.json") is None
+    out = capsys.readouterr().out
+    assert "✗ ex01.a" in out and "`undefined_name` is not defined" in out and "Not attempted" not in out
+    assert score("ex01.a", load_answer(tmp_path / "ex01.a.json")).message in out
+    check("ex01.c", lambda: None)
+    assert "○ ex01.c" in capsys.readouterr().out
+    assert load_answer(tmp_path / "ex01.c.json") is None
     check("ex01.c", lambda: 1 / 0)
     out = capsys.readouterr().out
-    assert "✗ ex01.c" in out and "ZeroDivisionError" in out and "Traceback" not in out
-    assert score("ex01.c", load_answer(tmp_path / "ex01.c.json")).mistakes == ["answer raised an error"]
+    assert "✗ ex01.c" in out and "division by zero" in out and "Traceback" not in out
+    assert "ZeroDivisionError" not in out
+    assert score("ex01.c", load_answer(tmp_path / "ex01.c.json")).mistakes == []
 
 
 def test_check_raises_under_nbval(monkeypatch, capsys):
@@ -579,7 +592,7 @@ def test_unexplained_symbolic_error_shows_values_at_a_sample():
     J = rr_J()
     J[0, 1] = a2 * C(t1 + t2)
     r = score("ex05.a", J)
-    assert r.status == "fail" and r.mistakes == ["wrong value"]
+    assert r.status == "fail" and r.mistakes == []         # "wrong value" is not a mistake
     assert "For example at a1 = " in r.message and "row 1 (v_x), column 2 (θ2) evaluates to" in r.message
 
 

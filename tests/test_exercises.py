@@ -273,7 +273,7 @@ def test_nbval_lax_shows_each_check_as_a_test_item(tmp_path):
              nbformat.v4.new_code_cell('from course_lib.checks import check\n'
                                        'check("ex05.c", lambda: [0, np.pi])'),
              nbformat.v4.new_code_cell('from course_lib.checks import check\n'
-                                       'check("ex05.c", lambda: answer_never_defined)'),
+                                       'check("ex05.c", lambda: None)'),
              nbformat.v4.new_code_cell('from course_lib.checks import check\n'
                                        'check("ex05.c", lambda: [0, 180])'),
              nbformat.v4.new_code_cell("x = 1")]

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import zlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -126,6 +127,30 @@ class MatrixCheck:
         self.scale = max(1.0, float(np.max(np.abs(self.exp_vals)))) if self.exp_vals.size else 1.0
         self.symbolic_required = (self.expected.symbolic if symbolic_required is None
                                   else symbolic_required)
+        self._alt_env = {}
+        self.exp_depends = self._depends(self.expected, self.exp_vals)
+
+    def _depends(self, value, vals):
+        """Names of the variables ``value`` really depends on (numerically: changing only that
+        variable changes the value), so a determinant that is free of θ1 once simplified is
+        never said to depend on θ1, whatever form its expression has."""
+        if not value.symbolic:
+            return set()
+        out = set()
+        free = value.free
+        for name in sorted(self.ranges):
+            if name not in free:
+                continue
+            if name not in self._alt_env:
+                lo, hi = self.ranges[name]
+                rng = np.random.default_rng(zlib.crc32(name.encode()))
+                self._alt_env[name] = dict(self.env, **{name: rng.uniform(lo, hi, size=self.k)})
+            other = value.evaluate(self._alt_env[name], self.k)
+            fin = np.isfinite(other) & np.isfinite(vals)
+            tol = self.atol * self.scale + self.rtol * np.abs(vals)
+            if np.any(fin & (np.abs(other - vals) > tol)):
+                out.add(name)
+        return out
 
     # --------------------------------------------------------------------- helpers
     def _close(self, a, b):
@@ -145,6 +170,11 @@ class MatrixCheck:
         return value.evaluate(self.env, self.k)
 
     def _convert(self, answer):
+        if (self.expected.shape == () and isinstance(answer, (tuple, list)) and len(answer) == 2
+                and isinstance(answer[1], (list, tuple)) and not isinstance(answer[0], (list, tuple))):
+            raise AnswerProblem("your answer is a pair (value, list), as cl.det_factors returns "
+                                "(det, factors): give only its first element, the determinant",
+                                "gave the (det, factors) pair")
         v = to_value(answer, self.joint_vars, self.known)
         if self.vector and v.entries.ndim <= 2 and 1 in v.shape or (self.vector and v.entries.ndim == 1):
             v = v.reshape((-1,))
@@ -263,10 +293,10 @@ class MatrixCheck:
             gv = None
         if gv is not None and len(es) == 2 and len(gs) == 2:
             if gs == (es[1], es[0]) and self._close(np.swapaxes(gv, 1, 2), self.exp_vals).all():
-                return Outcome(0.0, False, ["Your matrix is the transpose of the expected one: rows "
-                               "should be " + (", ".join(self.row_names) if self.row_names else "the "
-                               "output components") + (" and columns the joints." if self.col_names
-                               else ".")], ["transposed"])
+                rows = ", ".join(self.row_names) if self.row_names else "the output components"
+                cols = (" and the columns " + ", ".join(self.col_names)) if self.col_names else ""
+                return Outcome(0.0, False, [f"Your matrix is the transpose of the expected one: the "
+                               f"rows should be {rows}{cols}."], ["transposed"])
             if gs[1] == es[1] and gs[0] != es[0]:
                 # match the student's rows against expected rows, in order
                 matched = []
@@ -323,13 +353,16 @@ class MatrixCheck:
             lines.append(self.where(bad, ok.shape))
         elif bad == [()]:
             if not self.hidden and not got.symbolic and not self.expected.symbolic:
-                lines.append("The value is not within tolerance of the expected one.")
+                lines.append(f"The value is not within the tolerance (relative {self.rtol:g}) of "
+                             "the expected one.")
+        if bad and bad != [()] and not self.expected.symbolic:
+            lines.append(f"(Each entry is compared within a relative tolerance of {self.rtol:g}.)")
         # symbols
         if self.expected.symbolic:
-            missing = sorted(self.expected.free - got.free)
+            missing = sorted(self.exp_depends - self._depends(got, vals)) if got.symbolic else []
             if not got.symbolic:
                 lines.append("Your answer is all numbers, but this part asks for an expression in "
-                             "the symbols " + ", ".join(sorted(self.expected.free)) + ".")
+                             "the symbols " + ", ".join(sorted(self.exp_depends or self.expected.free)) + ".")
                 tags.append("numbers instead of symbols")
             elif missing:
                 lines.append("Your answer does not depend on " + ", ".join(missing)
@@ -338,8 +371,6 @@ class MatrixCheck:
                         "forgot a link length" not in tags:
                     tags.append("forgot a link length")
         fraction = self._partial(ok)
-        if not tags:
-            tags.append("wrong value")
         return Outcome(fraction, False, lines, tags)
 
     def _generic(self, got, vals, ok, lines, tags):
@@ -409,18 +440,29 @@ class MatrixCheck:
         return got / total if total else 0.0
 
 
-class SetCheck:
-    """An unordered set of values, e.g. all singular angles in (-pi, pi].
+def _circle_dist(a, b, period):
+    """Distance between two angles on the circle (period 2π: 3.1416 and -π are 7e-6 apart)."""
+    return abs((a - b + period / 2) % period - period / 2)
 
-    ``periodic`` (e.g. 2 pi) folds values into (-period/2, period/2] first. Partial credit:
-    found - extra, over the number expected, clipped at 0.
+
+class SetCheck:
+    """An unordered set of angles, e.g. all singular values of θ2 in (-π, π].
+
+    Values are compared on the circle (``periodic``, e.g. 2π), within ``tol`` radians, so a
+    numerical root such as π + 1e-8 or ``np.float32(np.pi)`` is π. The stated range
+    ``(low, high]`` is applied to each value *as reported*, with the same tolerance: 2π or -π
+    is the right angle outside the range asked for, and is said to be so. Partial credit:
+    (found - wrong) / expected, clipped at 0; repeats of one value count once.
     """
 
-    def __init__(self, expected, periodic=None, angle=True, tol=1e-4, what="values"):
+    def __init__(self, expected, periodic=None, angle=True, tol=2e-3, what="values",
+                 lopen=(-math.pi, math.pi), range_text="(-π, π]"):
         self.periodic = periodic
         self.tol = tol
         self.angle = angle
         self.what = what
+        self.lopen = lopen
+        self.range_text = range_text
         self.expected = sorted({self._fold(float(v)) for v in expected})
 
     def _fold(self, x):
@@ -431,64 +473,92 @@ class SetCheck:
                 x = p / 2
         return x
 
+    def _dist(self, a, b):
+        return _circle_dist(a, b, self.periodic) if self.periodic else abs(a - b)
+
+    def _in_range(self, v):
+        if not self.lopen:
+            return True
+        lo, hi = self.lopen
+        return lo + self.tol < v <= hi + self.tol
+
+    def _read(self, answer):
+        if isinstance(answer, sp.Set):
+            if not isinstance(answer, sp.FiniteSet):
+                kind = "the empty set" if answer is sp.S.EmptySet else f"the infinite set {str(answer)[:80]}"
+                raise AnswerProblem(f"your answer is {kind}; give the "
+                                    f"values in {self.range_text} as a list (or a finite set)",
+                                    "wrong type")
+            answer = list(answer)
+        if isinstance(answer, sp.NDimArray):
+            answer = list(sp.flatten(answer.tolist())) if answer.rank() else [answer[()]]
+        if isinstance(answer, dict):
+            raise AnswerProblem("your answer is a dict: give the values as a list", "wrong type")
+        if isinstance(answer, (set, frozenset, list, tuple, sp.MatrixBase)):
+            items = list(answer)
+        elif isinstance(answer, np.ndarray):
+            items = answer.reshape(-1).tolist()
+        else:
+            items = [answer]
+        if len(items) > 100:
+            raise AnswerProblem(f"your list has {len(items)} values, far more than this part "
+                                "asks for", "wrong shape")
+        vals = []
+        for x in items:
+            v = to_value(x, known=set())
+            if v.entries.size != 1:
+                raise AnswerProblem("give a flat list of numbers", "wrong shape")
+            vals.append(float(v.entries.reshape(-1)[0]))
+        return vals
+
     def _dedupe(self, vals):
-        out = []
+        out = []          # repeats of one reported value (not of one angle: 0 and 2π differ here)
         for v in vals:
             if not any(abs(v - o) <= self.tol for o in out):
                 out.append(v)
         return out
 
     def grade(self, answer):
-        if isinstance(answer, sp.Set):
-            if not isinstance(answer, sp.FiniteSet):
-                return Outcome(0.0, False, [f"Your answer is the infinite set {str(answer)[:80]}; "
-                               "give the values in (-π, π] as a list (or a finite set)."],
-                               ["wrong type"])
-            answer = list(answer)
         try:
-            if isinstance(answer, (set, frozenset, list, tuple, np.ndarray, sp.MatrixBase)):
-                items = list(answer) if not isinstance(answer, np.ndarray) else answer.reshape(-1).tolist()
-            else:
-                items = [answer]
-            if len(items) > 100:
-                raise AnswerProblem(f"your list has {len(items)} values, far more than this part "
-                                    "asks for", "wrong shape")
-            vals = []
-            for x in items:
-                v = to_value(x, known=set())
-                if v.entries.size != 1:
-                    raise AnswerProblem("give a flat list of numbers", "wrong shape")
-                vals.append(float(v.entries.reshape(-1)[0]))
+            vals = self._read(answer)
         except AnswerProblem as exc:
             return Outcome(0.0, False, [str(exc)], [exc.tag])
         if not vals:
-            return Outcome(0.0, False, ["Your list is empty."], ["wrong value"])
-        got = self._dedupe([self._fold(v) for v in vals])
+            return Outcome(0.0, False, ["Your list is empty."], ["missing value"])
+        got = self._dedupe(vals)
+        n = len(self.expected)
 
-        def match(a, b):
-            return abs(a - b) <= self.tol * max(1.0, abs(b))
+        def matches(v):
+            return any(self._dist(v, e) <= self.tol for e in self.expected)
 
-        found = [e for e in self.expected if any(match(g, e) for g in got)]
-        extra = [g for g in got if not any(match(g, e) for e in self.expected)]
-        missing = [e for e in self.expected if e not in found]
-        if not missing and not extra:
-            return Outcome(1.0, True, [f"Correct: all {len(self.expected)} {self.what}."])
-        lines, tags = [], []
-        if self.angle:
-            fold = self.periodic or 0
-            got_rad = self._dedupe([self._fold(v * DEG) for v in vals]) if fold else []
-            if fold and len(got_rad) == len(self.expected) and all(
-                    any(match(g, e) for g in got_rad) for e in self.expected):
+        if self.angle and self.periodic and not all(matches(v) for v in got):
+            rad = self._dedupe([v * DEG for v in vals])
+            if len(rad) == n and all(any(self._dist(g, e) <= self.tol for g in rad)
+                                     for e in self.expected):
                 return Outcome(0.0, False, ["These are the right angles in degrees; give them in "
                                             "radians (e.g. np.pi, not 180)."], ["degrees for radians"])
-        if missing:
-            lines.append(f"{len(missing)} of the {len(self.expected)} {self.what} "
-                         f"{'is' if len(missing) == 1 else 'are'} missing.")
-            tags.append("missing value")
-        if extra:
-            lines.append("Not correct: " + ", ".join(_fmt_num(x) for x in extra) + ".")
+        outside = [v for v in got if matches(v) and not self._in_range(v)]
+        inside = [v for v in got if matches(v) and self._in_range(v)]
+        wrong = [v for v in got if not matches(v)]
+        found = [e for e in self.expected if any(self._dist(g, e) <= self.tol for g in inside)]
+        missing = n - len(found)
+        if not missing and not wrong and not outside:
+            return Outcome(1.0, True, [f"Correct: all {n} {self.what} (compared within "
+                                       f"{self.tol:g} rad)."])
+        lines, tags = [], []
+        if outside:
+            lines.append("Outside the range " + self.range_text + " asked for: "
+                         + ", ".join(_fmt_num(x) for x in outside)
+                         + f". Give each angle as its value in {self.range_text}.")
+            tags.append("outside the range")
+        if wrong:
+            lines.append("Not correct: " + ", ".join(_fmt_num(x) for x in wrong) + ".")
             tags.append("extra value")
-        frac = max(0.0, (len(found) - len(extra)) / len(self.expected))
+        if missing and not outside:
+            lines.append(f"{missing} of the {n} {self.what} {'is' if missing == 1 else 'are'} "
+                         "missing.")
+            tags.append("missing value")
+        frac = max(0.0, (len(found) - len(wrong) - len(outside)) / n)
         return Outcome(frac, False, lines, tags)
 
 
@@ -504,9 +574,9 @@ class LabelsCheck:
         self.what = what
 
     def _norm(self, v):
-        if v is None:
-            return "none"
-        s = str(v).strip().lower().replace("-", " ").replace("_", " ")
+        if v is None or v is Ellipsis:
+            return None         # the template's placeholder: no answer (never the label "none")
+        s = " ".join(str(v).strip().lower().replace("-", " ").replace("_", " ").split())
         return self.synonyms.get(s, s)
 
     def grade(self, answer):
@@ -516,10 +586,11 @@ class LabelsCheck:
             else:
                 return Outcome(0.0, False, [f"Give a dict mapping each {self.what} "
                                f"({', '.join(self.expected)}) to its label."], ["wrong type"])
-        ans = {str(k).strip(): v for k, v in answer.items()}
+        keys = {k.lower(): k for k in self.expected}
+        ans = {keys.get(str(k).strip().lower(), str(k).strip()): v for k, v in answer.items()}
         right, wrong, missing = [], [], []
         for k, v in self.expected.items():
-            if k not in ans:
+            if k not in ans or self._norm(ans[k]) is None:
                 missing.append(k)
             elif self._norm(ans[k]) == v:
                 right.append(k)
@@ -602,11 +673,26 @@ class TableCheck:
             if len(f2) == n:
                 return Outcome(0.0, False, [msg], [tag])
         missing = [self.row_labels[i] if self.row_labels else str(i + 1) for i in range(n) if i not in found]
-        wrong_rows = [str(j + 1) for j in range(len(rows)) if j not in used]
-        lines = [f"{len(found)} of {n} {self.what}s are right.",
-                 "Rows of your table that match no expected row: " + ", ".join(wrong_rows) + ".",
-                 "Not found: " + ", ".join(missing) + "."]
-        return Outcome(len(found) / n, False, lines, ["wrong value"])
+        tol = self.rtol * self.scale
+        repeats, wrong_rows = [], []
+        for j in range(len(rows)):
+            if j in used:
+                continue
+            twin = next((i for i in range(len(rows)) if i != j and (i in used or i < j)
+                         and np.all(np.abs(rows[i] - rows[j]) <= tol)), None)
+            if twin is not None:
+                repeats.append(f"row {j + 1} repeats row {twin + 1}")
+            else:
+                wrong_rows.append(str(j + 1))
+        lines = [f"{len(found)} of {n} {self.what}s are right."]
+        tags = []
+        if repeats:
+            lines.append("Your table has a row twice: " + "; ".join(repeats) + ".")
+            tags.append("repeated row")
+        if wrong_rows:
+            lines.append("Rows of your table that match no expected row: " + ", ".join(wrong_rows) + ".")
+        lines.append("Not found: " + ", ".join(missing) + ".")
+        return Outcome(len(found) / n, False, lines, tags)
 
 
 class NullVectorCheck:

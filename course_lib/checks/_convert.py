@@ -32,32 +32,50 @@ class AnswerProblem(Exception):
         self.tag = tag
 
 
-_GREEK = {"θ": "theta", "ϑ": "theta", "φ": "phi", "ϕ": "phi", "α": "alpha", "ψ": "psi"}
+_GREEK = {"θ": "theta", "ϑ": "theta", "Θ": "theta", "φ": "phi", "ϕ": "phi", "α": "alpha",
+          "ψ": "psi", "ℓ": "l"}
+_SUBSCRIPTS = str.maketrans("₀₁₂₃₄₅₆₇₈₉", "0123456789")
+
+#: the spellings accepted for joint i's variable and for link length i (told to students)
+JOINT_ALIASES = "theta1, theta_1, θ1, th1, t1 or q1"
+LENGTH_ALIASES = "a1, a_1, l1 or L1"
 
 
-def canonical_name(name, joint_vars=()):
+def canonical_name(name, joint_vars=(), known=None):
     """Map a student's symbol name onto the part's canonical spelling.
 
-    ``theta_1``, ``\\theta_{1}``, ``θ1``, ``th1`` -> ``theta1``; ``q2`` -> the name of joint
-    2's variable (``theta2`` or ``d2``) when ``joint_vars`` lists them; ``a_2`` -> ``a2``.
+    ``theta_1``, ``\\theta_{1}``, ``θ1``, ``θ₁``, ``th1``, ``t1`` -> ``theta1``; ``q2`` -> the
+    name of joint 2's variable (``theta2`` or ``d2``) when ``joint_vars`` lists them; ``a_2``
+    -> ``a2``; ``l2``, ``L2`` -> ``a2`` when the part has a link length ``a2`` (``known``).
 
     >>> canonical_name("theta_{1}"), canonical_name("θ2"), canonical_name("q3", ["theta1", "theta2", "d3"])
     ('theta1', 'theta2', 'd3')
+    >>> canonical_name("t1"), canonical_name("L2", known={"a2"})
+    ('theta1', 'a2')
     """
-    n = str(name).strip()
+    n = str(name).strip().translate(_SUBSCRIPTS)
     for g, latin in _GREEK.items():
         n = n.replace(g, latin)
     n = n.replace("\\", "").replace("{", "").replace("}", "").replace("_", "")
-    m = re.fullmatch(r"(theta|th|q|d|a|phi)(\d+)", n, flags=re.IGNORECASE)
+    if known is not None and n in known:
+        return n
+    m = re.fullmatch(r"(theta|th|t|q|d|a|l|ell|phi)(\d+)", n, flags=re.IGNORECASE)
     if not m:
         return n
     base, idx = m.group(1).lower(), int(m.group(2))
-    if base == "th":
+    if base in ("th", "t"):
         base = "theta"
+    if base in ("l", "ell"):
+        if known is None or f"a{idx}" in known:
+            return f"a{idx}"
+        return f"l{idx}"
     if base == "q":
         if 1 <= idx <= len(joint_vars):
             return joint_vars[idx - 1]
         return f"theta{idx}"
+    if base == "theta" and joint_vars and 1 <= idx <= len(joint_vars) and known is not None \
+            and f"theta{idx}" not in known:
+        return joint_vars[idx - 1]      # th3 for the prismatic joint 3: its variable d3
     return f"{base}{idx}"
 
 
@@ -70,6 +88,12 @@ def _to_sym(x):
         if isinstance(x, sp.MatrixBase):
             raise AnswerProblem("a matrix inside a matrix: give one matrix of entries",
                                 "wrong shape")
+        if isinstance(x, sp.Set):
+            raise AnswerProblem("your answer is a set, but this part asks for "
+                                "a value, vector or matrix", "wrong type")
+        if not isinstance(x, sp.Expr):
+            raise AnswerProblem(f"your answer contains a sympy {type(x).__name__}, which is not "
+                                "a number or an expression", "unreadable answer")
         return x
     if _is_number(x):
         x = x.item() if isinstance(x, np.generic) else x
@@ -77,6 +101,9 @@ def _to_sym(x):
             raise AnswerProblem("your answer contains NaN or infinity", "not a number")
         return sp.Integer(x) if isinstance(x, int) else sp.Float(x)
     if isinstance(x, (complex, np.complexfloating)):
+        x = complex(x)
+        if math.isfinite(x.real) and abs(x.imag) <= 1e-12 * max(1.0, abs(x.real)):
+            return sp.Float(x.real)     # a real number stored as complex (e.g. from eigvals)
         raise AnswerProblem("your answer contains a complex number", "not a number")
     if isinstance(x, (bool, np.bool_)):
         raise AnswerProblem("your answer contains True/False where a number is expected",
@@ -224,15 +251,20 @@ def to_value(answer, joint_vars=(), known=None):
         if raw in ("pi", "π") and not isinstance(s, sp.core.function.AppliedUndef):
             rename[s] = sp.pi          # Symbol("pi") where sp.pi was meant
             continue
-        can = canonical_name(raw, joint_vars)
+        can = canonical_name(raw, joint_vars, known)
         if known is not None and can not in known:
             unknown.append(raw)
         rename[s] = sp.Symbol(can)
     if unknown:
         names = ", ".join(sorted(unknown))
-        allowed = ", ".join(sorted(known)) if known else "none (numbers only)"
-        raise AnswerProblem(f"your answer uses the symbol(s) {names}, which this part does not "
-                            f"define (symbols you may use: {allowed})", "unknown symbol")
+        if known:
+            allowed = ", ".join(sorted(known))
+            aliases = (f" (joint variables may also be written like {JOINT_ALIASES}; link "
+                       f"lengths like {LENGTH_ALIASES})")
+            raise AnswerProblem(f"your answer uses the symbol(s) {names}, which this part does not "
+                                f"define: use the names {allowed}{aliases}", "unknown symbol")
+        raise AnswerProblem(f"your answer uses the symbol(s) {names}, but this part asks for "
+                            "numbers: substitute the given values first", "symbols instead of numbers")
     if rename:
         items = [e.xreplace(rename) for e in items]
     symbolic = any(not e.is_number for e in items)
@@ -268,6 +300,9 @@ _NP_FUNCS = {
     sp.sin: np.sin, sp.cos: np.cos, sp.tan: np.tan,
     sp.cot: lambda x: 1 / np.tan(x), sp.sec: lambda x: 1 / np.cos(x), sp.csc: lambda x: 1 / np.sin(x),
     sp.asin: np.arcsin, sp.acos: np.arccos, sp.atan: np.arctan,
+    sp.acot: lambda x: np.arctan(1 / x), sp.asec: lambda x: np.arccos(1 / x),
+    sp.acsc: lambda x: np.arcsin(1 / x), sp.asinh: np.arcsinh, sp.acosh: np.arccosh,
+    sp.atanh: np.arctanh,
     sp.sinh: np.sinh, sp.cosh: np.cosh, sp.tanh: np.tanh,
     sp.exp: np.exp, sp.log: np.log, sp.Abs: np.abs, sp.sign: np.sign,
     sp.floor: np.floor, sp.ceiling: np.ceil,

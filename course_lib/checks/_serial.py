@@ -8,23 +8,36 @@ a file makes :func:`load_answer` raise :class:`ValueError`.
 Tags: ``none``, ``ellipsis``, ``bool``, ``int``, ``float``, ``complex``, ``str``, ``list``,
 ``tuple``, ``set``, ``dict``, ``ndarray``, ``matrix``, ``sym``, ``num`` (sympy Integer, Rational,
 Float), ``const`` (pi, E, I, oo, zoo, nan), ``op`` (Add, Mul, Pow, a whitelisted function),
-``ufunc`` (an undefined function such as ``theta1(t)``), ``unsupported`` (a value that could not
-be written: its type name only), ``error`` (evaluating the answer raised: exception type and
-message).
+``ufunc`` (an undefined function such as ``theta1(t)``), ``sarray`` (a sympy N-dim Array),
+``fset`` (a sympy FiniteSet, as ``sp.solveset`` returns), ``unsupported`` (a value that could not
+be written: its type name, and for the student what to give instead), ``error`` (evaluating the
+answer raised: exception type and message).
+
+**One path for an answer.** The check cell does not score the live object: it scores
+:func:`recorded`, the answer after the same trip through the file that the grader's scorer
+makes (encode, JSON text, decode). So whatever the notebook accepts the gradebook accepts, and
+whatever cannot make the trip (a function, an unevaluated derivative, an equation) is refused
+in the notebook with the grader's message. Forms with one obvious meaning are written in it:
+``np.matrix`` as an array, ``sp.Tuple`` as a tuple, ``sp.Poly`` as its expression, ``sp.Subs``
+evaluated, a generator as a list.
 """
 from __future__ import annotations
 
+import decimal
+import fractions
+import itertools
 import json
 import math
 import os
 import re
+import types
 from pathlib import Path
 
 import numpy as np
 import sympy as sp
 
-__all__ = ["encode", "decode", "dump_answer", "load_answer", "Unsupported", "AnswerError",
-           "FORMAT", "MAX_FILE_BYTES"]
+__all__ = ["encode", "decode", "dump_answer", "load_answer", "recorded", "answer_text",
+           "Unsupported", "AnswerError", "FORMAT", "MAX_FILE_BYTES"]
 
 FORMAT = "robocourse-answer"
 VERSION = 1
@@ -33,14 +46,19 @@ MAX_NODES = 500_000
 MAX_DEPTH = 200
 MAX_STR = 100_000
 MAX_INT_DIGITS = 400
-_NAME_RE = re.compile(r"^[^\W\d]\w{0,63}$", re.UNICODE)
+#: symbol names: letters, digits, ``_``, and the LaTeX marks students use (``\\theta_{1}``, ``\\dot{q}``,
+#: ``q'``); never code (no spaces, brackets or operators). Names are only ever compared as text.
+_NAME_RE = re.compile(r"^(?![\d])[\w\\{}^'′]{1,100}$", re.UNICODE)
+MAX_ITEMS = 100_000
 
 #: sympy node types that may appear in an answer file, by name
 _OPS = {
     "Add": sp.Add, "Mul": sp.Mul, "Pow": sp.Pow,
     "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "cot": sp.cot, "sec": sp.sec, "csc": sp.csc,
     "asin": sp.asin, "acos": sp.acos, "atan": sp.atan, "atan2": sp.atan2, "acot": sp.acot,
+    "asec": sp.asec, "acsc": sp.acsc,
     "sinh": sp.sinh, "cosh": sp.cosh, "tanh": sp.tanh,
+    "asinh": sp.asinh, "acosh": sp.acosh, "atanh": sp.atanh,
     "exp": sp.exp, "log": sp.log, "Abs": sp.Abs, "sign": sp.sign,
     "re": sp.re, "im": sp.im, "conjugate": sp.conjugate,
     "Max": sp.Max, "Min": sp.Min, "floor": sp.floor, "ceiling": sp.ceiling,
@@ -51,16 +69,20 @@ _CONST_NAMES = {id(v): k for k, v in _CONSTS.items()}
 
 
 class Unsupported:
-    """Stands for an answer value that could not be written to a file (e.g. a function)."""
+    """Stands for an answer value that could not be written to a file (e.g. a function).
 
-    def __init__(self, type_name):
+    ``hint`` is what the student is told: what the value is, and what to give instead."""
+
+    def __init__(self, type_name, hint=""):
         self.type_name = str(type_name)[:200]
+        self.hint = str(hint or "")[:500]
 
     def __repr__(self):
         return f"<unsupported answer of type {self.type_name}>"
 
     def __eq__(self, other):
-        return isinstance(other, Unsupported) and other.type_name == self.type_name
+        return (isinstance(other, Unsupported) and other.type_name == self.type_name
+                and other.hint == self.hint)
 
 
 class AnswerError:
@@ -86,17 +108,48 @@ def _float(x):
     return {"t": "float", "v": "nan" if math.isnan(x) else ("inf" if x > 0 else "-inf")}
 
 
+class _Refuse(Exception):
+    """Raised inside the encoder: the answer holds something that cannot be scored."""
+
+    def __init__(self, type_name, hint):
+        super().__init__(hint)
+        self.type_name, self.hint = type_name, hint
+
+
+#: unevaluated sympy objects: what they are called for the student
+_UNEVALUATED = {"Derivative": "an unevaluated derivative (sp.Derivative): call .doit() on it, "
+                              "or differentiate with .diff() or .jacobian()",
+                "Integral": "an unevaluated integral (sp.Integral): call .doit() on it",
+                "Limit": "an unevaluated limit (sp.Limit): call .doit() on it",
+                "Sum": "an unevaluated sum (sp.Sum): call .doit() on it",
+                "Product": "an unevaluated product (sp.Product): call .doit() on it"}
+
+
 def encode(obj, _depth=0):
-    """Encode an answer as a JSON-compatible tree (see the module docstring)."""
+    """Encode an answer as a JSON-compatible tree (see the module docstring).
+
+    Never raises: a value that cannot be written becomes an ``unsupported`` node that says what
+    it is and what to give instead.
+    """
+    try:
+        return _encode(obj, _depth)
+    except _Refuse as r:
+        return {"t": "unsupported", "type": r.type_name, "hint": r.hint}
+    except RecursionError:
+        return {"t": "unsupported", "type": "too deeply nested",
+                "hint": "nested too deeply to be read"}
+
+
+def _encode(obj, _depth=0):
     if _depth > MAX_DEPTH:
-        return {"t": "unsupported", "type": "too deeply nested"}
+        raise _Refuse("too deeply nested", "nested too deeply to be read")
     d = _depth + 1
     if obj is None:
         return {"t": "none"}
     if obj is Ellipsis:
         return {"t": "ellipsis"}
-    if isinstance(obj, (Unsupported,)):
-        return {"t": "unsupported", "type": obj.type_name}
+    if isinstance(obj, Unsupported):
+        return {"t": "unsupported", "type": obj.type_name, "hint": obj.hint}
     if isinstance(obj, AnswerError):
         return {"t": "error", "type": obj.type_name, "message": obj.message}
     if isinstance(obj, (bool, np.bool_)):
@@ -104,7 +157,9 @@ def encode(obj, _depth=0):
     if isinstance(obj, (int, np.integer)):
         s = str(int(obj))
         if len(s) > MAX_INT_DIGITS:
-            return _float(float(obj)) if abs(int(obj)) < 10 ** 308 else {"t": "unsupported", "type": "huge int"}
+            if abs(int(obj)) < 10 ** 308:
+                return _float(float(obj))
+            raise _Refuse("huge int", "a number far too large to be an answer")
         return {"t": "int", "v": s}
     if isinstance(obj, (float, np.floating)):
         return _float(obj)
@@ -113,41 +168,75 @@ def encode(obj, _depth=0):
     if isinstance(obj, str):
         return {"t": "str", "v": obj[:MAX_STR]}
     if isinstance(obj, np.ndarray):
+        if isinstance(obj, np.matrix) or type(obj) is not np.ndarray:
+            obj = np.asarray(obj)          # np.matrix keeps its shape (2×1 stays 2×1)
+        if obj.size > MAX_ITEMS:
+            raise _Refuse("huge array", f"an array of {obj.size} entries, far too many")
         if obj.dtype.kind in "biuf":
             kind = {"b": "bool", "i": "int", "u": "int", "f": "float"}[obj.dtype.kind]
-            flat = [encode(x.item() if kind != "float" else float(x), d)
+            flat = [_encode(x.item() if kind != "float" else float(x), d)
                     for x in obj.reshape(-1)]
             return {"t": "ndarray", "shape": list(obj.shape), "kind": kind, "v": flat}
         if obj.dtype.kind == "c" or obj.dtype == object:
             return {"t": "ndarray", "shape": list(obj.shape), "kind": "object",
-                    "v": [encode(x, d) for x in obj.reshape(-1).tolist()]}
-        return {"t": "unsupported", "type": f"ndarray[{obj.dtype}]"}
+                    "v": [_encode(x, d) for x in obj.reshape(-1).tolist()]}
+        raise _Refuse(f"ndarray[{obj.dtype}]", f"an array of {obj.dtype} values, not numbers")
     if isinstance(obj, sp.MatrixBase):
+        if obj.rows * obj.cols > MAX_ITEMS:
+            raise _Refuse("huge matrix", "a matrix with far too many entries")
         return {"t": "matrix", "rows": int(obj.rows), "cols": int(obj.cols),
-                "v": [encode(x, d) for x in list(obj)]}
+                "v": [_encode(x, d) for x in list(obj)]}
+    if isinstance(obj, sp.NDimArray):
+        shape = [int(s) for s in obj.shape]
+        if math.prod(shape) > MAX_ITEMS:
+            raise _Refuse("huge array", "an array with far too many entries")
+        flat = [obj[()]] if not shape else list(sp.flatten(obj.tolist())) if len(shape) > 1 \
+            else list(obj.tolist())
+        return {"t": "sarray", "shape": shape, "v": [_encode(x, d) for x in flat]}
     if isinstance(obj, sp.Basic):
         return _encode_sympy(obj, d)
     if isinstance(obj, (list, tuple)):
-        return {"t": "list" if isinstance(obj, list) else "tuple", "v": [encode(x, d) for x in obj]}
+        if len(obj) > MAX_ITEMS:
+            raise _Refuse("huge list", f"a list of {len(obj)} items, far too many")
+        return {"t": "list" if isinstance(obj, list) else "tuple", "v": [_encode(x, d) for x in obj]}
     if isinstance(obj, (set, frozenset)):
-        items = [encode(x, d) for x in obj]
+        items = [_encode(x, d) for x in obj]
         items.sort(key=lambda e: json.dumps(e, sort_keys=True))
         return {"t": "set", "v": items}
     if isinstance(obj, dict):
-        return {"t": "dict", "v": [[encode(k, d), encode(v, d)] for k, v in obj.items()]}
+        return {"t": "dict", "v": [[_encode(k, d), _encode(v, d)] for k, v in obj.items()]}
     if isinstance(obj, np.generic):
-        return encode(obj.item(), d)
-    return {"t": "unsupported", "type": type(obj).__name__}
+        return _encode(obj.item(), d)
+    if isinstance(obj, (range, type({}.values()), type({}.keys()), map, filter, zip,
+                        types.GeneratorType)):
+        items = list(itertools.islice(obj, MAX_ITEMS + 1))
+        if len(items) > MAX_ITEMS:
+            raise _Refuse("huge list", "far too many values")
+        return {"t": "list", "v": [_encode(x, d) for x in items]}
+    if isinstance(obj, (fractions.Fraction, decimal.Decimal)):
+        return _float(float(obj))
+    name = type(obj).__name__
+    if callable(obj):
+        raise _Refuse(name, "a function: call it and give the value it returns")
+    if hasattr(obj, "__array__") and not isinstance(obj, type):
+        try:
+            return _encode(np.asarray(obj), d)     # e.g. a pandas object or a memoryview
+        except _Refuse:
+            raise
+        except Exception:  # noqa: BLE001
+            pass
+    raise _Refuse(name, f"a {name[:60]} object, which this check cannot read")
 
 
 def _encode_sympy(e, d):
     if d > MAX_DEPTH:
-        return {"t": "unsupported", "type": "too deeply nested"}
+        raise _Refuse("too deeply nested", "nested too deeply to be read")
     if isinstance(e, sp.Symbol):
         return {"t": "sym", "name": e.name}
     if isinstance(e, sp.Integer):
-        return encode(int(e), d) | {"t": "num", "k": "int"} if len(str(int(e))) <= MAX_INT_DIGITS \
-            else _float(float(e))
+        if len(str(int(e))) <= MAX_INT_DIGITS:
+            return {"t": "num", "k": "int", "v": str(int(e))}
+        return _float(float(e))
     if isinstance(e, sp.Rational):
         return {"t": "num", "k": "rat", "p": str(e.p), "q": str(e.q)}
     if isinstance(e, sp.Float):
@@ -158,20 +247,54 @@ def _encode_sympy(e, d):
             return {"t": "const", "v": name}
     if isinstance(e, sp.logic.boolalg.BooleanAtom):
         return {"t": "bool", "v": bool(e)}
+    if isinstance(e, sp.Tuple):
+        return {"t": "tuple", "v": [_encode_sympy(a, d + 1) for a in e.args]}
+    if isinstance(e, sp.FiniteSet):
+        if len(e.args) > MAX_ITEMS:
+            raise _Refuse("huge set", "a set with far too many values")
+        items = [_encode_sympy(a, d + 1) for a in e.args]
+        items.sort(key=lambda x: json.dumps(x, sort_keys=True))
+        return {"t": "fset", "v": items}
+    if isinstance(e, sp.Set):
+        kind = "an empty set" if e is sp.S.EmptySet else f"the infinite set {str(e)[:80]}"
+        raise _Refuse(f"sympy {type(e).__name__}", f"{kind}; give the values in the range the "
+                      "task states, as a list (or a finite set)")
+    if isinstance(e, sp.Poly):
+        return _encode_sympy(e.as_expr(), d)
+    if isinstance(e, sp.Subs):
+        return _encode_sympy(e.doit(), d)
+    if isinstance(e, sp.core.relational.Relational):
+        raise _Refuse(f"sympy {type(e).__name__}", "an equation or inequality (such as sp.Eq): "
+                      "give the expression itself")
+    if isinstance(e, sp.logic.boolalg.Boolean):
+        raise _Refuse(f"sympy {type(e).__name__}", "a logical condition, not a value")
+    if isinstance(e, sp.MatrixExpr):
+        try:
+            explicit = e.as_explicit()
+        except Exception:  # noqa: BLE001
+            raise _Refuse(f"sympy {type(e).__name__}", "a matrix symbol without entries: give "
+                          "a Matrix of entries") from None
+        return _encode(sp.Matrix(explicit), d)
     func = e.func
+    fname = getattr(func, "__name__", "") or type(e).__name__
+    if fname in _UNEVALUATED:
+        raise _Refuse(f"sympy {fname}", _UNEVALUATED[fname])
     if isinstance(func, sp.core.function.UndefinedFunction):
         return {"t": "ufunc", "name": str(func.__name__), "args": [_encode_sympy(a, d + 1) for a in e.args]}
-    name = getattr(func, "__name__", "")
-    if name in _OPS and _OPS[name] is func:
-        return {"t": "op", "op": name, "args": [_encode_sympy(a, d + 1) for a in e.args]}
+    if fname in _OPS and _OPS[fname] is func:
+        return {"t": "op", "op": fname, "args": [_encode_sympy(a, d + 1) for a in e.args]}
     if isinstance(e, sp.Expr) and e.is_number:
         try:
             val = complex(e.evalf())
-            if val.imag == 0:
+            if abs(val.imag) <= 1e-12 * max(1.0, abs(val.real)):
                 return {"t": "num", "k": "float", "v": _float(val.real)["v"]}
         except Exception:  # noqa: BLE001
             pass
-    return {"t": "unsupported", "type": f"sympy {name or type(e).__name__}"}
+    if isinstance(e, sp.Expr):
+        raise _Refuse(f"sympy {fname}", f"an expression using {fname[:40]}, which the checks "
+                      "cannot evaluate: rewrite it with sin, cos, sqrt, atan2, ...")
+    raise _Refuse(f"sympy {fname}", f"a sympy {fname[:40]} object, not a number, expression "
+                  "or Matrix")
 
 
 # ---------------------------------------------------------------------------------- decoding
@@ -307,10 +430,24 @@ def decode(tree, _depth=0, _budget=None):
             _bad("matrix size does not match the data")
         items = [_as_sympy(x) for x in items]
         return sp.ImmutableMatrix(r, c, items).as_mutable()
+    if t == "sarray":
+        shape = tree.get("shape")
+        if (not isinstance(shape, list) or len(shape) > 8
+                or not all(isinstance(s, int) and not isinstance(s, bool) and 0 <= s for s in shape)):
+            _bad("bad shape")
+        items = [_as_sympy(decode(x, d, budget)) for x in _list(tree)]
+        if math.prod(shape) != len(items):
+            _bad("shape does not match the data")
+        if not shape:
+            return sp.Array(items[0])
+        return sp.ImmutableDenseNDimArray(items, tuple(shape))
+    if t == "fset":
+        items = [_as_sympy(decode(x, d, budget)) for x in _list(tree)]
+        return sp.FiniteSet(*items)
     if t in ("sym", "num", "const", "op", "ufunc"):
         return _decode_sympy(tree, d, budget)
     if t == "unsupported":
-        return Unsupported(str(tree.get("type", "?")))
+        return Unsupported(str(tree.get("type", "?")), str(tree.get("hint", "") or ""))
     if t == "error":
         return AnswerError(str(tree.get("type", "?")), str(tree.get("message", "")))
     _bad(f"unknown node type {t[:40]!r}")
@@ -389,26 +526,46 @@ def _decode_sympy(tree, d, budget):
 _PART_RE = re.compile(r"^ex\d{2,3}\.[A-Za-z0-9_]{1,32}$")
 
 
+def answer_text(part_id, answer):
+    """The text of ``part_id``'s answer file for ``answer`` (what :func:`dump_answer` writes)."""
+    if not isinstance(part_id, str) or not _PART_RE.match(part_id):
+        raise ValueError(f"bad part id {part_id!r}")
+    doc = {"format": FORMAT, "version": VERSION, "part": part_id, "answer": encode(answer)}
+    text = json.dumps(doc, sort_keys=True, allow_nan=False)
+    if len(text) > MAX_FILE_BYTES:
+        doc["answer"] = {"t": "unsupported", "type": "answer too large",
+                         "hint": "far too large to be an answer"}
+        text = json.dumps(doc, sort_keys=True, allow_nan=False)
+    return text
+
+
 def dump_answer(part_id, answer, directory):
     """Write ``answer`` to ``directory/<part_id>.json`` (safe JSON, see the module docstring).
 
     Returns the path written. The file is written to a temporary name and renamed, so a reader
     never sees half a file.
     """
-    if not isinstance(part_id, str) or not _PART_RE.match(part_id):
-        raise ValueError(f"bad part id {part_id!r}")
+    text = answer_text(part_id, answer)
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
-    doc = {"format": FORMAT, "version": VERSION, "part": part_id, "answer": encode(answer)}
-    text = json.dumps(doc, sort_keys=True, allow_nan=False)
-    if len(text) > MAX_FILE_BYTES:
-        doc["answer"] = {"t": "unsupported", "type": "answer too large"}
-        text = json.dumps(doc, sort_keys=True, allow_nan=False)
     path = directory / f"{part_id}.json"
     tmp = directory / f".{part_id}.{os.getpid()}.tmp"
     tmp.write_text(text, encoding="utf-8")
     os.replace(tmp, path)
     return path
+
+
+def recorded(part_id, answer):
+    """``answer`` as the grader's scorer will see it: encoded, written as text, read back.
+
+    The check cell scores this, not the live object, so the notebook and the gradebook always
+    give the same verdict and the same message.
+    """
+    text = answer_text(part_id, answer)
+    try:
+        return _read_text(text, "the answer")[1]
+    except ValueError as exc:   # cannot happen for text we wrote; say so rather than crash
+        return Unsupported("unreadable", f"something this check cannot read ({str(exc)[:100]})")
 
 
 def _no_constants(name):
@@ -431,22 +588,48 @@ def load_answer(path, *, with_part=False):
         raise ValueError(f"answer file {path} is too large ({size} bytes)")
     try:
         raw = path.read_bytes().decode("utf-8")
-        doc = json.loads(raw, parse_constant=_no_constants)
-    except (UnicodeDecodeError, json.JSONDecodeError, RecursionError) as exc:
+    except UnicodeDecodeError as exc:
         raise ValueError(f"answer file {path} is not valid JSON: {str(exc)[:200]}") from None
+    part, answer = _read_text(raw, str(path))
+    _remember(path, part, answer)
+    return (part, answer) if with_part else answer
+
+
+def _read_text(raw, where):
+    try:
+        doc = json.loads(raw, parse_constant=_no_constants)
+    except (json.JSONDecodeError, RecursionError) as exc:
+        raise ValueError(f"answer file {where} is not valid JSON: {str(exc)[:200]}") from None
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
-        raise ValueError(f"{path} is not a robocourse answer file")
+        raise ValueError(f"{where} is not a robocourse answer file")
     if doc.get("version") != VERSION:
-        raise ValueError(f"{path}: unsupported answer file version {doc.get('version')!r}")
+        raise ValueError(f"{where}: unsupported answer file version {doc.get('version')!r}")
     part = doc.get("part")
     if not isinstance(part, str) or not _PART_RE.match(part):
-        raise ValueError(f"{path}: bad part id")
+        raise ValueError(f"{where}: bad part id")
     try:
         answer = decode(doc.get("answer"))
     except RecursionError:
-        raise ValueError(f"{path}: answer nested too deeply") from None
+        raise ValueError(f"{where}: answer nested too deeply") from None
     except ValueError as exc:
-        raise ValueError(f"{path}: {exc}") from None
+        raise ValueError(f"{where}: {exc}") from None
     except Exception as exc:  # noqa: BLE001 - anything sympy/numpy raises on odd input
-        raise ValueError(f"{path}: malformed answer ({type(exc).__name__})") from None
-    return (part, answer) if with_part else answer
+        raise ValueError(f"{where}: malformed answer ({type(exc).__name__})") from None
+    return part, answer
+
+
+#: the answer file read last (its folder holds the submission's other answers): lets
+#: :func:`course_lib.checks.score` add a knock-on note when an earlier part it builds on is wrong
+_LAST_LOADED = {"part": None, "folder": None, "answer": None}
+
+
+def _remember(path, part, answer):
+    _LAST_LOADED.update(part=part, folder=str(Path(path).parent), answer=answer)
+
+
+def loaded_folder(part_id, answer):
+    """The folder of the answer file just loaded for ``part_id`` if ``answer`` is that file's
+    answer (the same object), else None."""
+    if _LAST_LOADED["part"] == part_id and _LAST_LOADED["answer"] is answer:
+        return _LAST_LOADED["folder"]
+    return None
