@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import sympy as sp
 
-from ._serial import AnswerError, Unsupported, dump_answer
+from ._serial import AnswerError, Unsupported, dump_answer, load_answer, loaded_folder, recorded
 
 __all__ = ["Part", "CheckResult", "PARTS", "register", "parts_for", "score", "check",
            "NOT_ATTEMPTED", "is_blank", "progress", "Progress", "LAST_RESULTS"]
@@ -35,6 +35,7 @@ class Part:
     build: object = field(repr=False, default=None)
     hidden: bool = False
     answer: str = ""          #: what to give, e.g. "sympy Matrix 6×3 in theta1..3, a1..a3"
+    uses: tuple = ()          #: earlier parts whose answer this part builds on (knock-on notes)
     _checker: object = field(repr=False, default=None)
 
     @property
@@ -48,6 +49,8 @@ class Part:
 
 
 PARTS: dict = {}
+#: part id -> the earlier parts it builds on (filled in by the exercise definitions)
+USES: dict = {}
 #: the latest result of each check run in this session (for :func:`progress`)
 LAST_RESULTS: dict = {}
 
@@ -128,17 +131,73 @@ def _fmt_pts(x):
 
 
 def is_blank(answer):
-    """True for the student-notebook placeholders: None, ``...``, the placeholder text, or
-    a name that was never defined."""
+    """True for the student-notebook placeholders: None, ``...``, the placeholder text, or a
+    list or dict with nothing but those in it. (A name that is not defined is not blank: the
+    cell that should define it was not run, or stopped with an error.)"""
     if answer is None or answer is Ellipsis:
         return True
     if isinstance(answer, str) and (not answer.strip() or PLACEHOLDER.lower() in answer.lower()):
         return True
-    if isinstance(answer, AnswerError) and answer.type_name in ("NameError", "UnboundLocalError"):
+    if isinstance(answer, (list, tuple)) and answer and all(is_blank(x) for x in answer):
         return True
-    if isinstance(answer, (list, tuple)) and answer and all(x is None or x is Ellipsis for x in answer):
+    if isinstance(answer, dict) and answer and all(is_blank(x) for x in answer.values()):
         return True
     return False
+
+
+def _undefined_name(err):
+    """The name in a NameError's message ("name 'J' is not defined"), or None."""
+    import re
+    if err.type_name not in ("NameError", "UnboundLocalError"):
+        return None
+    m = re.search(r"'([^']{1,60})'", err.message)
+    return m.group(1) if m else ""
+
+
+#: (folder, part) -> status of that part's recorded answer, for knock-on notes in the grader
+_SIBLING_STATUS: dict = {}
+
+
+def _earlier_status(part, answer, earlier):
+    """Status of each part ``part`` builds on: from ``earlier`` (the check cell passes this
+    session's results) or, in the grader, from the submission's other answer files."""
+    uses = _uses(part)
+    if not uses:
+        return {}
+    if earlier is not None:
+        return {q: earlier[q] for q in uses if q in earlier}
+    folder = loaded_folder(part.id, answer)
+    if folder is None:
+        return {}
+    import os
+    out = {}
+    for q in uses:
+        f = os.path.join(folder, f"{q}.json")
+        try:
+            st = os.stat(f)
+        except OSError:
+            continue
+        key = (folder, q, st.st_mtime_ns, st.st_size)
+        if key not in _SIBLING_STATUS:
+            try:
+                _SIBLING_STATUS[key] = score(q, load_answer(f), earlier={}).status
+            except ValueError:
+                _SIBLING_STATUS[key] = "unreadable"
+        out[q] = _SIBLING_STATUS[key]
+    return out
+
+
+def _uses(part):
+    return tuple(q for q in (part.uses or USES.get(part.id, ())) if q in PARTS)
+
+
+def _knock_on(part, statuses):
+    wrong = [q for q in _uses(part) if statuses.get(q) == "fail"]
+    if not wrong:
+        return []
+    names = " and ".join(f"({q.split('.')[1]})" for q in wrong)
+    return [f"Note: your answer to part {names} is not right yet, and this part builds on it; "
+            "fix that part first, then run this check again."]
 
 
 def _plain_float(x):
@@ -148,10 +207,13 @@ def _plain_float(x):
     return float(round(x, 6))
 
 
-def score(part_id, answer):
+def score(part_id, answer, earlier=None):
     """Score ``answer`` for part ``part_id``; never raises.
 
     Returns a :class:`CheckResult` whose ``points`` is a plain float in [0, max_points].
+    ``earlier`` (part id -> status) gives the results of the parts this one builds on, for a
+    knock-on note when one of them is wrong; without it, an answer just read by
+    :func:`load_answer` finds them in the answer files beside its own.
 
     >>> r = score("ex05.c", [0.0, 3.141592653589793])
     >>> r.status, r.points, type(r.points).__name__
@@ -170,15 +232,24 @@ def score(part_id, answer):
     try:
         if is_blank(answer):
             return CheckResult(points=0.0, status="not_attempted", message=NOT_ATTEMPTED, **base)
+        expects = part.answer or "a number, list, numpy array or sympy object"
         if isinstance(answer, AnswerError):
+            name = _undefined_name(answer)
+            if name is not None:
+                what = f"`{name}`" if name else "Your answer"
+                return CheckResult(points=0.0, status="fail", message=(
+                    f"{what} is not defined: run the cell that computes it first. If that cell "
+                    "stopped with an error, fix it and run it again."), mistakes=[], **base)
+            detail = answer.message.strip()
             return CheckResult(points=0.0, status="fail", message=(
-                f"Computing your answer raised {answer.type_name}: {answer.message}. Fix the cells "
-                "above and run them again."), mistakes=["answer raised an error"], **base)
+                "Your answer could not be computed"
+                + (f" (the check cell's expression stopped with: {detail[:200]})" if detail else "")
+                + ". Fix the cells above and run them again."), mistakes=[], **base)
         if isinstance(answer, Unsupported):
+            what = answer.hint or "something this part cannot check"
             return CheckResult(points=0.0, status="fail", message=(
-                f"Your answer (of type {answer.type_name}) is not something this part can check: "
-                f"give {part.answer or 'a number, list, numpy array or sympy object'}."),
-                mistakes=["unreadable answer"], **base)
+                f"Your answer is {what}.\nThis part expects {expects}."),
+                mistakes=[], **base)
         with np.errstate(all="ignore"):
             outcome = part.checker().grade(answer)
         frac = min(1.0, max(0.0, float(outcome.fraction)))
@@ -188,23 +259,25 @@ def score(part_id, answer):
             frac = 0.0
         points = _plain_float(maxp * frac)
         status = "pass" if outcome.passed else "fail"
-        tags = [str(t) for t in outcome.mistakes]
+        tags = [str(t) for t in outcome.mistakes if str(t) != "wrong value"]
+        notes = [] if outcome.passed else _knock_on(part, _earlier_status(part, answer, earlier))
         if part.hidden:
-            message = ("Hidden check passed." if outcome.passed else
-                       "Hidden check: not correct yet (only the result is shown).")
+            message = "\n".join(["Hidden check passed." if outcome.passed else
+                                  "Hidden check: not correct yet (only the result is shown)."]
+                                 + notes)
         else:
             lines = list(outcome.lines)
             if not outcome.passed and points > 0:
                 lines.append(f"Partial credit: {_fmt_pts(points)} of {_fmt_pts(maxp)} points.")
             if not outcome.passed and part.answer:
                 lines.append(f"This part expects {part.answer}.")
-            message = "\n".join(lines)
+            message = "\n".join(lines + notes)
         return CheckResult(points=points, status=status, message=message, mistakes=tags, **base)
     except Exception as exc:  # noqa: BLE001 - a check never shows a traceback
         return CheckResult(points=0.0, status="fail", message=(
-            f"This answer could not be checked ({type(exc).__name__}). Check that it is "
+            "This answer could not be read as what this part asks for.\nThis part expects "
             f"{part.answer or 'a number, list, numpy array or sympy object'}."),
-            mistakes=["unreadable answer"], **base)
+            mistakes=[], **base)
 
 
 def _evaluate(answer_or_thunk):
@@ -245,14 +318,21 @@ def check(part_id, answer_or_thunk):
     :func:`dump_answer`); if ``ROBOCOURSE_CHECKS_RAISE=1`` (set by the pytest plugin under
     nbval), a result that is not a pass raises ``AssertionError`` so the cell fails.
     """
+    # one path for an answer: score what the grader will read back from the answer file
     answer = _evaluate(answer_or_thunk)
+    try:
+        answer = recorded(part_id, answer)
+    except ValueError:          # a bad part id: score() says so
+        pass
     directory = os.environ.get("ROBOCOURSE_ANSWERS_DIR")
     if directory:
         try:
-            dump_answer(part_id, None if is_blank(answer) else answer, directory)
+            dump_answer(part_id, answer, directory)
         except Exception as exc:  # noqa: BLE001
             print(f"(could not save the answer for grading: {type(exc).__name__})")
-    result = score(part_id, answer)
+    part = PARTS.get(part_id) if isinstance(part_id, str) else None
+    earlier = {q: LAST_RESULTS[q].status for q in _uses(part) if q in LAST_RESULTS} if part else None
+    result = score(part_id, answer, earlier=earlier)
     LAST_RESULTS[result.part] = result
     if _in_kernel():
         from IPython.display import display

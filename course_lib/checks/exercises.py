@@ -20,6 +20,7 @@ import sympy as sp
 
 from ._compare import (ROW_NAMES_6, ChoiceCheck, LabelsCheck, MatrixCheck, Mistake,
                        NullVectorCheck, SetCheck, TableCheck)
+from ._core import USES as _core_uses
 from ._core import Part, register
 from ._ref import S, chain, numeric, rotz, schilling
 
@@ -217,9 +218,9 @@ _part("ex02.a", 3, "DH table", lambda: MatrixCheck(
     blocks=[(f"row {i + 1}", (i, slice(None)), 1) for i in range(3)],
     mistakes=[Mistake("degrees for radians", "Your twist angles α are in degrees; give them in "
                       "radians (±π/2).", _dh_alpha_deg()),
-              Mistake("alpha signs swapped", "The signs of α1 and α2 are swapped: with α1 = +π/2 "
-                      "the third row of A1 would be [0, 1, 0, 0], but the given A1 has "
-                      "[0, -1, 0, 0].", _dh_alpha_swapped()),
+              Mistake("alpha signs swapped", "The signs of α1 and α2 are swapped: build A1 from "
+                      "your first row and compare its third row with the A1 given in the task.",
+                      _dh_alpha_swapped()),
               Mistake("prismatic variable in the θ column", "Joint 3 is prismatic: its variable "
                       "d3 goes in the d column and its θ is a constant (0).", _dh_prismatic_theta())],
     rtol=1e-4, atol=1e-4, what="DH table", periodic_cols=(0, 3)),
@@ -240,9 +241,10 @@ def _T03_misprint():
 _part("ex02.b", 3, "forward kinematics 0T3", lambda: MatrixCheck(
     _T03(), RRP_RANGES, joint_vars=("theta1", "theta2", "d3"),
     blocks=[("rotation", (slice(0, 3), slice(0, 3)), 2), ("position", (slice(0, 3), 3), 1)],
-    mistakes=[Mistake("chapter's misprinted entry", "Entry (3, 1) is the chapter's misprint "
-                      "S θ2: the correct entry is -S θ2 (as printed, the rotation part is not "
-                      "orthogonal; see the errata).", _T03_misprint())],
+    mistakes=[Mistake("chapter's misprinted entry", "Row 3, column 1 has the sign of the "
+                      "chapter's misprint: as printed there, the rotation part is not orthogonal "
+                      "(see the errata). Multiply the link transforms again for that entry.",
+                      _T03_misprint())],
     what="transform"),
     answer="a 4×4 sympy Matrix in theta1, theta2, d3")
 
@@ -481,7 +483,7 @@ _part("ex05.b", 2, "det J", lambda: MatrixCheck(
 
 _part("ex05.c", 1, "singular values of θ2", lambda: SetCheck(
     [0.0, math.pi], periodic=2 * math.pi, what="singular values of θ2"),
-    answer="a list of the values of θ2 in (-π, π], in radians")
+    answer="a list of the values of θ2 in (-π, π], in radians, each to within 0.002 rad")
 
 
 def _ex05_rates(kind="inv", q_in_degrees=False):
@@ -534,9 +536,9 @@ _part("ex06.b", 3, "J11", lambda: MatrixCheck(
 
 _part("ex06.c", 2, "det J11", lambda: MatrixCheck(
     _J11().det(), EL_RANGES,
-    mistakes=[Mistake("chapter's sign of det J11", "Your determinant has the sign printed in the "
-                      "chapter's eq. (3.34); with these DH rows det J11 = -a2 a3 S3 (a2 C2 + "
-                      "a3 C23) (see the errata). The singular set is the same.",
+    mistakes=[Mistake("chapter's sign of det J11", "Your determinant has the overall sign "
+                      "printed in the chapter's eq. (3.34), which does not hold for these DH rows "
+                      "(see the errata); the singular set is the same.",
                       -_J11().det())], what="determinant"),
     answer="a sympy expression in theta1..3, a2, a3")
 
@@ -566,8 +568,12 @@ def _classify(q, tol=1e-9):
 _part("ex06.d", 2, "boundary or interior?", lambda: LabelsCheck(
     {k: _classify(q) for k, q in ex06_configs().items()},
     synonyms={"not singular": "none", "nonsingular": "none", "non singular": "none",
-              "regular": "none", "no": "none", "workspace boundary": "boundary",
-              "workspace interior": "interior"}, what="configuration"),
+              "regular": "none", "no": "none", "neither": "none", "no singularity": "none",
+              "not a singularity": "none", "none (not singular)": "none",
+              "workspace boundary": "boundary", "boundary singularity": "boundary",
+              "boundary singular": "boundary", "workspace interior": "interior",
+              "interior singularity": "interior", "interior singular": "interior"},
+    what="configuration"),
     answer="a dict {'A': label, ...} with labels 'boundary', 'interior' or 'none'")
 
 
@@ -596,7 +602,7 @@ _part("ex07.b", 2, "det J22", lambda: MatrixCheck(
 
 _part("ex07.c", 1, "wrist-singular values of θ5", lambda: SetCheck(
     [0.0, math.pi], periodic=2 * math.pi, what="singular values of θ5"),
-    answer="a list of θ5 values in (-π, π], radians")
+    answer="a list of θ5 values in (-π, π], radians, each to within 0.002 rad")
 
 
 def _ex07_vals(q_deg):
@@ -689,8 +695,9 @@ _part("ex08.d", 2, "damped least squares near the singularity", lambda: MatrixCh
     _ex08_dls(), vector=True, row_names=["θ̇1", "θ̇2"], rtol=2e-3, atol=1e-6,
     mistakes=[Mistake("λ for λ²", "The damped solution is (JᵀJ + λ² I)⁻¹ Jᵀ v; you added λ I.",
                       _ex08_dls("lam")),
-              Mistake("no damping", "That is the undamped J⁻¹ v, which is what blows up near "
-                      "the singularity.", _ex08_dls("none"))]),
+              Mistake("no damping", "That is the undamped solution J⁻¹ v; this part asks for "
+                      "the damped least-squares rates, with the damping λ given.",
+                      _ex08_dls("none"))]),
     answer="a 2-vector [θ̇1, θ̇2] in rad/s")
 
 
@@ -710,7 +717,8 @@ _part("ex09.a", 3, "planar 3R with an axis into the page", lambda: MatrixCheck(
     _J_flip(), R3, row_names=PLANAR_NAMES, col_names=["θ1", "θ2", "θ3"],
     blocks=[("linear", slice(0, 2), 2), ("angular", slice(2, 3), 1)],
     mistakes=[Mistake("t_i sign (axis into the page)", "Joints 2 and 3 turn about axes that point "
-                      "into the page (z1 = z2 = -z0), so t2 = t3 = -1 in the ω_z row.",
+                      "into the page (z1 = z2 = -z0): your ω_z row treats them as pointing out "
+                      "of it.",
                       _J_flip(True), rows=slice(2, 3))], what="Jacobian"),
     answer="a 3×3 sympy Matrix, rows [v_x, v_y, ω_z]")
 
@@ -738,3 +746,21 @@ _part("ex09.c", 2, "position Jacobian of the RRP arm", lambda: MatrixCheck(
     mistakes=[Mistake("angular rows instead of linear", "These are the angular rows [ω_x, ω_y, "
                       "ω_z]; the position Jacobian keeps the linear rows.", _ex09_c(slice(3, 6)))]),
     answer="a 3×3 array of numbers, rows [v_x, v_y, v_z]")
+
+
+#: which earlier parts each part builds on (the task says to reuse them): when one of those is
+#: wrong and this part is wrong too, the feedback says so (a knock-on note)
+USES = {
+    "ex01.b": ("ex01.a",), "ex01.c": ("ex01.b",), "ex01.d": ("ex01.c",),
+    "ex02.b": ("ex02.a",), "ex02.c": ("ex02.b",), "ex02.d": ("ex02.c",),
+    "ex03.b": ("ex03.a",), "ex03.c": ("ex03.b",),
+    "ex04.b": ("ex04.a",),
+    "ex05.b": ("ex05.a",), "ex05.c": ("ex05.b",), "ex05.d": ("ex05.a",), "ex05.e": ("ex05.a",),
+    "ex06.b": ("ex06.a",), "ex06.c": ("ex06.b",),
+    "ex07.b": ("ex07.a",), "ex07.c": ("ex07.b",), "ex07.e": ("ex07.a",),
+    "ex08.b": ("ex08.a",), "ex08.c": ("ex08.b",), "ex08.d": ("ex08.a",), "ex08.e": ("ex08.b",),
+    "ex09.d": ("ex09.b",),
+}
+
+
+_core_uses.update(USES)
