@@ -121,6 +121,11 @@ def execute(path: Path, timeout: int) -> float:
     t0 = time.perf_counter()
     client.execute()
     elapsed = time.perf_counter() - t0
+    for i, cell in enumerate(nb.cells):  # e.g. a figure that fails to render after its cell ran
+        errors = [o for o in cell.get("outputs", []) if o.get("output_type") == "error"]
+        if errors and "NBVAL_RAISES_EXCEPTION" not in cell.source:
+            raise RuntimeError(f"cell {i} stored an error output: {errors[0].get('ename')}: "
+                               f"{errors[0].get('evalue', '').strip()[:300]}")
     for cell in nb.cells:  # nothing that varies between runs in metadata
         cell.metadata.pop("execution", None)
         if cell.cell_type == "code":

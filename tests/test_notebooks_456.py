@@ -128,14 +128,93 @@ def test_example_3_4_determinant_and_classification(nbs):
     tex = latex_outputs(cell_with(nb, "det_rr, factors_rr = cl.det_factors(J_rr)"))
     assert tex and cl.tex(det) in tex[0]
     text = stdout(cell_with(nb, "rr_class = {}"))
-    for line in text.splitlines():
+    poses = {"stretched": [20.0, 0.0], "folded": [120.0, 180.0], "regular": [-70.0, 90.0]}
+    lines = text.splitlines()
+    assert len(lines) == 6, text
+    for line in lines:
         name = "a1 = a2 = 0.5 m" if line.startswith("a1 = a2") else "a1 = 0.5 m, a2 = 0.3 m"
         arm = cl.robots.planar_rr(0.5, 0.5) if name.startswith("a1 = a2") else cl.robots.planar_rr(0.5, 0.3)
-        t2 = {"stretched": 0.0, "folded": 180.0, "regular": 90.0}[line[25:].split()[0]]
+        q = np.radians(poses[line[25:].split()[0]])
         got = line.rsplit("-> ", 1)[1]
-        assert got == str(cl.classify_singularity(arm, np.radians([20.0, t2])))
+        expected = cl.classify_singularity(arm, q)
+        assert got == (expected or "not singular")
+        dist = float(re.search(r"tool (\d\.\d+) m from the base", line).group(1))
+        assert dist == pytest.approx(np.linalg.norm(arm.fkine(q)[:2, 3]), abs=6e-4)
     # errata 6: the folded pose with equal links is interior
     assert "folded (theta2 = 180 deg)   tool 0.000 m from the base -> interior" in text
+    assert "None" not in text, "a regular pose is 'not singular', not None (the legend of Figure 3.4)"
+    # the three poses of the redrawn Figure 3.4 each have their own theta1: none hides another
+    theta1s = re.findall(r"np\.radians\(\[(-?\d+\.\d+), ", cell_with(nb, "rr_class = {}").source)
+    assert len(theta1s) == 3 and len(set(theta1s)) == 3, theta1s
+
+
+def test_svd_table_reads_det_and_manipulability(nbs):
+    text = stdout(cell_with(nbs["04"], "def svd_report(J):"))
+    rows = [ln.split() for ln in text.splitlines()[1:]]
+    assert len(rows) == 3
+    rr = cl.robots.planar_rr(0.5, 0.5)
+    kappas = []
+    for r in rows:
+        t2 = float(r[0])
+        J = cl.reduce(rr.jacobian(np.radians([-t2 / 2, t2])), "xy")
+        s = np.linalg.svd(J, compute_uv=False)
+        s1, s2, prod, det, kappa = (float(v) for v in r[1:6])
+        np.testing.assert_allclose([s1, s2], s, atol=6e-5)
+        assert prod == pytest.approx(cl.manipulability(J), abs=6e-6)
+        assert det == pytest.approx(abs(np.linalg.det(J)), abs=6e-6) and prod == pytest.approx(det, abs=1e-5)
+        assert kappa == pytest.approx(s[0] / s[1], abs=6e-3)
+        kappas.append(kappa)
+    assert kappas == sorted(kappas), "the condition number grows toward the singularity"
+
+
+def test_unit_warning_numbers_change_with_units(nbs):
+    text = stdout(cell_with(nbs["04"], "J32_mm = np.diag("))
+    kappas = [float(v) for v in re.findall(r"kappa = (\d+\.\d+)", text)]
+    assert len(kappas) == 2 and kappas[1] > 50 * kappas[0]
+    J = cl.reduce(cl.robots.planar_3r(0.5, 0.5, 0.1).jacobian(np.radians([0.0, 116.6, 0.0])), "planar")
+    assert kappas[0] == pytest.approx(cl.condition_number(J), abs=6e-3)
+
+
+def test_statics_stretched_arm_holds_a_load_along_itself(nbs):
+    text = stdout(cell_with(nbs["04"], "for name, direction in ("))
+    along = re.search(r"along the arm  at the stretched pose: tau = J\^T F = \[([^\]]+)\]", text).group(1)
+    assert np.allclose([float(v) for v in along.split()], 0.0)
+    rr = cl.robots.planar_rr(0.5, 0.5)
+    q = np.radians([30.0, 0.0])
+    J = cl.reduce(rr.jacobian(q), "xy")
+    across = np.array([-np.sin(q[0]), np.cos(q[0])])
+    printed = re.search(r"across the arm at the stretched pose: tau = J\^T F = \[([^\]]+)\]", text).group(1)
+    np.testing.assert_allclose([float(v) for v in printed.split()], J.T @ (10 * across), atol=6e-5)
+
+
+def test_dls_forms_are_equal_and_gain_is_bounded():
+    """The identity the notes prove, on random Jacobians of both shapes."""
+    rng = np.random.default_rng(12)
+    for shape in ((2, 3), (3, 2), (6, 6)):
+        J = rng.normal(size=shape)
+        for lam in (1e-3, 0.05, 1.0):
+            a = J.T @ np.linalg.inv(J @ J.T + lam**2 * np.eye(shape[0]))
+            b = np.linalg.inv(J.T @ J + lam**2 * np.eye(shape[1])) @ J.T
+            np.testing.assert_allclose(a, b, atol=1e-8)
+            v = rng.normal(size=shape[0])
+            np.testing.assert_allclose(cl.joint_velocities(J, v, damping=lam), b @ v, atol=1e-8)
+            s = np.linalg.svd(J, compute_uv=False)
+            assert np.all(s / (s**2 + lam**2) <= 1 / (2 * lam) + 1e-12)
+
+
+def test_elbow_family_members_classify_as_the_notes_say():
+    """Moved out of notebook 04: random members of each singular family of the elbow arm."""
+    rng = np.random.default_rng(2026)
+    a2, a3 = 0.4, 0.3
+    arm = cl.robots.elbow(a2, a3)
+    for _ in range(3):
+        t1, t2 = rng.uniform(-np.pi, np.pi, size=2)
+        assert cl.classify_singularity(arm, [t1, t2, 0.0]) == "boundary"        # stretched
+        assert cl.classify_singularity(arm, [t1, t2, np.pi]) == "boundary"      # folded, a2 != a3
+        t2 = rng.uniform(np.arccos(a3 / a2), np.pi - np.arccos(a3 / a2))
+        t3 = np.arccos(-a2 * np.cos(t2) / a3) - t2                               # wrist centre on z0
+        assert cl.classify_singularity(arm, [t1, t2, t3]) == "interior"
+        assert cl.classify_singularity(arm, rng.uniform(-np.pi, np.pi, size=3)) is None
 
 
 def test_elbow_det_j11_has_the_corrected_sign(nbs):

@@ -10,15 +10,18 @@
 # %% [markdown]
 # # 4. The inverse Jacobian and singularities
 #
-# Section 3.5 of the chapter. Up to now the Jacobian answered *"the joints move like this:
+# *Chapter 3, section 3.5.* Up to now the Jacobian answered *"the joints move like this:
 # how does the tool move?"*. A controller needs the opposite question answered, many times
 # a second: *"the tool must move like this: how fast must each joint turn?"* Answering it
 # means inverting $J(q)$, and that is exactly what fails at a **singular configuration**.
 #
+# Numbering: headings, equations and figures with the chapter's numbers follow the chapter;
+# what these notes add is numbered N4.1, N4.2, ... (sections) and Figure N4.1, ... (figures).
+#
 # ## Learning goals
 #
 # - State the inverse velocity problem, (3.23)-(3.24), and say when it can be solved by
-#   inverting $J$ and what replaces $J^{-1}$ when $J$ is not square.
+#   inverting $J$.
 # - Derive $\det J = a_1 a_2 S_2$ for the RR arm (Example 3.4), write $J^{-1}$ (3.27), and
 #   compute how the demanded joint speeds blow up as the arm stretches out.
 # - Tell a workspace-**boundary** singularity from an **interior** one, and check it with
@@ -27,6 +30,13 @@
 #   blocks, (3.29)-(3.31), and find its arm and wrist singularities separately.
 # - Derive $J_{11}$ and $\det J_{11}$ for the elbow manipulator (Example 3.5), with the
 #   sign the chapter prints wrongly, and draw both families of singular poses.
+# - Read a singularity off the **singular value decomposition** of $J$: the velocity ellipse,
+#   manipulability, condition number and the lost direction, and know when these numbers
+#   depend on the choice of units.
+# - Use the pseudo-inverse and **damped least squares** where $J^{-1}$ does not exist, and
+#   explain what damping does to each singular direction.
+# - Explain a singularity through statics, $\tau = J^T F$: the loads the arm holds without
+#   any joint torque.
 
 # %%
 # %matplotlib inline
@@ -47,7 +57,7 @@ def tidy(x, decimals=5):
 
 
 # %% [markdown]
-# ## 1. The inverse velocity problem
+# ## 3.5 The inverse Jacobian and singularities
 #
 # The forward velocity relation (3.6) is $\dot{\mathbf x} = J(q)\,\dot q$, with
 # $\dot{\mathbf x} = [v_x, v_y, v_z, \omega_x, \omega_y, \omega_z]^T$. If $J(q)$ is square
@@ -66,17 +76,15 @@ def tidy(x, decimals=5):
 # $$
 #
 # Two conditions hide in that step: $J$ must be **square** (as many controlled tool
-# velocities as joints), and it must be **non-singular** at the current $q$.
+# velocities as joints), and it must be **non-singular** at the current $q$. This section
+# follows the chapter through the second condition; what replaces $J^{-1}$ when either fails
+# comes once singularities are understood (N4.1, N4.2).
 
 # %% [markdown] box="erratum" heading="(3.23)-(3.24) need a square Jacobian"
 # The chapter writes $J^{-1}$ for an $n$-joint arm and a six-row tool velocity. An inverse
-# only exists when $J$ is square ($n = 6$ for full spatial motion, or a reduced Jacobian
-# with as many rows as joints, as in Example 3.4). Otherwise use the
-# **pseudo-inverse** $J^{+}$ (least squares when there are more rows than joints, the
-# minimum-norm joint velocity when there are more joints than rows), and near a
-# singularity **damped least squares**
-# $\dot q = J^T (J J^T + \lambda^2 I)^{-1}\dot{\mathbf x}$, which stays finite at the price
-# of a small tracking error. `cl.joint_velocities(J, v, damping=None)` does all three.
+# only exists when $J$ is square: $n = 6$ for full spatial motion, or a reduced Jacobian with
+# as many rows as joints, as in Example 3.4 (notebook 6 shows how to reduce). For any other
+# shape (3.24) has no meaning as written; section N4.2 gives the replacement.
 
 # %% [markdown]
 # A square case first: the planar 3R arm of Example 3.2 ($a_1 = a_2 = 0.5$ m,
@@ -92,58 +100,8 @@ v3 = np.array([0.1, 0.0, 0.0])
 qdot3 = cl.joint_velocities(J3, v3)
 print("J =\n", J3)
 print("qdot = J^-1 v =", qdot3, "rad/s")
-print("check J qdot - v:", np.allclose(J3 @ qdot3, v3))
 
 # %% [markdown]
-# Now a non-square case: ask the same arm only for the tool *position* velocity
-# $[v_x, v_y]$ and leave the orientation free. $J$ is $2\times 3$: there are infinitely
-# many joint velocities that do the job (the arm is redundant for this task), and no
-# inverse. `cl.joint_velocities` returns the one with the smallest norm, which is what the
-# pseudo-inverse gives; adding any motion from the null space of $J$ changes the joint
-# velocities but not the tool velocity.
-
-# %%
-J2x3 = cl.reduce(arm3.jacobian(q_32), "xy")          # rows [vx, vy]
-v2 = np.array([0.1, 0.0])
-qdot_mn = cl.joint_velocities(J2x3, v2)
-print("J (2x3) =\n", J2x3)
-print("minimum-norm qdot     :", qdot_mn, "rad/s")
-print("same as pinv(J) @ v   :", np.allclose(qdot_mn, np.linalg.pinv(J2x3) @ v2))
-null = np.linalg.svd(J2x3)[2][-1]                   # J @ null = 0
-qdot_other = qdot_mn + 0.5 * null
-print("another solution      :", qdot_other, "rad/s")
-print("both give v           :", np.allclose(J2x3 @ qdot_mn, v2), np.allclose(J2x3 @ qdot_other, v2))
-print("norms (rad/s)         :", round(float(np.linalg.norm(qdot_mn)), 5),
-      "<", round(float(np.linalg.norm(qdot_other)), 5))
-
-# %% [markdown]
-# At a singular configuration no joint velocity produces some tool velocities at all.
-# `cl.joint_velocities` refuses to divide by (almost) zero and raises
-# `cl.SingularityError`, unless we ask for damping. The RR arm of Example 3.4 fully
-# stretched ($\theta_2 = 0$) cannot move its tool along the arm:
-
-# %%
-rr = cl.robots.planar_rr(0.5, 0.5)
-q_stretched = np.radians([30.0, 0.0])
-J_s = cl.reduce(rr.jacobian(q_stretched), "xy")
-u_along = np.array([np.cos(q_stretched[0]), np.sin(q_stretched[0])])   # along the arm
-u_across = np.array([-u_along[1], u_along[0]])                         # perpendicular to it
-v_req = 0.5 * u_along + 0.5 * u_across                                 # m/s
-try:
-    cl.joint_velocities(J_s, v_req)
-except cl.SingularityError as err:
-    print("SingularityError raised; |det J| < 1e-12:", abs(err.det) < 1e-12)
-qdot_dls = cl.joint_velocities(J_s, v_req, damping=0.05)
-v_got = J_s @ qdot_dls
-print("damped least squares (lambda = 0.05): qdot =", tidy(qdot_dls), "rad/s")
-print("requested tool velocity (along, across the arm):", tidy([v_req @ u_along, v_req @ u_across]), "m/s")
-print("produced  tool velocity (along, across the arm):", tidy([v_got @ u_along, v_got @ u_across]), "m/s")
-
-# %% [markdown]
-# The damped solution is finite. It delivers (almost all of) the component across the
-# arm and none of the component along it: that is the direction the stretched arm has
-# lost, and no joint motion can help there.
-#
 # What goes wrong at a singular configuration, in three faces of the same fact
 # ($\det J = 0$):
 #
@@ -164,9 +122,9 @@ print("produced  tool velocity (along, across the arm):", tidy([v_got @ u_along,
 #
 # Since a square matrix is singular exactly when its determinant vanishes, we look for
 # the zeros of $\det J(q)$. By hand that is easy for two or three joints and hopeless for a
-# general six-joint arm; Section 3 below shows the trick that makes it tractable.
+# general six-joint arm; the decoupling after Example 3.4 makes it tractable.
 #
-# ## 2. Example 3.4: the RR planar arm
+# ### Example 3.4: the RR planar arm
 #
 # Only $v_x$ and $v_y$ can be controlled, so the Jacobian is the $[v_x, v_y]$ part of the
 # full one. We let `course_lib` derive it with symbolic link lengths:
@@ -193,7 +151,7 @@ det_rr, factors_rr = cl.det_factors(J_rr)
 display(cl.show(det_rr, lhs=r"\det J(q)"))
 print("factors whose zeros are singular:", factors_rr)
 expanded = sp.expand(J_rr[0, 0] * J_rr[1, 1] - J_rr[0, 1] * J_rr[1, 0])
-print("the 2x2 expansion simplifies to the same thing:", sp.simplify(expanded - det_rr) == 0)
+display(cl.show(expanded, lhs=r"j_{11}j_{22} - j_{12}j_{21}"))
 
 # %% [markdown]
 # $$
@@ -209,7 +167,6 @@ print("the 2x2 expansion simplifies to the same thing:", sp.simplify(expanded - 
 # %%
 adj_rr = J_rr.adjugate()                  # [[j22, -j12], [-j21, j11]]
 display(Math(r"J^{-1}(q) = \frac{1}{" + cl.tex(det_rr) + "}" + cl.tex(adj_rr)))
-print("J * adj(J) / det J == I :", sp.simplify(J_rr * adj_rr / det_rr - sp.eye(2)) == sp.zeros(2, 2))
 
 # %% [markdown]
 # $$
@@ -223,7 +180,7 @@ print("J * adj(J) / det J == I :", sp.simplify(J_rr * adj_rr / det_rr - sp.eye(2
 # \tag{3.28}
 # $$
 #
-# ### Approaching the stretched-out singularity
+# #### Approaching the stretched-out singularity
 #
 # Take $a_1 = a_2 = 0.5$ m and start at $\theta_1 = 45^\circ$, $\theta_2 = -90^\circ$. In
 # every pose of the chapter's table $\theta_1 = -\theta_2/2$, which keeps the tool on the
@@ -277,7 +234,7 @@ out = plotting.draw_singularity_blowup(th2_path, qd_path, logy=True,
 plt.show()
 
 # %% [markdown]
-# **The blow-up of Example 3.4.** Demanded joint speeds $|\dot\theta_1|$, $|\dot\theta_2|$
+# **Figure N4.1.** The blow-up of Example 3.4. Demanded joint speeds $|\dot\theta_1|$, $|\dot\theta_2|$
 # (rad/s, log scale) against $\theta_2$ (deg) as the RR arm stretches out along the $x_0$
 # axis at $v_x = 1$ m/s. A real motor saturates long before the last table row.
 
@@ -292,7 +249,7 @@ approach = widgets.SingularityApproach()
 approach
 
 # %% [markdown]
-# ### Boundary or interior? The folded pose when $a_1 = a_2$
+# #### Boundary or interior? The folded pose when $a_1 = a_2$
 #
 # The stretched pose $\theta_2 = 0$ puts the tool at distance $a_1 + a_2$ from the base,
 # on the outer edge of the reachable annulus. The folded pose $\theta_2 = 180^\circ$ puts
@@ -305,14 +262,14 @@ approach
 arms = {"a1 = a2 = 0.5 m": cl.robots.planar_rr(0.5, 0.5),
         "a1 = 0.5 m, a2 = 0.3 m": cl.robots.planar_rr(0.5, 0.3)}
 poses = {"stretched (theta2 = 0)": np.radians([20.0, 0.0]),
-         "folded (theta2 = 180 deg)": np.radians([20.0, 180.0]),
-         "regular (theta2 = 90 deg)": np.radians([20.0, 90.0])}
+         "folded (theta2 = 180 deg)": np.radians([120.0, 180.0]),
+         "regular (theta2 = 90 deg)": np.radians([-70.0, 90.0])}
 rr_class = {}
 for name, arm in arms.items():
     for pose, q in poses.items():
         dist = np.linalg.norm(arm.fkine(q)[:2, 3])
         rr_class[name, pose] = cl.classify_singularity(arm, q)
-        print(f"{name:24s} {pose:27s} tool {dist:.3f} m from the base -> {rr_class[name, pose]}")
+        print(f"{name:24s} {pose:27s} tool {dist:.3f} m from the base -> {rr_class[name, pose] or 'not singular'}")
 
 # %% [markdown] box="erratum" heading="Example 3.4, the folded configuration"
 # The chapter classifies both $\theta_2 = 0$ and $\theta_2 = \pm180^\circ$ as workspace
@@ -327,18 +284,26 @@ fig, axes = plt.subplots(1, 2, figsize=(11, 5))
 for ax, (name, arm) in zip(axes, arms.items()):
     lengths = [abs(arm.fkine([0.0, 0.0])[0, 3]), abs(arm.fkine([0.0, np.pi])[0, 3])]
     qs = [poses[k] for k in poses]
-    labels = [f"{k}: {rr_class[name, k]}" for k in poses]
+    labels = [f"{k}: {rr_class[name, k] or 'not singular'}" for k in poses]
     figures.planar_poses(arm, qs, ax=ax, labels=labels, rings=[r for r in lengths if r > 1e-9],
                          title=name)
+    elbow_f = arm.transforms(poses["folded (theta2 = 180 deg)"])[1][:2, 3]
+    tool_f = arm.fkine(poses["folded (theta2 = 180 deg)"])[:2, 3]
+    ax.annotate("folded: link 2 lies back\nalong link 1", elbow_f, xytext=(-95, 12),
+                textcoords="offset points", fontsize=8, arrowprops=dict(arrowstyle="->", lw=0.8))
+    ax.annotate("folded tool", tool_f, xytext=(18, -22), textcoords="offset points", fontsize=8,
+                arrowprops=dict(arrowstyle="->", lw=0.8))
 fig.tight_layout()
 plt.show()
 
 # %% [markdown]
-# **Figure 3.4 (redrawn).** The RR arm in its stretched, folded and a regular pose, with the
-# workspace boundary circles (dashed). Left: equal links, no inner circle, so the folded
-# pose is interior. Right: unequal links, the folded tool lies on the inner circle.
+# **Figure 3.4 (redrawn).** The RR arm in a stretched, a folded and a regular pose (each at its
+# own $\theta_1$, so that none hides another), with the workspace boundary circles (dashed).
+# Left: equal links, no inner circle; the folded arm doubles back onto itself and its tool
+# (square) sits on the base, inside the workspace: an interior singularity. Right: unequal
+# links, the folded tool lies on the inner circle: a boundary singularity.
 #
-# ## 3. Six joints with a spherical wrist: decoupling (3.29)-(3.31)
+# ### Six joints with a spherical wrist: decoupling (3.29)-(3.31)
 #
 # For six joints $\det J$ is a large expression. Spong and Vidyasagar's trick splits the
 # problem in two when the last three joint axes meet in one point (a *spherical wrist*).
@@ -359,7 +324,9 @@ plt.show()
 
 # %% [markdown]
 # Why $J_{12} = 0$: a wrist joint rotates about an axis through the wrist centre, so it
-# cannot move that point. With a zero upper-right block the determinant of the block
+# cannot move that point. In the language of the geometric column of notebook 1, the linear
+# part of column $i$ for the point $p_c$ is $z_{i-1}\times(p_c - o_{i-1})$, and for a wrist
+# joint $p_c - o_{i-1}$ lies along the axis $z_{i-1}$, so the cross product is zero. With a zero upper-right block the determinant of the block
 # matrix is the product of the diagonal blocks' determinants,
 #
 # $$
@@ -447,8 +414,10 @@ for k, q in enumerate(rng.uniform(-np.pi, np.pi, size=(5, 6))):
 # %% [markdown]
 # $J_{12}$ vanishes (to round-off), and the determinant of the tool-point Jacobian equals
 # $\det J_{11}\det J_{22}$ although the tool point is **not** the wrist centre. (For this
-# arm $J_c$ is also what `arm.jacobian(q, point=3)` returns: the velocity of the origin of
-# frame 3 as a point of link 3, whose columns for joints 4-6 are zero by construction.)
+# arm $J_c$ is also what `arm.jacobian(q, point=3)` returns, the Jacobian for the velocity of
+# the origin of frame 3. Only the *linear* rows of its columns 4-6 vanish, because the wrist
+# joints cannot move that point; the angular rows of those columns are $z_3, z_4, z_5$,
+# the block $J_{22}$, which is not zero.)
 
 # %% [markdown] box="erratum" heading="\"the origins of frames 3-6 are coincident\""
 # The chapter assumes the origins of frames 3 to 6 coincide. That is sufficient but not
@@ -480,7 +449,7 @@ print("det J (tool point) =", round(float(np.linalg.det(offset_wrist.jacobian(q)
 print("det J11 * det J22  =", round(float(np.linalg.det(J_o[:3, :3]) * np.linalg.det(J_o[3:, 3:])), 6))
 
 # %% [markdown]
-# ### The wrist singularity, drawn
+# #### The wrist singularity, drawn
 #
 # At $\theta_5 = 0$ the axes $z_3$ and $z_5$ lie on one line (green, dashed): turning
 # joint 4 one way and joint 6 the other by the same angle leaves the tool's pose unchanged.
@@ -499,11 +468,11 @@ ax.view_init(elev=20, azim=-60)
 plt.show()
 
 # %% [markdown]
-# **The wrist singularity.** Elbow arm with spherical wrist at
+# **Figure N4.2.** The wrist singularity. Elbow arm with spherical wrist at
 # $\theta = (30^\circ, 50^\circ, -80^\circ, 40^\circ, 0, 20^\circ)$; joint axes in
 # vermillion, the common line of $z_3$ and $z_5$ dashed, the wrist centre starred.
 #
-# ## 4. Example 3.5: arm singularities of the elbow manipulator
+# ### Example 3.5: arm singularities of the elbow manipulator
 #
 # The elbow manipulator (Figure 3.5) is the first three joints of the arm above:
 # DH rows $(\theta_1, 0, 0, +90^\circ)$, $(\theta_2, 0, a_2, 0)$, $(\theta_3, 0, a_3, 0)$.
@@ -547,10 +516,6 @@ print("equals the derivative of p:", sp.simplify(J11 - p_c.jacobian(sp.Matrix(se
 det_e, factors_e = cl.det_factors(J11)
 display(cl.show(det_e, lhs=r"\det J_{11}"))
 print("factors:", factors_e)
-elbow_num = cl.robots.elbow(0.4, 0.3)
-q = rng.uniform(-np.pi, np.pi, size=3)
-val = float(det_e.subs({sp.Symbol("a2"): 0.4, sp.Symbol("a3"): 0.3, **dict(zip(se.q, q))}))  # a2, a3 symbols
-print("numeric check at a random q:", np.isclose(val, np.linalg.det(elbow_num.jacobian(q)[:3, :3])))
 
 # %% [markdown] box="erratum" heading="equation (3.34), the sign of det J11"
 # The chapter prints $\det J_{11} = a_2 a_3 S_3 (a_2 C_2 + a_3 C_{23})$. With the DH rows
@@ -606,6 +571,9 @@ print("px^2 + py^2 == (a2 C2 + a3 C23)^2 :", sp.simplify(p_c[0] ** 2 + p_c[1] **
 
 # %%
 a2, a3 = 0.4, 0.3
+elbow_num = cl.robots.elbow(a2, a3)
+
+
 def on_axis_theta3(theta2):
     # theta3 with a2 C2 + a3 C23 = 0 (needs |a2 C2| <= a3)
     return np.arccos(-a2 * np.cos(theta2) / a3) - theta2
@@ -663,38 +631,94 @@ fig, axes = figures.singular_families_3d(elbow_num, boundary_qs, interior_qs,
 plt.show()
 
 # %% [markdown]
-# **Both singular families of the elbow arm.** Left, (3.35): links 2 and 3 in line; the
+# **Figure N4.3.** Both singular families of the elbow arm. Left, (3.35): links 2 and 3 in line; the
 # wrist centre (star) lies on the outer sphere $a_2 + a_3$ or the inner sphere
 # $|a_2 - a_3|$ (light wireframes). Right, (3.36): the wrist centre on the $z_0$ axis
 # (dotted).
-#
-# The classification, for random members of each family (and random poses, which are
-# almost never singular):
-
-# %%
-counts = {}
-for fam in ("stretched", "folded", "on z0 axis", "random pose"):
-    found = []
-    for _ in range(4):
-        t1, t2 = rng.uniform(-np.pi, np.pi, size=2)
-        if fam == "stretched":
-            q = [t1, t2, 0.0]
-        elif fam == "folded":
-            q = [t1, t2, np.pi]
-        elif fam == "on z0 axis":
-            t2 = rng.uniform(np.arccos(a3 / a2), np.pi - np.arccos(a3 / a2))
-            q = [t1, t2, on_axis_theta3(t2)]
-        else:
-            q = rng.uniform(-np.pi, np.pi, size=3)
-        found.append(str(cl.classify_singularity(elbow_num, np.array(q))))
-    counts[fam] = {c: found.count(c) for c in sorted(set(found))}
-    print(f"{fam:12s} -> {counts[fam]}")
 
 # %% [markdown]
-# What does the arm lose on (3.36)? The left singular vector of $J_{11}$ with singular
-# value zero is the wrist-centre velocity no joint speed can produce. At the Figure 3.7
-# pose it is horizontal and perpendicular to the arm's plane, the direction
-# $(-S_1, C_1, 0)$ that joint 1 would normally supply:
+# ## N4.1 The SVD view of a singularity
+#
+# The determinant says *whether* $J$ is singular. The **singular value decomposition** says
+# how close it is, in which direction, and what that costs. Every $m\times n$ matrix factors as
+#
+# $$
+# J = U\,\Sigma\,V^T = \sum_i \sigma_i\,u_i v_i^T, \qquad \sigma_1 \ge \sigma_2 \ge \dots \ge 0,
+# $$
+#
+# with orthonormal joint-space directions $v_i$ (columns of $V$) and tool-space directions
+# $u_i$ (columns of $U$). Read it as: a unit joint velocity along $v_i$ moves the tool by
+# $\sigma_i u_i$. Everything about singularities follows:
+#
+# - the **velocity ellipse** $\{J\dot q : \|\dot q\| \le 1\}$ has semi-axes $\sigma_i u_i$;
+# - its size is the **manipulability** $w = \sqrt{\det(JJ^T)} = \prod_i \sigma_i$, which for a
+#   square $J$ equals $|\det J|$;
+# - the **condition number** $\kappa = \sigma_{\max}/\sigma_{\min}$ says how unevenly the arm
+#   moves in different directions; it is infinite at a singularity;
+# - the **lost direction** is $u_{\min}$: as $\sigma_{\min} \to 0$ the tool can no longer move
+#   along it, and $v_{\min}$ is the joint motion that stops moving the tool;
+# - inverting, $J^{-1} = V\Sigma^{-1}U^T$: a demand along $u_i$ costs joint speed $1/\sigma_i$,
+#   which is the blow-up of Example 3.4.
+#
+# The RR arm along Example 3.4's path ($\theta_1 = -\theta_2/2$), at three poses:
+
+# %%
+def svd_report(J):
+    U, s, Vt = np.linalg.svd(J)
+    return U, s, Vt
+
+
+print(f"{'theta2':>8} {'sigma1':>8} {'sigma2':>8} {'prod sigma':>11} {'|det J|':>9} {'kappa':>8} "
+      f"{'u_min vs arm direction':>23}")
+svd_poses = np.radians([[45.0, -90.0], [15.0, -30.0], [2.5, -5.0]])
+for q in svd_poses:
+    J = cl.reduce(rr.jacobian(q), "xy")
+    U, s, Vt = svd_report(J)
+    tool = rr.fkine(q)[:2, 3]
+    along = tool / np.linalg.norm(tool)                # base-to-tool direction
+    angle = np.degrees(np.arccos(min(1.0, abs(U[:, -1] @ along))))
+    print(f"{np.degrees(q[1]):8.1f} {s[0]:8.4f} {s[1]:8.4f} {np.prod(s):11.5f} {abs(np.linalg.det(J)):9.5f} "
+          f"{s[0] / s[1]:8.2f} {angle:20.2f} deg")
+
+# %%
+fig, ax = plt.subplots(figsize=(6.0, 6.0))
+tt = np.linspace(0, 2 * np.pi, 181)
+scale = 0.25                                            # drawn metres per m/s
+for k, q in enumerate(svd_poses + np.radians([[50.0, 0.0], [0.0, 0.0], [-50.0, 0.0]])):
+    colour = plotting.LINE_CYCLE[k]
+    plotting.draw_arm(rr, q, ax=ax, color=colour, linewidth=2.2, joint_size=5,
+                      label=rf"$\theta_2 = {np.degrees(q[1]):.0f}^\circ$")
+    J = cl.reduce(rr.jacobian(q), "xy")
+    U, s, _ = np.linalg.svd(J)
+    tip = rr.fkine(q)[:2, 3]
+    ring = tip[:, None] + scale * U @ np.diag(s) @ np.vstack([np.cos(tt), np.sin(tt)])
+    ax.plot(*ring, "-", color=colour, lw=1.2)
+    for i in range(2):
+        ax.annotate("", xy=tip + scale * s[i] * U[:, i], xytext=tip,
+                    arrowprops=dict(arrowstyle="->", color=colour, lw=1.4))
+ax.set_xlim(-0.1, 1.3)
+ax.set_ylim(-1.05, 0.95)
+ax.set_aspect("equal")
+ax.set_xlabel("$x_0$ (m)")
+ax.set_ylabel("$y_0$ (m)")
+ax.grid(True, alpha=0.3)
+ax.legend(fontsize=8, loc="upper left")
+ax.set_title(r"velocity ellipses with semi-axes $\sigma_i u_i$ (drawn x0.25 s)")
+plt.show()
+
+# %% [markdown]
+# **Figure N4.4.** The RR arm at the three poses of the table, each with its velocity ellipse
+# and the arrows $\sigma_1 u_1$, $\sigma_2 u_2$ (equal scale; the first and last pose turned
+# about the base by $\pm50^\circ$ so that they do not overlap, which turns $u_i$ with them and
+# leaves every $\sigma_i$ unchanged). As $\theta_2 \to 0$
+# the short axis, along the arm, shrinks to nothing while the long one, across the arm,
+# stays: $u_{\min}$ is the direction along the arm (the last column above), and
+# $\prod\sigma_i = |\det J|$ at every pose.
+#
+# The same reading finds the lost direction of the elbow manipulator at the Figure 3.7 pose
+# (wrist centre on $z_0$): the left singular vector with $\sigma = 0$ is horizontal and
+# perpendicular to the arm's plane, the direction $(-S_1, C_1, 0)$ that joint 1 would
+# normally supply.
 
 # %%
 U, svals, _ = np.linalg.svd(elbow_num.jacobian(q_fig37)[:3, :3])
@@ -702,22 +726,199 @@ lost = U[:, -1] * np.sign(U[np.argmax(np.abs(U[:, -1])), -1])
 t1 = q_fig37[0]
 side = np.array([-np.sin(t1), np.cos(t1), 0.0]) * np.sign(np.cos(t1))
 print("singular values of J11:", tidy(svals, 6))
-print("lost direction        :", tidy(lost, 6))
+print("lost direction u_min  :", tidy(lost, 6))
 print("(-S1, C1, 0), same sign:", tidy(side, 6))
+
+# %% [markdown] box="note" heading="Singular values depend on the units when rows mix them"
+# The SVD measures lengths of tool velocities, so it adds squares of the rows' entries. When
+# all rows have the same unit ($[v_x, v_y]$ in m/s) that is a real length. When they mix
+# units, as the planar 3R Jacobian $[v_x, v_y, \omega_z]$ of the notebook 1 explorer does
+# (m/s and rad/s), the singular values, the condition number and the ellipse's axes change
+# if you measure lengths in millimetres instead of metres. Only $\det J = 0$, and the
+# statement "singular or not", are unit-free. Compare such numbers only in one fixed set of
+# units, or scale the angular rows by a characteristic length of the arm first.
+
+# %%
+J32 = cl.reduce(cl.robots.planar_3r(0.5, 0.5, 0.1).jacobian(np.radians([0.0, 116.6, 0.0])), "planar")
+J32_mm = np.diag([1000.0, 1000.0, 1.0]) @ J32            # rows in mm/s, mm/s, rad/s
+for name, M in (("rows in m/s, m/s, rad/s  ", J32), ("rows in mm/s, mm/s, rad/s", J32_mm)):
+    s = np.linalg.svd(M, compute_uv=False)
+    print(f"Example 3.2(a) pose, {name}: sigma = {tidy(s, 4)}, kappa = {s[0] / s[-1]:.2f}, "
+          f"|det J| = {abs(np.linalg.det(M)):.5g}")
+
+# %% [markdown]
+# Same arm, same pose, same physics: the condition number differs by orders of magnitude, and
+# $|\det J|$ by the factor $1000^2$ of the two rescaled rows.
+#
+# ## N4.2 When $J$ cannot be inverted: pseudo-inverse and damped least squares
+#
+# **Non-square $J$.** Ask the 3R arm only for the tool *position* velocity $[v_x, v_y]$ and
+# leave the orientation free. $J$ is $2\times 3$: infinitely many joint velocities do the job
+# (the arm is redundant for this task) and there is no inverse. The **pseudo-inverse**
+# $J^{+} = V\Sigma^{+}U^T$, with $1/\sigma_i$ for every non-zero $\sigma_i$, gives the
+# solution of smallest norm; adding any motion from the null space of $J$ changes the joint
+# velocities but not the tool velocity (notebook 5, N5.3, puts that freedom to use). With more
+# rows than joints, the same $J^{+}$ gives the least-squares compromise.
+# `cl.joint_velocities` returns these solutions:
+
+# %%
+J2x3 = cl.reduce(arm3.jacobian(q_32), "xy")          # rows [vx, vy]
+v2 = np.array([0.1, 0.0])
+qdot_mn = cl.joint_velocities(J2x3, v2)
+print("J (2x3) =\n", J2x3)
+print("minimum-norm qdot:", qdot_mn, "rad/s")
+null = np.linalg.svd(J2x3)[2][-1]                   # v_3: J @ null = 0
+qdot_other = qdot_mn + 0.5 * null
+print("another solution :", qdot_other, "rad/s")
+print("tool velocity of each:", tidy(J2x3 @ qdot_mn), tidy(J2x3 @ qdot_other), "m/s")
+print(f"norms: {np.linalg.norm(qdot_mn):.5f} < {np.linalg.norm(qdot_other):.5f} rad/s")
+
+# %% [markdown]
+# **Near or at a singularity.** The pseudo-inverse still divides by $\sigma_{\min}$, which
+# goes to zero. **Damped least squares** (DLS) minimises $\|J\dot q - \dot{\mathbf x}\|^2 +
+# \lambda^2\|\dot q\|^2$ instead, trading a little tracking for bounded joint speeds. Its
+# solution has two equal forms,
+#
+# $$
+# \dot q = J^T\,(JJ^T + \lambda^2 I_m)^{-1}\,\dot{\mathbf x} = (J^TJ + \lambda^2 I_n)^{-1}J^T\,\dot{\mathbf x},
+# $$
+#
+# because $(J^TJ + \lambda^2 I)\,J^T = J^T J J^T + \lambda^2 J^T = J^T\,(JJ^T + \lambda^2 I)$:
+# multiply on the left by $(J^TJ + \lambda^2 I)^{-1}$ and on the right by $(JJ^T+\lambda^2
+# I)^{-1}$. (Use the first when $J$ has fewer rows than columns: its matrix is smaller.) In SVD
+# terms DLS replaces each gain $1/\sigma_i$ by
+#
+# $$
+# \frac{\sigma_i}{\sigma_i^2 + \lambda^2}
+# \;\approx\; \frac{1}{\sigma_i}\ (\sigma_i \gg \lambda), \qquad
+# \approx\; \frac{\sigma_i}{\lambda^2} \to 0\ (\sigma_i \ll \lambda),
+# $$
+#
+# never more than $1/(2\lambda)$, reached at $\sigma_i = \lambda$. Directions the arm moves
+# well in are left alone; a direction that is being lost is given up gently.
+
+# %%
+lam = 0.05
+J_rand = rng.normal(size=(2, 3))
+U, s, Vt = np.linalg.svd(J_rand, full_matrices=False)
+forms = {"J^T (J J^T + lam^2 I)^-1": J_rand.T @ np.linalg.inv(J_rand @ J_rand.T + lam**2 * np.eye(2)),
+         "(J^T J + lam^2 I)^-1 J^T": np.linalg.inv(J_rand.T @ J_rand + lam**2 * np.eye(3)) @ J_rand.T,
+         "V diag(s/(s^2+lam^2)) U^T": Vt.T @ np.diag(s / (s**2 + lam**2)) @ U.T}
+ref = forms["J^T (J J^T + lam^2 I)^-1"]
+for name, M in forms.items():
+    print(f"{name:26s} equal to the first form (to 1e-12): {np.allclose(M, ref, rtol=0, atol=1e-12)}")
+
+# %%
+sig = np.linspace(1e-3, 0.4, 400)
+fig, ax = plt.subplots(figsize=(6.5, 4.0))
+ax.plot(sig, 1 / sig, "-", color=plotting.OKABE_ITO["black"], lw=1.2, label=r"undamped $1/\sigma$")
+for k, lam_k in enumerate((0.01, 0.05, 0.1)):
+    ax.plot(sig, sig / (sig**2 + lam_k**2), ("-", "--", "-.")[k], color=plotting.LINE_CYCLE[k],
+            lw=1.8, label=rf"$\lambda = {lam_k:g}$ m")
+ax.set_ylim(0, 60)
+ax.set_xlabel(r"singular value $\sigma$ (m/rad)")
+ax.set_ylabel(r"joint speed per unit demand (rad/m)")
+ax.grid(True, alpha=0.3)
+ax.legend(fontsize=8)
+ax.set_title(r"damped gain $\sigma/(\sigma^2+\lambda^2)$")
+plt.show()
+
+# %% [markdown]
+# **Figure N4.5.** The gain DLS applies along a direction with singular value $\sigma$ (rad/s
+# of joint speed per m/s of demand), for three damping constants, against the undamped $1/\sigma$.
+# Each damped curve peaks at $1/(2\lambda)$ where $\sigma = \lambda$ and falls to zero at the
+# singularity.
+#
+# At the singularity itself: the RR arm fully stretched ($\theta_2 = 0$) cannot move its tool
+# along the arm. `cl.joint_velocities` refuses to divide by zero and raises
+# `cl.SingularityError`, unless damping is asked for:
+
+# %%
+q_stretched = np.radians([30.0, 0.0])
+J_s = cl.reduce(rr.jacobian(q_stretched), "xy")
+u_along = np.array([np.cos(q_stretched[0]), np.sin(q_stretched[0])])   # along the arm
+u_across = np.array([-u_along[1], u_along[0]])                         # perpendicular to it
+v_req = 0.5 * u_along + 0.5 * u_across                                 # m/s
+try:
+    cl.joint_velocities(J_s, v_req)
+except cl.SingularityError as err:
+    print("SingularityError raised; |det J| < 1e-12:", abs(err.det) < 1e-12)
+qdot_dls = cl.joint_velocities(J_s, v_req, damping=0.05)
+v_got = J_s @ qdot_dls
+print("damped least squares (lambda = 0.05): qdot =", tidy(qdot_dls), "rad/s")
+print("requested tool velocity (along, across the arm):", tidy([v_req @ u_along, v_req @ u_across]), "m/s")
+print("produced  tool velocity (along, across the arm):", tidy([v_got @ u_along, v_got @ u_across]), "m/s")
+
+# %% [markdown]
+# The damped solution is finite. It delivers almost all of the component across the arm
+# ($\sigma_1 \gg \lambda$) and none of the component along it ($\sigma_2 = 0$): that is the lost
+# direction, and no joint motion can help there. How large $\lambda$ must be when the
+# controller runs in discrete time, and how to switch it on only near a singularity, is
+# notebook 5's N5.2.
+#
+# ## N4.3 Statics: what a singular arm can hold for free
+#
+# The Jacobian also maps forces, the other way round. If the tool pushes on its surroundings
+# with a force $F$ (and the joints hold still against it), the power balance $\tau^T\dot q =
+# F^T v = F^T J\dot q$ must hold for every $\dot q$, so the joint torques that balance the load
+# are
+#
+# $$
+# \tau = J^T F .
+# $$
+#
+# With $J^T = V\Sigma U^T$, a force along $u_i$ needs torques of size $\sigma_i$ per newton.
+# At a singularity $\sigma_{\min} = 0$: a force along the lost direction needs **no torque
+# at all**, because the links carry it as a structure. The stretched arm cannot move its tool
+# along itself, and for the same reason it holds any load along itself with the motors off.
+# The **force ellipse** $\{F : \|\tau\| \le 1\}$ has semi-axes $u_i/\sigma_i$: long exactly
+# where the velocity ellipse is short.
+
+# %%
+for name, direction in (("along the arm ", u_along), ("across the arm", u_across)):
+    F = 10.0 * direction                                  # N
+    print(f"10 N {name} at the stretched pose: tau = J^T F = {tidy(J_s.T @ F, 4)} N m")
+
+# %%
+q_near = np.radians([10.0, -20.0])
+J_n = cl.reduce(rr.jacobian(q_near), "xy")
+U, s, _ = np.linalg.svd(J_n)
+tip = rr.fkine(q_near)[:2, 3]
+circle = np.vstack([np.cos(tt), np.sin(tt)])
+vel = tip[:, None] + 0.3 * U @ np.diag(s) @ circle           # drawn x0.3 s
+force = tip[:, None] + 0.05 * U @ np.diag(1 / s) @ circle    # drawn 0.05 m per N m of torque budget
+fig, ax = plt.subplots(figsize=(7.0, 4.2))
+plotting.draw_arm(rr, q_near, ax=ax, color=plotting.OKABE_ITO["black"], linewidth=2.2, joint_size=5)
+ax.plot(*vel, "-", color=plotting.OKABE_ITO["blue"], lw=1.8, label=r"velocity ellipse $\|\dot q\| \leq 1$ (x0.3)")
+ax.plot(*force, "--", color=plotting.OKABE_ITO["vermillion"], lw=1.8, label=r"force ellipse $\|\tau\| \leq 1$ (x0.05)")
+ax.set_aspect("equal")
+ax.set_xlim(-0.1, 1.6)
+ax.set_ylim(-0.45, 0.45)
+ax.set_xlabel("$x_0$ (m)")
+ax.set_ylabel("$y_0$ (m)")
+ax.grid(True, alpha=0.3)
+ax.legend(fontsize=8, loc="upper left")
+ax.set_title(r"RR arm at $\theta = (10^\circ, -20^\circ)$: velocity and force ellipses")
+plt.show()
+print(f"sigma = {tidy(s, 4)} m/rad: force semi-axes 1/sigma = {tidy(1 / s, 2)} N per N m")
+
+# %% [markdown]
+# **Figure N4.6.** Near the stretched singularity the two ellipses are at right angles: the
+# tool moves easily across the arm (blue, long across) but can push hard along it (vermillion,
+# long along the arm; both drawn to their own scale). One fact, seen twice: $\sigma_{\min}$
+# small means little motion and a large force along $u_{\min}$.
 
 # %% [markdown]
 # ## Summary
 #
 # - The inverse velocity problem $\dot q = J^{-1}\dot{\mathbf x}$ (3.24) needs a square,
-#   non-singular $J$. Otherwise the pseudo-inverse gives least-squares or minimum-norm
-#   joint velocities, and damped least squares stays finite near a singularity at the cost
-#   of some tracking error (`cl.joint_velocities(..., damping=...)`).
+#   non-singular $J$.
 # - A singular configuration is a zero of $\det J$. For the RR arm $\det J = a_1 a_2 S_2$
 #   (3.26); approaching $\theta_2 = 0$ along Example 3.4's path the demanded speeds grow
-#   like $1/\theta_1$ (computed table and plot above).
+#   like $1/\theta_1$ (computed table, Figure N4.1).
 # - Stretched and folded poses are boundary singularities only if the tool then really is
 #   on the workspace boundary: with $a_1 = a_2$ the folded RR arm is an interior singularity
-#   (errata).
+#   (Figure 3.4).
 # - With a spherical wrist, $J_{12} = 0$ at the wrist centre and
 #   $\det J = \det J_{11}\det J_{22}$ (3.30). This holds at the tool point too. What
 #   matters is that $z_3, z_4, z_5$ meet in one point, not that frame origins coincide.
@@ -726,5 +927,14 @@ print("(-S1, C1, 0), same sign:", tidy(side, 6))
 #   has the wrong sign). $S_3 = 0$ gives stretched or folded boundary singularities, and
 #   $a_2 C_2 + a_3 C_{23} = 0$ puts the wrist centre on the $z_0$ axis, an interior
 #   singularity where the sideways direction is lost.
-# - Next: [Part 5](05-other-inverse-velocity-approaches.ipynb) turns (3.24) into a
-#   controller and measures what it costs.
+# - The SVD $J = U\Sigma V^T$ reads all of this at once: ellipse semi-axes $\sigma_i u_i$,
+#   manipulability $\prod\sigma_i$ ($= |\det J|$ for square $J$), condition number
+#   $\sigma_{\max}/\sigma_{\min}$, lost direction $u_{\min}$; with rows in mixed units these
+#   numbers depend on the units chosen.
+# - Where $J^{-1}$ does not exist, the pseudo-inverse gives minimum-norm or least-squares joint
+#   velocities; damped least squares (two equal forms) replaces each gain $1/\sigma$ by
+#   $\sigma/(\sigma^2+\lambda^2)$ and stays finite at a singularity.
+# - Statics is the same matrix transposed, $\tau = J^T F$: at a singularity the arm holds a
+#   load along $u_{\min}$ with no joint torque.
+# - Next: [notebook 5](05-other-inverse-velocity-approaches.ipynb) turns (3.24) into a
+#   controller, in discrete time.
