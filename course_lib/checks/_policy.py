@@ -1,0 +1,459 @@
+"""Tools policies: the course_lib calls that a part asking for a derivation does not allow.
+
+A part that asks the student to *derive* something (J by Schilling's method, a determinant, a
+frame change) is worth nothing if one library call prints the answer. Such a part names the
+calls it does not allow (``forbidden``: names of course_lib functions and methods, such as
+``det_factors`` or ``jacobian``), and :func:`find_violations` reads the student's code, without
+running it, for any way of reaching them:
+
+* a forbidden function or method by name: ``cl.det_factors(M)``, ``arm.jacobian(q)``,
+  ``from course_lib import det_factors as f``, ``S = cl.SerialArm; S.jacobian(arm, q)``;
+* the name as a string in a lookup: ``getattr(cl, "det_factors")``,
+  ``operator.methodcaller("jacobian")``, ``vars(cl)["det_factors"]``;
+* code the analysis can't read: ``exec``, ``eval``, ``compile``, ``__import__``, ``importlib``,
+  IPython's ``run_cell``, ``getattr`` with a computed name, dunder attributes such as
+  ``__dict__``, a star import from course_lib, a ``%%`` cell magic.
+
+``jacobian`` is also a sympy method (``p.jacobian(q)`` differentiates a position vector, which
+*is* the derivation asked for). So a ``.jacobian`` call is allowed when the object it is called
+on is known to be sympy or numpy data (built by ``sp.Matrix(...)``, by arithmetic on such
+values, or read from an arm with ``fkine``, ``transforms``, ``z``, ``position``), and refused
+when it is a course_lib arm or can't be told. A function that calls ``.jacobian`` on one of its
+parameters is refused where it is called with an arm.
+
+The analysis errs on the side of refusing, and its message says what was found and where.
+Parts that apply the library (maps, simulations) have no policy and may use anything.
+"""
+from __future__ import annotations
+
+import ast
+import re
+from dataclasses import dataclass, field
+
+__all__ = ["Violation", "find_violations", "strip_magics", "describe", "AMBIGUOUS"]
+
+#: course_lib method names that sympy or numpy objects also have
+AMBIGUOUS = frozenset({"jacobian"})
+#: methods of an arm that return plain sympy / numpy data
+_DATA_METHODS = frozenset({"fkine", "transforms", "z", "position", "evaluate", "dh_table", "q",
+                           "rows", "n", "joint_types", "zeta", "parameters", "wrist_centre"})
+#: methods of an arm that return an arm
+_ARM_METHODS = frozenset({"symbolic", "subs", "from_dh", "arm"})
+_DATA_MODULES = frozenset({"sympy", "numpy", "math", "cmath", "fractions", "decimal", "scipy"})
+_OPAQUE_CALLS = frozenset({"exec", "eval", "compile", "__import__", "execfile", "runfile",
+                           "breakpoint"})
+_OPAQUE_MODULES = frozenset({"importlib", "runpy", "imp", "pydoc", "code", "codeop", "inspect",
+                             "ctypes", "gc", "pickle", "marshal", "dill"})
+_OPAQUE_ATTRS = frozenset({"run_cell", "run_line_magic", "run_cell_magic", "ex", "ev",
+                           "import_module", "safe_execfile", "runcode", "run_code", "system",
+                           "getoutput", "user_ns", "f_globals", "f_locals", "f_back"})
+_SAFE_DUNDERS = frozenset({"__name__", "__doc__", "__init__", "__len__", "__repr__", "__str__",
+                           "__version__"})
+_LOOKUPS = frozenset({"getattr", "attrgetter", "methodcaller", "getattr_static", "hasattr",
+                      "__getattribute__", "get"})
+_PLAIN_BUILTINS = frozenset({"float", "int", "abs", "round", "len", "min", "max", "sum", "complex",
+                             "bool", "str", "print", "range", "zip", "enumerate", "sorted",
+                             "reversed", "repr", "divmod", "pow"})
+
+# value kinds
+ARM, DATA, DMOD, CLMOD, UNKNOWN = "arm", "data", "data-module", "course_lib", "unknown"
+
+
+@dataclass(frozen=True)
+class Violation:
+    """One place where the code reaches a call the part does not allow."""
+
+    cell: int          #: index of the cell in the list given to find_violations
+    line: int          #: line in that cell (1-based)
+    what: str          #: the name reached, or what could not be checked
+    how: str           #: "call", "import", "string", "opaque", "unknown-receiver"
+
+    def __str__(self):
+        return describe(self)
+
+
+def describe(v: Violation, cell_label=None) -> str:
+    """One sentence for the student."""
+    where = f"{cell_label or f'cell {v.cell + 1}'}, line {v.line}"
+    if v.how == "opaque":
+        return f"{where}: {v.what} can't be checked for library calls, so it is not allowed in this part"
+    if v.how == "import":
+        return f"{where}: imports `{v.what}` from course_lib, which this part does not allow"
+    if v.how == "string":
+        return f"{where}: reaches `{v.what}` through a string, which this part does not allow"
+    if v.how == "unknown-receiver":
+        return (f"{where}: `.{v.what}(...)` is called on something that can't be told from a "
+                f"course_lib arm; write sp.Matrix.{v.what}(p, q) (or use sp.diff) on your position vector")
+    return f"{where}: uses `{v.what}`, which this part does not allow"
+
+
+def strip_magics(source: str) -> str:
+    """IPython syntax (``%timeit``, ``!ls``, ``x = %who``, ``f?``) replaced by ``pass`` lines, so
+    that line numbers stay right; a ``%%`` cell magic makes the whole cell opaque."""
+    lines = (source or "").splitlines()
+    if lines and lines[0].lstrip().startswith("%%"):
+        return "__robocourse_opaque_cell__()"
+    out = []
+    for line in lines:
+        s = line.lstrip()
+        indent = line[: len(line) - len(s)]
+        if s.startswith(("%", "!")):
+            out.append(f"{indent}pass")
+        elif re.match(r"^[A-Za-z_][\w, ]*=\s*[%!]", s):
+            out.append(f"{indent}pass")
+        elif s.endswith("?") and not s.startswith("#"):
+            out.append(re.sub(r"\?+\s*$", "", line))
+        else:
+            out.append(line)
+    return "\n".join(out)
+
+
+def _is_cl(module: str | None) -> bool:
+    return bool(module) and (module == "course_lib" or module.startswith("course_lib."))
+
+
+@dataclass
+class _Func:
+    returns: str = UNKNOWN
+    jac_params: set = field(default_factory=set)   # ambiguous methods called on parameters
+
+
+class _Analyser(ast.NodeVisitor):
+    """Walks the cells in order, keeping the kind of each name, and records violations."""
+
+    def __init__(self, forbidden):
+        self.forbidden = forbidden
+        self.env: dict[str, object] = {}
+        self.out: list[Violation] = []
+        self.cell = 0
+        self.record = True
+        self.params: set[str] = set()
+        self.jac_calls_on_params: set[str] = set()
+        self.last_lambda = _Func()
+
+    # -- bookkeeping -----------------------------------------------------------------------
+    def add(self, node, what, how):
+        if self.record:
+            self.out.append(Violation(self.cell, getattr(node, "lineno", 1), what, how))
+
+    def kind(self, node) -> str:
+        if isinstance(node, ast.Name):
+            k = self.env.get(node.id, UNKNOWN)
+            return UNKNOWN if isinstance(k, _Func) else k
+        if isinstance(node, ast.Constant):
+            return DATA
+        if isinstance(node, (ast.List, ast.Tuple, ast.Set)):
+            kinds = {self.kind(e) for e in node.elts}
+            return ARM if ARM in kinds or CLMOD in kinds else (DATA if kinds <= {DATA, DMOD} else UNKNOWN)
+        if isinstance(node, ast.Dict):
+            kinds = {self.kind(e) for e in node.values}
+            return ARM if ARM in kinds else (DATA if kinds <= {DATA, DMOD} else UNKNOWN)
+        if isinstance(node, ast.Attribute):
+            base = self.kind(node.value)
+            if base == DMOD:
+                return DMOD
+            if base == DATA:
+                return DATA
+            if base in (ARM, CLMOD):
+                return ARM
+            return UNKNOWN
+        if isinstance(node, ast.Subscript):
+            base = self.kind(node.value)
+            return ARM if base in (ARM, CLMOD) else base
+        if isinstance(node, (ast.BinOp,)):
+            kinds = {self.kind(node.left), self.kind(node.right)}
+            return DATA if kinds <= {DATA, DMOD} else (ARM if ARM in kinds else UNKNOWN)
+        if isinstance(node, ast.UnaryOp):
+            return self.kind(node.operand)
+        if isinstance(node, ast.Call):
+            return self.call_kind(node)
+        if isinstance(node, ast.IfExp):
+            kinds = {self.kind(node.body), self.kind(node.orelse)}
+            return kinds.pop() if len(kinds) == 1 else (ARM if ARM in kinds else UNKNOWN)
+        return UNKNOWN
+
+    def call_kind(self, node) -> str:
+        f = node.func
+        if isinstance(f, ast.Attribute):
+            base = self.kind(f.value)
+            if base in (ARM, CLMOD):
+                if f.attr in _DATA_METHODS:
+                    return DATA
+                return ARM
+            if base in (DATA, DMOD):
+                return DATA
+            return UNKNOWN
+        if isinstance(f, ast.Name):
+            k = self.env.get(f.id)
+            if isinstance(k, _Func):
+                return k.returns
+            if k in (DMOD,):
+                return DATA
+            if k in (ARM, CLMOD):
+                return ARM
+            if f.id in _PLAIN_BUILTINS:
+                return DATA
+            if f.id in ("list", "tuple", "set", "dict", "iter", "next", "type"):
+                kinds = {self.kind(a) for a in node.args}
+                return ARM if ARM in kinds or CLMOD in kinds else (DATA if kinds <= {DATA, DMOD} else UNKNOWN)
+        return UNKNOWN
+
+    def bind(self, target, kind):
+        if isinstance(target, ast.Name):
+            self.env[target.id] = kind
+        elif isinstance(target, (ast.Tuple, ast.List)):
+            for t in target.elts:
+                self.bind(t.value if isinstance(t, ast.Starred) else t, kind)
+
+    # -- statements that bind names ------------------------------------------------------------
+    def visit_Import(self, node):
+        for a in node.names:
+            top = a.name.split(".")[0]
+            if top in _OPAQUE_MODULES:
+                self.add(node, f"importing {a.name}", "opaque")
+            local = a.asname or top
+            if _is_cl(a.name):
+                if a.name.split(".")[-1] in self.forbidden:
+                    self.add(node, a.name, "import")
+                self.env[local] = CLMOD
+            elif top in _DATA_MODULES:
+                self.env[local] = DMOD
+
+    def visit_ImportFrom(self, node):
+        mod = node.module or ""
+        if mod.split(".")[0] in _OPAQUE_MODULES:
+            self.add(node, f"importing from {mod}", "opaque")
+        for a in node.names:
+            local = a.asname or a.name
+            if _is_cl(mod):
+                if a.name == "*":
+                    self.add(node, f"`from {mod} import *`", "opaque")
+                elif a.name in self.forbidden:
+                    self.add(node, a.name, "import")
+                self.env[local] = CLMOD
+            elif mod.split(".")[0] in _DATA_MODULES:
+                self.env[local] = DMOD
+            elif a.name == "*":
+                pass
+            else:
+                self.env[local] = UNKNOWN
+
+    def visit_Assign(self, node):
+        self.visit(node.value)
+        k = self.last_lambda if isinstance(node.value, ast.Lambda) else self.kind(node.value)
+        for t in node.targets:
+            self.visit_target(t)
+            self.bind(t, k)
+
+    def visit_AnnAssign(self, node):
+        if node.value is not None:
+            self.visit(node.value)
+            self.bind(node.target, self.kind(node.value))
+
+    def visit_AugAssign(self, node):
+        self.visit(node.value)
+        if isinstance(node.target, ast.Name):
+            old = self.env.get(node.target.id, UNKNOWN)
+            new = self.kind(node.value)
+            self.env[node.target.id] = DATA if {old, new} <= {DATA, DMOD} else UNKNOWN
+
+    def visit_NamedExpr(self, node):
+        self.visit(node.value)
+        self.bind(node.target, self.kind(node.value))
+
+    def visit_target(self, t):
+        # subscripts/attributes on the left still evaluate their parts
+        if isinstance(t, (ast.Subscript, ast.Attribute)):
+            self.visit(t)
+
+    def visit_For(self, node):
+        self.visit(node.iter)
+        self.bind(node.target, self._element_kind(node.iter))
+        for s in node.body + node.orelse:
+            self.visit(s)
+
+    visit_AsyncFor = visit_For
+
+    def visit_With(self, node):
+        for item in node.items:
+            self.visit(item.context_expr)
+            if item.optional_vars is not None:
+                self.bind(item.optional_vars, self.kind(item.context_expr))
+        for s in node.body:
+            self.visit(s)
+
+    def _element_kind(self, it):
+        k = self.kind(it)
+        if isinstance(it, ast.Call) and isinstance(it.func, ast.Name) and it.func.id in ("range",):
+            return DATA
+        return k
+
+    def _comprehension(self, node, elts):
+        saved = dict(self.env)
+        for gen in node.generators:
+            self.visit(gen.iter)
+            self.bind(gen.target, self._element_kind(gen.iter))
+            for cond in gen.ifs:
+                self.visit(cond)
+        for e in elts:
+            self.visit(e)
+        self.env = saved
+
+    def visit_ListComp(self, node):
+        self._comprehension(node, [node.elt])
+
+    visit_SetComp = visit_GeneratorExp = visit_ListComp
+
+    def visit_DictComp(self, node):
+        self._comprehension(node, [node.key, node.value])
+
+    def visit_FunctionDef(self, node):
+        for d in node.decorator_list:
+            self.visit(d)
+        saved_env, saved_params, saved_jac = dict(self.env), self.params, self.jac_calls_on_params
+        args = node.args
+        names = [a.arg for a in args.posonlyargs + args.args + args.kwonlyargs]
+        names += [a.arg for a in (args.vararg, args.kwarg) if a is not None]
+        self.params = set(names)
+        self.jac_calls_on_params = set()
+        for n in names:
+            self.env[n] = UNKNOWN
+        returns = set()
+        for s in node.body:
+            self.visit(s)
+            for r in ast.walk(s):
+                if isinstance(r, ast.Return) and r.value is not None:
+                    returns.add(self.kind(r.value))
+        info = _Func(returns=(DATA if returns and returns <= {DATA, DMOD} else
+                              ARM if ARM in returns else UNKNOWN),
+                     jac_params=set(self.jac_calls_on_params))
+        self.env, self.params, self.jac_calls_on_params = saved_env, saved_params, saved_jac
+        self.env[node.name] = info
+
+    visit_AsyncFunctionDef = visit_FunctionDef
+
+    def visit_Lambda(self, node):
+        saved_env, saved_params, saved_jac = dict(self.env), self.params, self.jac_calls_on_params
+        args = node.args
+        self.params = {a.arg for a in args.posonlyargs + args.args + args.kwonlyargs}
+        self.jac_calls_on_params = set()
+        for n in self.params:
+            self.env[n] = UNKNOWN
+        self.visit(node.body)
+        self.last_lambda = _Func(returns=UNKNOWN, jac_params=set(self.jac_calls_on_params))
+        self.env, self.params, self.jac_calls_on_params = saved_env, saved_params, saved_jac
+
+    def visit_ClassDef(self, node):
+        for s in node.body:
+            self.visit(s)
+        self.env[node.name] = UNKNOWN
+
+    # -- expressions -----------------------------------------------------------------------
+    def _root(self, node):
+        while isinstance(node, (ast.Attribute, ast.Subscript, ast.Call)):
+            node = node.func if isinstance(node, ast.Call) else node.value
+        return node.id if isinstance(node, ast.Name) else None
+
+    def visit_Attribute(self, node):
+        attr = node.attr
+        if attr in self.forbidden:
+            if attr in AMBIGUOUS:
+                base = self.kind(node.value)
+                root = self._root(node.value)
+                if base in (DATA, DMOD):
+                    pass
+                elif root is not None and root in self.params and base == UNKNOWN:
+                    self.jac_calls_on_params.add(attr)
+                elif base in (ARM, CLMOD):
+                    self.add(node, attr, "call")
+                else:
+                    self.add(node, attr, "unknown-receiver")
+            else:
+                self.add(node, attr, "call")
+        elif attr.startswith("__") and attr.endswith("__") and attr not in _SAFE_DUNDERS:
+            self.add(node, f"the attribute {attr}", "opaque")
+        elif attr in _OPAQUE_ATTRS:
+            self.add(node, f"`.{attr}`", "opaque")
+        self.generic_visit(node)
+
+    def visit_Name(self, node):
+        if node.id in _OPAQUE_CALLS:
+            self.add(node, f"`{node.id}`", "opaque")
+        elif node.id == "__robocourse_opaque_cell__":
+            self.add(node, "a %% cell magic", "opaque")
+        elif node.id in self.forbidden and self.env.get(node.id) == CLMOD:
+            self.add(node, node.id, "call")
+
+    def visit_Call(self, node):
+        f = node.func
+        fname = f.id if isinstance(f, ast.Name) else (f.attr if isinstance(f, ast.Attribute) else "")
+        if fname in _LOOKUPS:
+            pos = 1 if fname in ("getattr", "getattr_static", "hasattr") else 0
+            if len(node.args) > pos:
+                arg = node.args[pos]
+                if isinstance(arg, ast.Constant) and isinstance(arg.value, str):
+                    if arg.value in self.forbidden:
+                        self.add(node, arg.value, "string")
+                    elif arg.value.startswith("__") or arg.value in _OPAQUE_ATTRS:
+                        self.add(node, f"a lookup of {arg.value}", "opaque")
+                elif fname != "get":
+                    self.add(node, f"`{fname}` with a computed name", "opaque")
+        # a function of the notebook that calls an ambiguous method on a parameter, given an arm
+        target = self.env.get(fname) if isinstance(f, ast.Name) else None
+        passed = list(node.args) + [k.value for k in node.keywords]
+        if isinstance(target, _Func) and target.jac_params:
+            if any(self.kind(a) in (ARM, CLMOD, UNKNOWN) for a in passed):
+                self.add(node, sorted(target.jac_params)[0], "call")
+        for a in passed:  # such a function handed on (map(f, arms), pool.apply(f, ...))
+            if isinstance(a, ast.Name):
+                k = self.env.get(a.id)
+                if isinstance(k, _Func) and k.jac_params and any(
+                        self.kind(b) in (ARM, CLMOD, UNKNOWN) for b in passed if b is not a):
+                    self.add(node, sorted(k.jac_params)[0], "call")
+        self.generic_visit(node)
+
+    def visit_Subscript(self, node):
+        key = node.slice
+        if isinstance(key, ast.Constant) and isinstance(key.value, str):
+            if key.value in self.forbidden and self.kind(node.value) != DATA:
+                self.add(node, key.value, "string")
+        else:
+            v = node.value
+            call = v.func if isinstance(v, ast.Call) else None
+            if (isinstance(call, ast.Name) and call.id in ("vars", "globals", "locals")) or \
+                    (isinstance(v, ast.Attribute) and v.attr in ("modules", "__dict__")):
+                self.add(node, "a lookup by a computed name", "opaque")
+        self.generic_visit(node)
+
+
+def find_violations(sources, forbidden, record=None) -> list[Violation]:
+    """The places in the code cells ``sources`` (strings, in notebook order) that reach a call in
+    ``forbidden``. Every cell is read, so that names defined in one cell are known in the next;
+    violations are reported only for the cells whose index is in ``record`` (default: all).
+
+    >>> find_violations(["J = arm.jacobian(q)"], {"jacobian"})[0].how
+    'unknown-receiver'
+    >>> find_violations(["import course_lib as cl", "arm = cl.robots.planar_rr()",
+    ...                  "J = arm.symbolic().jacobian()"], {"jacobian"})[0].what
+    'jacobian'
+    >>> find_violations(["import sympy as sp", "p = sp.Matrix([1, 2])", "J = p.jacobian([1])"],
+    ...                 {"jacobian"})
+    []
+    >>> [v.how for v in find_violations(['f = getattr(cl, "det_" + "factors")'], {"det_factors"})]
+    ['opaque']
+    """
+    forbidden = frozenset(forbidden or ())
+    if not forbidden:
+        return []
+    record = None if record is None else set(record)
+    an = _Analyser(forbidden)
+    for i, src in enumerate(sources):
+        try:
+            tree = ast.parse(strip_magics(src or ""))
+        except SyntaxError:
+            continue  # it fails when it runs; nothing to analyse
+        an.cell = i
+        an.record = record is None or i in record
+        for stmt in tree.body:
+            an.visit(stmt)
+    return sorted(set(an.out), key=lambda v: (v.cell, v.line, v.what))
