@@ -310,7 +310,7 @@ class ArmExplorer(_Explorer):
         self.J_full, self.J = J, Jb
         sv = np.linalg.svd(Jb, compute_uv=False)
         ratio = float(sv[-1] / sv[0]) if len(sv) and sv[0] > 0 else 0.0
-        self.manipulability = float(np.sqrt(max(np.linalg.det(Jb @ Jb.T), 0.0)))
+        self.manipulability = float(np.prod(sv))  # sqrt(det(J J^T)) for a J with rows <= columns
         self.det = float(np.linalg.det(Jb)) if self.square else None
         self.near_singular = ratio < self.singular_ratio
         self.sigma_ratio = ratio
@@ -473,13 +473,13 @@ class SingularityApproach(_Explorer):
         from . import plotting
         from .inverse import COND_LIMIT
 
-        th2 = np.linspace(-90.0, self.closest_deg, 200)
+        th2 = np.round(np.linspace(-90.0, self.closest_deg, 200), 4)  # the values the table holds
         _, qd = plotting.rr_singularity_path(np.radians(th2), self.a1, self.a2, self.v)
         qabs = np.abs(qd)
         positive = qabs[qabs > 0]
         return {"kind": "singularity", "n": 2, "a": [self.a1, self.a2], "v": self.v.tolist(),
                 "range": [-90.0, self.closest_deg], "step": 0.5, "cond_limit": COND_LIMIT,
-                "curve": {"theta2_deg": [round(float(t), 4) for t in th2],
+                "curve": {"theta2_deg": [float(t) for t in th2],
                           "qdot_abs": [[float(f"{v:.6g}") for v in qabs[:, k]] for k in range(2)]},
                 "ylim": [float(positive.min()) * 0.5, float(positive.max()) * 2.0],
                 "kin": _kin(self.arm)}

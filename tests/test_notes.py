@@ -42,6 +42,67 @@ def site(tmp_path_factory):
     return built_site(tmp_path_factory)
 
 
+#: every explorer of course_lib.widgets, as a notebook shows it (the browser tests drive these)
+EXPLORER_CELLS = {
+    "rr": 'widgets.arm_explorer("planar_rr", (0.5, 0.5), q0=np.radians([45.0, -90.0]))',
+    "3r": 'widgets.arm_explorer("planar_3r", (0.5, 0.5, 0.1), q0=np.radians([0.0, 116.6, 0.0]))',
+    "elbow": 'widgets.arm_explorer("elbow", (0.5, 0.5), q0=np.radians([30.0, 40.0, -70.0]))',
+    "rrp": 'widgets.arm_explorer("rrp_spherical", q0=[0.3, 0.5, 0.4])',
+    "repeatability": "widgets.RepeatabilityExplorer(a=(0.5, 0.5, 0.1), x=0.5, y=0.7, phi=np.radians(90.0))",
+    "singularity": "widgets.SingularityApproach()",
+    "nullspace": "widgets.nullspace_explorer()",
+}
+
+
+def _execute_script():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("execute_notebooks", REPO / "scripts" / "execute_notebooks.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def explorer_notebook(path: Path) -> Path:
+    """Write and execute (as scripts/execute_notebooks.py does: Agg, stable widget ids) a
+    notebook that shows every explorer, then a plain ipywidgets slider (a static widget)."""
+    import os
+
+    cells = [nbformat.v4.new_markdown_cell("# Explorers\n\nEvery explorer, with $\\det J$ live."),
+             nbformat.v4.new_code_cell("import numpy as np\nimport ipywidgets\nfrom course_lib import widgets")]
+    for key, src in EXPLORER_CELLS.items():
+        cells.append(nbformat.v4.new_markdown_cell(f"## {key}"))
+        cells.append(nbformat.v4.new_code_cell(src))
+    cells.append(nbformat.v4.new_code_cell("ipywidgets.IntSlider(value=3, description='plain')"))
+    for i, cell in enumerate(cells):
+        cell.id = f"cell-{i}"
+    nb = nbformat.v4.new_notebook(cells=cells)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    nbformat.write(nb, path)
+    saved = dict(os.environ)
+    os.environ.update(MPLBACKEND="Agg", PYTHONHASHSEED="0")
+    try:
+        _execute_script().execute(path, timeout=120)
+    finally:
+        os.environ.clear()
+        os.environ.update(saved)
+    return path
+
+
+def explorer_site(tmp_path_factory) -> Path:
+    """A course with the explorer notebook, built into a site once per session."""
+    root = tmp_path_factory.getbasetemp() / "explorer-course"
+    out = tmp_path_factory.getbasetemp() / "explorer-site"
+    done = out / ".robocourse-built"
+    if not done.exists():
+        (root / "exercises").mkdir(parents=True, exist_ok=True)
+        (root / "pyproject.toml").write_text("")
+        explorer_notebook(root / "notebooks" / "01-explorers.ipynb")
+        result = notes.build_notes(out=out, course=root)
+        done.write_text(json.dumps({"seconds": result.seconds, "warnings": result.warnings}))
+    return out
+
+
 def page_of(nb: Path) -> str:
     return f"notebooks/{nb.stem}.html"
 
@@ -223,7 +284,8 @@ def test_site_is_self_contained(site):
     assert notes._remote_refs(site) == []
     for rel in ("_static/mathjax/tex-chtml.js", "_static/" + notes.REQUIRE_JS,
                 "_static/" + notes.WIDGETS_JS, "_static/" + notes.SETUP_JS,
-                "_static/vendor/html-manager/LICENSE", "_static/vendor/requirejs/COPYRIGHT.debian"):
+                "_static/vendor/html-manager/LICENSE", "_static/vendor/requirejs/COPYRIGHT.debian",
+                "_static/" + notes.ANYWIDGET_JS, "_static/vendor/anywidget/LICENSE"):
         assert (site / rel).is_file(), rel
     assert (site / "searchindex.js").is_file()
 
@@ -296,3 +358,37 @@ def test_build_is_free_of_sphinx_warnings(site):
     """Broken links between notebooks, bad headings, unknown outputs: all show up here."""
     report = json.loads((site / ".robocourse-built").read_text())
     assert report["warnings"] == [], "\n".join(report["warnings"])
+
+
+def test_vendored_anywidget_is_the_installed_front_end():
+    """The site serves anywidget's AMD build; it must be the one of the installed package."""
+    import sys
+
+    anywidget = pytest.importorskip("anywidget")
+    vendored = notes.STATIC_DIR / notes.ANYWIDGET_JS
+    installed = Path(sys.prefix) / "share" / "jupyter" / "nbextensions" / "anywidget" / "index.js"
+    if not installed.is_file():
+        pytest.skip(f"anywidget {anywidget.__version__} installed without its nbextension files")
+    assert vendored.read_bytes() == installed.read_bytes(), (
+        f"course_lib's vendored anywidget front end differs from the installed anywidget "
+        f"{anywidget.__version__}: copy {installed} to {vendored}")
+
+
+def test_explorer_notebook_is_reproducible(tmp_path):
+    """Executing the same notebook twice gives the same file (widget ids and state included)."""
+    a = explorer_notebook(tmp_path / "a" / "01-explorers.ipynb").read_text(encoding="utf-8")
+    b = explorer_notebook(tmp_path / "b" / "01-explorers.ipynb").read_text(encoding="utf-8")
+    assert a == b
+    assert "course_lib.widgets.ExplorerFront" in a
+
+
+def test_explorers_get_a_live_note_and_other_widgets_a_static_one(tmp_path_factory):
+    site = explorer_site(tmp_path_factory)
+    text = (site / "notebooks" / "01-explorers.html").read_text(encoding="utf-8")
+    assert text.count("widget-live-note") == len(EXPLORER_CELLS)
+    assert text.count('class="widget-static-note docutils container"') == 1   # the plain slider
+    assert "Live in this page." in text and "Static copy." in text
+    report = json.loads((site / ".robocourse-built").read_text())
+    # (a second Sphinx app in one process re-registers nodes: that warning is not the notes')
+    assert [w for w in report["warnings"] if "already registered" not in w] == []
+    assert report["seconds"] < 60

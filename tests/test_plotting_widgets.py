@@ -135,7 +135,7 @@ def test_rr_singularity_path_reproduces_example_3_4():
 
 
 # ---------------------------------------------------------------------------------------------
-# widgets
+# widgets: the Python side (what notebooks and tests read) and the state the browser gets
 # ---------------------------------------------------------------------------------------------
 
 def _html_texts(widget):
@@ -152,33 +152,44 @@ def _html_texts(widget):
 def test_arm_explorer_rr_det_readout_follows_the_pose_and_flags_singularity():
     ex = widgets.arm_explorer("planar_rr", (0.5, 0.5), q0=np.radians([45.0, -90.0]))
     assert ex.square and ex.rows == [0, 1]
-    assert "robocourse-detj" in ex.det_html._dom_classes
-    links = ex.drawing.links
-    png0 = ex.png
     for deg in (-90.0, 10.0, -30.0):
         ex.update(np.radians([20.0, deg]))
         det = float(ex.det_text.split("=")[1])
         assert det == pytest.approx(0.25 * np.sin(np.radians(deg)), abs=6e-5)
-        assert ex.sliders[1].value == pytest.approx(deg)        # sliders show degrees
-    assert ex.drawing.links is links                            # updated in place
-    assert ex.png != png0                                       # the picture was re-rendered
-    assert not ex.near_singular
+        assert ex.det == pytest.approx(0.25 * np.sin(np.radians(deg)), abs=1e-15)
+        np.testing.assert_allclose(ex.front.q, np.radians([20.0, deg]), rtol=0, atol=0)  # sent to the browser
+    assert not ex.near_singular and ex.status_text == "away from singularities"
     ex.update(np.radians([20.0, 1.0]))
-    assert ex.near_singular and "near a singularity" in ex.status_html.value
-    # the symbolic J is in the chapter's notation
-    assert "S_{12}" in ex.sym_html.value and "C_{1}" in ex.sym_html.value
+    assert ex.near_singular and ex.status_text == "near a singularity"
+    # the symbolic J is in the chapter's notation, shown beside the live part
+    assert "S_{12}" in ex.sym_tex and "C_{1}" in ex.sym_tex
+    assert any("S_{12}" in v for _, v in _html_texts(ex.widget))
 
 
-def test_arm_explorer_slider_drag_redraws_like_a_front_end():
-    ex = widgets.arm_explorer("planar_3r", (0.5, 0.5, 0.1), render=False)
-    ex.sliders[1].value = 116.6                                  # what a browser drag does
+def test_arm_explorer_follows_the_browser_sliders():
+    ex = widgets.arm_explorer("planar_3r", (0.5, 0.5, 0.1))
+    q = np.radians([10.0, 116.6, -20.0])
+    ex.front.q = q.tolist()                                      # what a slider drag in Lab does
     arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
-    q = np.radians([ex.sliders[0].value, 116.6, ex.sliders[2].value])
     J = cl.reduce(arm.jacobian(q), "planar")
     np.testing.assert_allclose(ex.J, J)
     assert float(ex.det_text.split("=")[1]) == pytest.approx(np.linalg.det(J), abs=6e-5)
-    np.testing.assert_allclose(ex.drawing.tool.get_xdata(), [arm.fkine(q)[0, 3]])
+    np.testing.assert_allclose(ex.points[-1], arm.fkine(q)[:3, 3])
     assert ex.manipulability == pytest.approx(cl.manipulability(J), rel=1e-9)
+
+
+def test_explorer_state_carries_kinematics_generated_from_the_chain():
+    ex = widgets.arm_explorer("elbow", (0.5, 0.4))
+    spec = ex.front.spec
+    from course_lib import _codegen
+
+    assert spec["kin"]["jacobian"] == _codegen.javascript(ex.arm, "jacobian")
+    assert "Math.sin" in spec["kin"]["jacobian"] and spec["kind"] == "arm" and spec["dims"] == 3
+    assert spec["rows"] == [0, 1, 2] and spec["joint_types"] == "RRR"
+    assert "export default" in ex.front._esm
+    # the same input gives the same state: stored notebooks stay reproducible
+    again = widgets.arm_explorer("elbow", (0.5, 0.4))
+    assert again.front.spec == spec and again.front._esm == ex.front._esm
 
 
 def test_arm_explorer_elbow_det_is_the_corrected_formula():
@@ -189,57 +200,109 @@ def test_arm_explorer_elbow_det_is_the_corrected_formula():
         ex.update(q)
         t2, t3 = q[1], q[2]
         expected = -a2 * a3 * np.sin(t3) * (a2 * np.cos(t2) + a3 * np.cos(t2 + t3))   # errata item 7
+        assert ex.det == pytest.approx(expected, abs=1e-14)
         assert float(ex.det_text.split("=")[1]) == pytest.approx(expected, abs=6e-5)
     ex.update(np.radians([10.0, 30.0, 0.0]))                   # stretched: theta3 = 0
     assert ex.near_singular
 
 
-def test_arm_explorer_bad_q_is_a_value_error():
-    ex = widgets.arm_explorer("planar_rr", (0.5, 0.5), render=False, symbolic=False)
+def test_arm_explorer_bad_input_is_a_value_error():
+    ex = widgets.arm_explorer("planar_rr", (0.5, 0.5), symbolic=False)
     with pytest.raises(ValueError, match="2 finite joint values"):
         ex.update([0.1, 0.2, 0.3])
+    with pytest.raises(ValueError, match="2 finite joint values"):
+        ex.update([0.1, np.nan])
     with pytest.raises(ValueError, match="unknown robot"):
         widgets.arm_explorer("no_such_arm")
+    with pytest.raises(ValueError, match="rows must be one of"):
+        widgets.arm_explorer("planar_rr", (0.5, 0.5), rows="diagonal")
+    with pytest.raises(ValueError, match="dims"):
+        widgets.arm_explorer("planar_rr", (0.5, 0.5), dims=4)
+
+
+def test_an_undisplayed_probe_builds_no_widget():
+    ex = widgets.arm_explorer("planar_rr", (0.5, 0.5), symbolic=False, render=False)
+    ex.update(np.radians([0.0, -30.0]))
+    assert ex._widget is None and ex._front is None          # no widget state to store
 
 
 def test_repeatability_explorer_outputs_match_course_lib():
-    ex = widgets.RepeatabilityExplorer(render=False)
+    ex = widgets.RepeatabilityExplorer()
     res = ex.update(x=0.3, y=0.6, phi=np.pi / 2, joint_errors=np.radians([0.1, 0.2, 0.05]), elbow="up")
     arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
     q = cl.ik_planar_3r(0.3, 0.6, np.pi / 2, 0.5, 0.5, 0.1, elbow="up")
     assert q[1] < 0
     J = cl.reduce(arm.jacobian(q), "planar")
     np.testing.assert_allclose(res.bound, np.abs(J) @ np.radians([0.1, 0.2, 0.05]), atol=1e-15)
-    np.testing.assert_allclose(ex.rep_art["points"].get_offsets(), 1000 * res.table[:, :2])
-    assert len(ex.rep_art["points"].get_offsets()) == 8
-    assert "e<sub>x</sub> = &plusmn;" in ex.out_html.value
-    assert ex.e_sliders[1].value == pytest.approx(0.2)
+    assert len(res.table) == 8 and "e_x = \u00b1" in ex.message
+    assert ex.front.pose["elbow"] == "up" and ex.front.pose["e"][1] == pytest.approx(np.radians(0.2))
+    assert ex.front.spec["signs"] == np.asarray(res.signs).tolist()   # the chapter's order
+    # a pose set in the browser reaches Python
+    ex.front.pose = {**ex.front.pose, "x": 0.5, "y": 0.7, "elbow": "down"}
+    assert ex.q[1] > 0 and ex.result is not None
     # out of reach: feedback, no traceback
     assert ex.update(x=2.0, y=2.0) is None
-    assert "out of reach" in ex.out_html.value
+    assert "out of reach" in ex.message
     with pytest.raises(ValueError, match="elbow"):
         ex.update(elbow="sideways")
+    with pytest.raises(ValueError, match="joint_errors"):
+        ex.update(joint_errors=-0.1)
+    with pytest.raises(ValueError, match="link lengths"):
+        widgets.RepeatabilityExplorer(a=(0.5, 0.0, 0.1))
 
 
 def test_singularity_approach_qdot_grows_and_singular_pose_is_reported():
-    ex = widgets.SingularityApproach(render=False)
+    ex = widgets.SingularityApproach()
     speeds = []
     for deg in (-90.0, -30.0, -10.0, -2.0):
         qd = ex.update(np.radians(deg))
         _, expected = plotting.rr_singularity_path(np.radians(deg))
         np.testing.assert_allclose(qd, expected[0], rtol=1e-9)
         speeds.append(np.abs(qd).max())
-        np.testing.assert_allclose(ex.markers[1].get_ydata(), [abs(qd[1])])
+        assert ex.front.theta2 == pytest.approx(np.radians(deg))
     assert all(b > a for a, b in zip(speeds, speeds[1:]))
     assert ex.update(0.0) is None
-    assert "singular" in ex.out_html.value
+    assert "singular" in ex.singular_message
     assert float(ex.det_text.split("=")[1]) == pytest.approx(0.0, abs=1e-12)
+    # the curve the browser draws is course_lib's path, as a table
+    curve = ex.front.spec["curve"]
+    _, qd = plotting.rr_singularity_path(np.radians(curve["theta2_deg"]))
+    np.testing.assert_allclose(curve["qdot_abs"][1], np.abs(qd[:, 1]), rtol=1e-5)
 
 
-def test_widgets_say_the_static_html_cannot_recompute_and_have_stable_text_repr():
-    for ex in (widgets.arm_explorer("planar_rr", (0.5, 0.5), render=False, symbolic=False),
-               widgets.RepeatabilityExplorer(render=False), widgets.SingularityApproach(render=False)):
-        assert any("robocourse-static-note" in v for _, v in _html_texts(ex.widget))
+def test_nullspace_explorer_moves_the_elbow_and_keeps_the_tool_point():
+    ex = widgets.nullspace_explorer(a=(0.5, 0.4, 0.3), x=0.6, y=0.3)
+    arm = cl.robots.planar_3r(0.5, 0.4, 0.3)
+    elbows = []
+    for deg in (-40.0, 0.0, 30.0, 60.0):
+        q = ex.update(phi=np.radians(deg))
+        np.testing.assert_allclose(arm.fkine(q)[:2, 3], [0.6, 0.3], atol=1e-12)   # tool point fixed
+        elbows.append(arm.transforms(q)[1, :2, 3])
+        J = cl.reduce(arm.jacobian(q), "xy")
+        np.testing.assert_allclose(ex.J, J)
+        np.testing.assert_allclose(J @ ex.null, 0.0, atol=1e-12)                   # null space
+        assert np.linalg.norm(ex.null) == pytest.approx(1.0)
+        P = ex.projector
+        np.testing.assert_allclose(P @ P, P, atol=1e-12)                          # a projector
+        np.testing.assert_allclose(P, np.eye(3) - np.linalg.pinv(J) @ J, atol=1e-12)
+        assert ex.manipulability == pytest.approx(np.sqrt(np.linalg.det(J @ J.T)))
+        # moving along n changes phi = q1 + q2 + q3 and moves the elbow
+        assert abs(ex.null.sum()) > 1e-3 and np.linalg.norm(ex.elbow_velocity) > 1e-3
+    assert min(np.linalg.norm(a - b) for i, a in enumerate(elbows) for b in elbows[i + 1:]) > 0.01
+    assert ex.front.pose["phi"] == pytest.approx(np.radians(60.0))
+    assert ex.front.spec["kind"] == "nullspace" and "J_elbow" in ex.front.spec["kin"]
+    assert ex.update(x=2.0, y=0.0) is None                                  # out of reach
+    with pytest.raises(ValueError, match="a3"):
+        widgets.nullspace_explorer(a=(0.5, 0.5, 0.0))
+    assert "NullspaceExplorer(planar 3R" in ex._repr_mimebundle_()["text/plain"]
+
+
+def test_widgets_say_they_compute_in_the_page_and_have_stable_text_repr():
+    for ex in (widgets.arm_explorer("planar_rr", (0.5, 0.5), symbolic=False),
+               widgets.RepeatabilityExplorer(), widgets.SingularityApproach(),
+               widgets.nullspace_explorer()):
+        assert any("robocourse-static-note" in v and "static HTML notes" in v
+                   for _, v in _html_texts(ex.widget))
         bundle = ex._repr_mimebundle_()
         assert "application/vnd.jupyter.widget-view+json" in bundle
         assert "0x" not in bundle["text/plain"] and "(" in bundle["text/plain"]
@@ -247,7 +310,7 @@ def test_widgets_say_the_static_html_cannot_recompute_and_have_stable_text_repr(
 
 def test_widgets_run_headless_in_a_notebook_executed_by_nbclient(tmp_path):
     """The headless path: display each explorer in a kernel with MPLBACKEND=Agg and no front end,
-    store the widget state (as the HTML build does) and find the det J readout and the images."""
+    store the widget state (as the HTML build does) and find the explorers' state in it."""
     nbformat = pytest.importorskip("nbformat")
     nbclient = pytest.importorskip("nbclient")
     from nbformat.v4 import new_code_cell, new_notebook
@@ -275,18 +338,19 @@ def test_widgets_run_headless_in_a_notebook_executed_by_nbclient(tmp_path):
     assert len(views) == 3
     assert nb.cells[4].outputs[0]["text"].strip() == f"det J = {0.25 * np.sin(np.radians(-30.0)):.4f}"
     state = nb.metadata["widgets"]["application/vnd.jupyter.widget-state+json"]["state"]
-    images = [m for m in state.values() if m["model_name"] == "ImageModel"]
-    assert len(images) == 3 and all(m.get("buffers") for m in images)
-    det_models = [m for m in state.values()
-                  if "robocourse-detj" in m["state"].get("_dom_classes", [])]
-    assert det_models and "det J = -0.1250" in json.dumps([m["state"]["value"] for m in det_models])
+    fronts = [m["state"] for m in state.values() if m["state"].get("_anywidget_id") == "course_lib.widgets.ExplorerFront"]
+    assert sorted(f["spec"]["kind"] for f in fronts) == ["arm", "repeatability", "singularity"]
+    arm_front = next(f for f in fronts if f["spec"]["kind"] == "arm")
+    np.testing.assert_allclose(arm_front["q"], np.radians([10.0, -30.0]))   # the last update is saved
+    assert all("export default" in f["_esm"] for f in fronts)
+    assert not any(m["model_name"] == "ImageModel" for m in state.values())   # no PNG frames any more
 
 
 def test_arm_explorer_handles_a_prismatic_joint():
-    ex = widgets.arm_explorer("rrp_spherical", render=False)
-    assert [s.description for s in ex.sliders][-1] == "d3 (m)"       # metres, not degrees
+    ex = widgets.arm_explorer("rrp_spherical")
+    assert ex.front.spec["joint_types"] == "RRP" and ex.front.spec["prismatic_range"] == [0.0, 1.0]
     for q in ([0.3, 0.5, 0.4], [-1.0, 2.0, 0.8]):
         ex.update(q)
         expected = -q[2] ** 2 * np.sin(q[1])                         # errata: det = -d3^2 S2
-        assert float(ex.det_text.split("=")[1]) == pytest.approx(expected, abs=6e-5)
-        assert ex.sliders[2].value == pytest.approx(q[2])
+        assert ex.det == pytest.approx(expected, abs=1e-14)
+        assert ex.front.q[2] == pytest.approx(q[2])

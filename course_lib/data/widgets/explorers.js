@@ -4,7 +4,7 @@
 // The kinematics are not written here: course_lib._codegen.javascript() traces the arm's DH
 // chain into straight-line JavaScript, shipped in the widget's `spec` (spec.kin.*), and this
 // file only turns those functions into numbers, tables and SVG. The linear algebra around them
-// (det, the symmetric eigenproblem behind singular values and the velocity ellipse, the 2x2
+// (det by LU, a one-sided Jacobi SVD for singular values and the velocity ellipse, the 2x2
 // solves) is small, exact-formula or Jacobi code, tested against numpy to 1e-9 in the browser.
 //
 // Stable hooks for tests: every number shown has its full-precision value in a data-value
@@ -71,45 +71,48 @@ function det(M) { // LU with partial pivoting, as LAPACK's getrf
   }
   return d;
 }
-function eigSym(M) { // cyclic Jacobi: {values (descending), vectors (columns)}
-  const n = M.length, A = M.map((r) => r.slice());
-  const V = A.map((_, i) => A.map((__, j) => (i === j ? 1 : 0)));
-  for (let sweep = 0; sweep < 60; sweep++) {
-    let off = 0;
-    for (let i = 0; i < n; i++) { for (let j = i + 1; j < n; j++) { off += A[i][j] * A[i][j]; } }
-    if (off < 1e-300) { break; }
+function svd(A) { // one-sided Jacobi (Hestenes): A V = B, orthogonal columns b_i = s_i u_i
+  // accurate to eps * s_max even at a singular J (no Gram matrix, whose rounding would give
+  // s_min ~ 1e-8 there); returns the min(m, n) largest: {s (descending), axes: the b_i}
+  const m = A.length, n = A[0].length, B = A.map((r) => r.slice());
+  for (let sweep = 0; sweep < 80; sweep++) {
+    let rotated = false;
     for (let p = 0; p < n; p++) {
       for (let q = p + 1; q < n; q++) {
-        if (A[p][q] === 0) { continue; }
-        const theta = (A[q][q] - A[p][p]) / (2 * A[p][q]);
-        const t = (theta >= 0 ? 1 : -1) / (Math.abs(theta) + Math.sqrt(theta * theta + 1));
-        const c = 1 / Math.sqrt(t * t + 1), sn = t * c;
-        for (let k = 0; k < n; k++) {
-          const akp = A[k][p], akq = A[k][q];
-          A[k][p] = c * akp - sn * akq; A[k][q] = sn * akp + c * akq;
+        let alpha = 0, beta = 0, gamma = 0;
+        for (let i = 0; i < m; i++) {
+          alpha += B[i][p] * B[i][p]; beta += B[i][q] * B[i][q]; gamma += B[i][p] * B[i][q];
         }
-        for (let k = 0; k < n; k++) {
-          const apk = A[p][k], aqk = A[q][k];
-          A[p][k] = c * apk - sn * aqk; A[q][k] = sn * apk + c * aqk;
-        }
-        for (let k = 0; k < n; k++) {
-          const vkp = V[k][p], vkq = V[k][q];
-          V[k][p] = c * vkp - sn * vkq; V[k][q] = sn * vkp + c * vkq;
+        if (gamma === 0 || Math.abs(gamma) <= 1e-16 * Math.sqrt(alpha * beta)) { continue; }
+        rotated = true;
+        const zeta = (beta - alpha) / (2 * gamma);
+        const t = (zeta >= 0 ? 1 : -1) / (Math.abs(zeta) + Math.sqrt(1 + zeta * zeta));
+        const c = 1 / Math.sqrt(1 + t * t), sn = c * t;
+        for (let i = 0; i < m; i++) {
+          const bp = B[i][p], bq = B[i][q];
+          B[i][p] = c * bp - sn * bq; B[i][q] = sn * bp + c * bq;
         }
       }
     }
+    if (!rotated) { break; }
   }
-  const order = A.map((_, i) => i).sort((i, j) => A[j][j] - A[i][i]);
-  return { values: order.map((i) => A[i][i]), vectors: order.map((i) => V.map((r) => r[i])) };
+  const cols = [];
+  for (let j = 0; j < n; j++) {
+    const b = B.map((r) => r[j]);
+    cols.push({ b, norm: Math.sqrt(b.reduce((acc, x) => acc + x * x, 0)) });
+  }
+  cols.sort((x, y) => y.norm - x.norm);
+  const k = Math.min(m, n);
+  return { s: cols.slice(0, k).map((c) => c.norm), axes: cols.slice(0, k).map((c) => c.b) };
 }
-function singularValues(A) { // of A (m x n): from the smaller Gram matrix, descending
-  const m = A.length, n = A[0].length;
-  const G = m <= n ? gram(A) : gram(transpose(A));
-  return eigSym(G).values.map((v) => Math.sqrt(Math.max(v, 0)));
+function singularValues(A) { return svd(A).s; }
+function manipulability(A) { // sqrt(det(A A^T)) as the product of singular values (cl.manipulability)
+  return singularValues(A).reduce((acc, x) => acc * x, 1);
 }
-function principalAxes(A) { // (U s): the semi-axes of {A x : |x| = 1}, A with <= 3 rows
-  const e = eigSym(gram(A));
-  return e.vectors.map((u, i) => u.map((x) => x * Math.sqrt(Math.max(e.values[i], 0))));
+function principalAxes(A, count) { // the semi-axes of {A x : |x| = 1}, padded with zeros to count
+  const ax = svd(A).axes;
+  while (ax.length < (count || ax.length)) { ax.push(A.map(() => 0)); }
+  return ax;
 }
 
 // ------------------------------------------------------------------ kinematics from the spec
@@ -441,7 +444,7 @@ function renderArm(model, el) {
     Jt.set(Jb);
     const sv = singularValues(Jb);
     const ratio = sv[0] > 0 ? sv[sv.length - 1] / sv[0] : 0;
-    const man = Math.sqrt(Math.max(det(gram(Jb)), 0));
+    const man = manipulability(Jb);
     near = ratio < spec.singular_ratio;
     if (m === n) {
       const d = det(Jb);
@@ -462,11 +465,14 @@ function renderArm(model, el) {
   function draw() {
     const tool = P[P.length - 1];
     if (v2) {
-      ellipse.setAttribute("points", v2.pts(ellipsePoints(principalAxes([J[0], J[1]]), [tool[0], tool[1]], spec.ellipse_scale, 121)));
+      const ax = principalAxes([J[0], J[1]]);
+      ellipse.setAttribute("points", v2.pts(ellipsePoints(ax, [tool[0], tool[1]], spec.ellipse_scale, 121)));
+      ellipse.setAttribute("data-axes", JSON.stringify(ax));
       arm.draw(P);
       arm.links.setAttribute("stroke", near ? COLOURS.red : COLOURS.black);
     } else {
-      const ax = principalAxes([J[0], J[1], J[2]]);
+      const ax = principalAxes([J[0], J[1], J[2]], 3);
+      sections[0].setAttribute("data-axes", JSON.stringify(ax));
       [[0, 1], [1, 2], [0, 2]].forEach(([i, j], k) => {
         sections[k].setAttribute("points", v3.pts(ellipsePoints([ax[i], ax[j]], tool, spec.ellipse_scale, 121)));
       });
@@ -741,7 +747,7 @@ function renderNullspace(model, el) {
     const Jf = kin.J(q), J = [Jf[0], Jf[1]];
     Jt.set(J);
     const G = gram(J), g = det(G);
-    const man = Math.sqrt(Math.max(g, 0));
+    const man = manipulability(J);
     setNumber(manEl, `manipulability &radic;det(J J<sup>T</sup>) = ${fixed(man, 4)}`, man);
     // J+ = J^T (J J^T)^-1 and the projector onto the null space, N = I - J+ J
     const Gi = [[G[1][1] / g, -G[0][1] / g], [-G[1][0] / g, G[0][0] / g]];
