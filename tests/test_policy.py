@@ -6,7 +6,8 @@ import pytest
 
 from course_lib.checks._policy import describe, find_violations
 
-SETUP = "import numpy as np\nimport sympy as sp\nimport course_lib as cl\narm = cl.robots.planar_3r()\nsym = arm.symbolic()"
+SETUP = ("import numpy as np\nimport sympy as sp\nimport course_lib as cl\n"
+         "arm = cl.robots.planar_3r()\nsym = arm.symbolic()")
 F = {"jacobian", "det_factors", "wrist_decoupling", "change_frame"}
 
 LEGIT = {
