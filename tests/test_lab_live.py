@@ -1,5 +1,6 @@
 """Live check in JupyterLab: open the first chapter notebook with the arm explorer, run it,
-move a joint slider and see det J change.
+drag a joint slider of the explorer (the same anywidget front end as in the HTML notes) and
+see det J change, with every number shown equal to course_lib's at the new joint values.
 
 A real ``jupyter lab`` server is started on 127.0.0.1 (free port, token, temporary config
 and runtime folders, a copy of the notebooks so the repository is never written) and
@@ -143,21 +144,31 @@ def _settled_text(page, locator, quiet=1.5, deadline=30.0):
     return last
 
 
-def _check_det_against_course_lib(box, readouts, shown):
-    """The planar 3R explorer's det J must be course_lib's det J at the slider angles."""
-    import re as _re
-
+def _check_against_course_lib(box):
+    """The explorer's J, det J and manipulability equal course_lib's at the joint values shown."""
     import numpy as np
 
-    title = box.locator(".widget-html-content b").first.inner_text()
-    if "planar 3R" not in title or len(readouts) != 3:
-        return
     import course_lib as cl
 
-    q = np.radians([float(r) for r in readouts])
-    J = cl.reduce(cl.robots.planar_3r(0.5, 0.5, 0.1).jacobian(q), "planar")
-    value = float(_re.search(r"det J = (-?[0-9.]+)", shown).group(1))
-    assert abs(value - np.linalg.det(J)) < 1e-3, (readouts, shown, np.linalg.det(J))
+    title = box.locator(".rc-title").first.inner_text()
+    arms = {"planar 3R": (cl.robots.planar_3r(0.5, 0.5, 0.1), [0, 1, 5]),
+            "planar RR": (cl.robots.planar_rr(0.5, 0.5), [0, 1]),
+            "elbow": (cl.robots.elbow(0.5, 0.5), [0, 1, 2])}
+    name = next((k for k in arms if k in title), None)
+    assert name is not None, title
+    arm, rows = arms[name]
+    root = box.locator(".rc-explorer").first
+    q = np.array(json.loads(root.get_attribute("data-q")))
+    Jb = np.asarray(arm.jacobian(q))[rows]
+    cells = root.evaluate("r => Array.from(r.querySelectorAll('table.robocourse-J td'))"
+                          ".map(e => Number(e.getAttribute('data-value')))")
+    np.testing.assert_allclose(np.reshape(cells, Jb.shape), Jb, rtol=0, atol=1e-9)
+    det = float(root.locator(".robocourse-detj-value").get_attribute("data-value"))
+    assert abs(det - np.linalg.det(Jb)) < 1e-9, (q, det)
+    man = float(root.locator(".robocourse-manipulability").get_attribute("data-value"))
+    assert abs(man - cl.manipulability(Jb)) < 1e-9
+    readouts = root.locator(".rc-readout").all_inner_texts()
+    assert readouts[:len(q)] == [f"{v:.1f}" for v in np.degrees(q)], (readouts, q)
 
 
 def test_arm_explorer_slider_changes_det_j_in_jupyterlab(tmp_path):
@@ -220,11 +231,15 @@ def test_arm_explorer_slider_changes_det_j_in_jupyterlab(tmp_path):
                 detj = box.locator(".robocourse-detj").first
                 before = _settled_text(page, detj)
                 assert "det" in before, before
-                handles = box.locator(".widget-slider .noUi-handle")
-                assert handles.count() >= 2, "the arm explorer has fewer than two joint sliders"
-                handle = handles.nth(1)  # theta2: det J of the planar arms depends on it
-                hb = handle.bounding_box()
-                x, y = hb["x"] + hb["width"] / 2, hb["y"] + hb["height"] / 2
+                sliders = box.locator("input.rc-slider")
+                assert sliders.count() >= 2, "the arm explorer has fewer than two joint sliders"
+                slider = sliders.nth(1)  # theta2: det J of the planar arms depends on it
+                value, lo, hi = (float(slider.evaluate(f"e => e.{k}")) for k in ("value", "min", "max"))
+                sb = slider.bounding_box()
+                # the thumb's centre (a range input keeps half a thumb of margin at each end)
+                thumb = 16.0
+                x = sb["x"] + thumb / 2 + (value - lo) / (hi - lo) * (sb["width"] - thumb)
+                y = sb["y"] + sb["height"] / 2
                 page.mouse.move(x, y)
                 page.mouse.down()
                 page.mouse.move(x - 25, y, steps=5)
@@ -232,11 +247,10 @@ def test_arm_explorer_slider_changes_det_j_in_jupyterlab(tmp_path):
                 page.wait_for_function("([e, old]) => e.innerText !== old",
                                        arg=[detj.element_handle(), before], timeout=30_000)
                 after = _settled_text(page, detj)
-                readouts = box.locator(".widget-slider .widget-readout").all_inner_texts()
                 ARTIFACTS.mkdir(parents=True, exist_ok=True)
                 box.screenshot(path=str(ARTIFACTS / "arm_explorer_after_drag.png"))
                 assert "det" in after and after != before, (before, after)
-                _check_det_against_course_lib(box, readouts, after)
+                _check_against_course_lib(box)
                 assert errors == [], errors
                 assert blocked == [], f"JupyterLab tried to reach outside 127.0.0.1: {blocked}"
             except Exception:
