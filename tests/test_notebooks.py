@@ -123,23 +123,57 @@ def test_no_typed_in_results_in_prose(nb):
 # key numbers, recomputed here
 # ---------------------------------------------------------------------------------------------
 
-def test_01_detj_readouts_match_a1_a2_sin_theta2():
-    nb = _nb("01-")
-    text = _stdout(nb)
-    rows = re.findall(r"theta2 =\s*(-?\d+\.\d+) deg: readout 'det J = (-?\d+\.\d+)'", text)
-    assert len(rows) >= 3
-    for deg, det in rows:
-        assert float(det) == pytest.approx(0.25 * np.sin(np.radians(float(deg))), abs=6e-5)
-
-
-def test_01_symbolic_checks_printed_true():
+def test_01_checks_printed_true_and_the_erratum_check_false():
     text = _stdout(_nb("01-"))
-    for label in ("0R1 * 1R2 == 0R2:", "identical to course_lib's sym.jacobian():",
-                  "symbolic J == numeric J", "position rows == finite differences", "model R^T R == I:"):
+    for label in ("equals the derivatives dp/dtheta_i of (3.14)", "hand-derived position rows == finite differences",
+                  "model R^T R == I:", "rows vz, wx, wy identically zero:"):
         line = next(ln for ln in text.splitlines() if label in ln)
         assert line.rstrip().endswith("True"), line
     printed = next(ln for ln in text.splitlines() if "printed R^T R == I:" in ln)
     assert printed.rstrip().endswith("False"), "the erratum check must show the printed matrix fails"
+
+
+def test_01_small_step_mismatch_shrinks_with_the_step():
+    import course_lib as cl
+
+    text = _stdout(_nb("01-"))
+    rows = re.findall(r"step (\d\.\d) deg: .* relative mismatch (\d+\.\d+)%", text)
+    assert [r[0] for r in rows] == ["2.0", "0.5", "0.1"]
+    arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
+    q = np.radians([30.0, 45.0, -20.0])
+    for step, pct in rows:
+        dq = np.radians([1.0, -1.0, 1.0]) * float(step)
+        true = arm.fkine(q + dq)[:3, 3] - arm.fkine(q)[:3, 3]
+        rel = np.linalg.norm(true - arm.jacobian(q)[:3] @ dq) / np.linalg.norm(true)
+        assert float(pct) == pytest.approx(100 * rel, abs=6e-3)
+
+
+def test_geometric_column_equals_the_derivative_for_every_catalogue_arm():
+    """The notes' N1.1 claim, checked on arms with prismatic joints and twists too."""
+    import course_lib as cl
+
+    rng = np.random.default_rng(1)
+    for arm in (cl.robots.planar_3r(0.5, 0.5, 0.1), cl.robots.rrp_spherical(), cl.robots.scara(0.4, 0.3),
+                cl.robots.elbow_spherical_wrist(0.4, 0.3, 0.1), cl.robots.puma560()):
+        q = rng.uniform(-np.pi, np.pi, arm.n)
+        q[[i for i, t in enumerate(arm.joint_types) if t == "P"]] = 0.3
+        T = arm.transforms(q)
+        p = T[-1][:3, 3]
+        for i, kind in enumerate(arm.joint_types):
+            z, o = T[i][:3, 2], T[i][:3, 3]
+            col = np.cross(z, p - o) if kind == "R" else z
+            np.testing.assert_allclose(arm.jacobian(q)[:3, i], col, atol=1e-12)
+
+
+def test_no_library_against_library_prints_or_widget_probes_in_the_notes(nb):
+    """Scaffolding belongs in tests/: no cell prints a comparison of course_lib with itself,
+    and no cell drives an undisplayed widget."""
+    sources = "\n".join(c.source for c in _code(nb))
+    assert "render=False" not in sources, "an undisplayed widget probe is test scaffolding"
+    assert "while bad - ok > 1" not in sources, "bisection over step counts is test scaffolding"
+    for line in _stdout(nb).splitlines():
+        assert not re.search(r"(identical to|same as|matches|==).*(course_lib|sym\.|cl\.|explorer|arm\.jacobian)",
+                             line), line
 
 
 def test_02_table_of_eight_combinations_and_bounds_match_course_lib():

@@ -12,6 +12,12 @@
 #
 # *Chapter 3, sections 3.1-3.2: from joint rates to tool velocities.*
 #
+# The notes and the printed chapter can be read side by side: headings, equations (3.1)-(3.36),
+# examples and figures that carry the chapter's numbers follow the chapter, with its errors
+# corrected in red erratum boxes. What the notes add is numbered so that it cannot be taken
+# for a chapter number: sections N1.1, N1.2, ... and Figure N1.1, ... (N for "notes", then the
+# notebook's number).
+#
 # ## Learning goals
 #
 # After this notebook you can
@@ -20,10 +26,12 @@
 #    changes of its outputs, and why the same matrix maps velocities (3.1)-(3.4);
 # - state what each row and each column of the manipulator Jacobian means (3.5), (3.6);
 # - build the Jacobian of any serial arm column by column with Schilling's partition (3.7),
-#    using the joint axes $z_{i-1}$ from the forward kinematics (3.8);
+#    using the joint axes $z_{i-1}$ from the forward kinematics (3.8), and read each linear
+#    column as the lever-arm product $z_{i-1}\times(p - o_{i-1})$;
 # - carry out Example 3.1 (planar 3R arm) step by step, and reduce the result to the three
 #    rows a planar arm can actually move in (3.15);
-# - check a Jacobian against finite differences of the forward kinematics.
+# - check a Jacobian against finite differences of the forward kinematics;
+# - say what the velocity ellipse of an arm shows, and where it collapses.
 #
 # Everything below is computed by `course_lib`; change a number and re-run to see it move.
 
@@ -40,7 +48,18 @@ from course_lib import plotting, widgets
 np.set_printoptions(precision=4, suppress=True)
 
 # %% [markdown]
-# ## 1.1 Small changes, and then velocities
+# ## 3.1 Introduction: why the tool's velocity matters
+#
+# Many robot tasks are defined by how the tool *moves*, not only by where it ends up. In arc
+# welding the torch has to travel along the seam at a steady, prescribed speed: too slow and
+# the weld pool grows and burns through, too fast and the metal does not fuse. Spray painting,
+# gluing and cutting are alike. The controller, however, commands the *joints*. The chapter is
+# about the link between the two: how joint velocities produce the tool's velocity, how to run
+# that link backwards, and where it breaks down.
+#
+# ## 3.2 The manipulator Jacobian
+#
+# ### Small changes, and then velocities
 #
 # Suppose an output $y$ depends on an input $x$ through some smooth, possibly very
 # nonlinear, function:
@@ -109,6 +128,11 @@ np.set_printoptions(precision=4, suppress=True)
 # components, always in this order in the course), one column per joint. It depends on
 # the configuration $q$: the same joint rates move the tool differently when the arm is
 # stretched out than when it is folded.
+#
+# A caution about the angular rows: $\omega$ is the tool's angular velocity *vector*. It is
+# not the time derivative of three orientation angles such as roll, pitch and yaw; only for a
+# rotation about one fixed axis, as in a planar arm, is $\omega_z = \dot\phi$. Notebook 5
+# shows the difference with numbers.
 
 # %% [markdown] box="erratum" heading="the text after equation (3.5)"
 # The printed description of (3.5) lists the rotations as "$\delta x$, $\delta y$ and
@@ -137,7 +161,7 @@ for step_deg in (2.0, 0.5, 0.1):
 # small changes, which is all (3.5) claims. For velocities the limit is taken exactly, so
 # (3.6) holds without approximation at every instant.
 #
-# ## 1.2 Schilling's partition: the Jacobian column by column
+# ### Schilling's partition: the Jacobian column by column
 #
 # There are several ways to find $J(q)$; the course follows Schilling's, because it only
 # needs the forward kinematics we already have. Split $J$ into a linear part (top three
@@ -175,11 +199,10 @@ for step_deg in (2.0, 0.5, 0.1):
 
 # %% [markdown]
 # `course_lib` implements exactly this construction (`arm.jacobian(q)` numerically,
-# `arm.symbolic().jacobian()` in symbols). In Example 3.1 we do it by hand with sympy and
-# compare.
+# `arm.symbolic().jacobian()` in symbols). In Example 3.1 we do it by hand with sympy.
 
 # %% [markdown]
-# ## 1.3 Example 3.1: the planar 3R arm, symbolically
+# ### Example 3.1: the planar 3R arm, symbolically
 #
 # The arm of Figure 3.1 has three revolute joints with parallel vertical axes, links
 # $a_1, a_2, a_3$, and its tool frame's $x_3$ axis points along the tool's approach
@@ -220,16 +243,15 @@ display(cl.show(T03, lhs=r"{}^{0}T_{3}", tag="3.9"))
 # %% [markdown]
 # **Step 2: the rotations ${}^0R_1$ and ${}^0R_2$** (top-left blocks of $A_1$ and of
 # $A_1A_2$). Each is a rotation about $z_0$ by the accumulated angle, as it must be for
-# parallel vertical joint axes:
+# parallel vertical joint axes; the product multiplied out collapses by the angle-sum formulas:
 
 # %%
 R01 = sym.transforms()[1][:3, :3]
 R02 = sym.transforms()[2][:3, :3]
 display(cl.show(R01, lhs=r"{}^{0}R_{1}", tag="3.10"))
-display(cl.show(R02, lhs=r"{}^{0}R_{2} = {}^{0}R_{1}\,{}^{1}R_{2}", tag="3.11"))
-# the product of the two elementary rotations, multiplied out (angle-sum formulas), is the same matrix:
 R12 = sym.A(2)[:3, :3]
-print("0R1 * 1R2 == 0R2:", cl.is_zero(R01 * R12 - R02))
+display(Math(r"{}^{0}R_{2} = {}^{0}R_{1}\,{}^{1}R_{2} = " + cl.tex(sp.expand(R01 * R12))
+             + " = " + cl.tex(R02) + r" \tag{3.11}"))
 
 # %% [markdown]
 # **Step 3: the tool position** $p$ is the last column of ${}^0T_3$:
@@ -237,7 +259,6 @@ print("0R1 * 1R2 == 0R2:", cl.is_zero(R01 * R12 - R02))
 # %%
 p = T03[:3, 3]
 display(cl.show(p, lhs=r"p = \begin{bmatrix}p_x\\ p_y\\ p_z\end{bmatrix}", tag="3.12"))
-print("same as sym.position():", cl.is_zero(p - sym.position()))
 
 # %% [markdown]
 # **Step 4: the joint axes** $z_0, z_1, z_2$ from (3.8), the third columns of
@@ -248,7 +269,13 @@ e3 = sp.Matrix([0, 0, 1])
 z = [e3, R01 * e3, R02 * e3]
 display(Math(r"z_0 = " + cl.tex(z[0]) + r",\quad z_1 = {}^0R_1\,[0\;0\;1]^T = " + cl.tex(z[1])
              + r",\quad z_2 = " + cl.tex(z[2]) + r" \tag{3.13}"))
-print("matches sym.z(i):", all(cl.is_zero(z[i] - sym.z(i)) for i in range(3)))
+
+# %% [markdown] box="erratum" heading="equations (3.11) and (3.13), the notation"
+# * (3.11) begins "$R_2 = {}^0R_1\,{}^1R_2$". The left side is ${}^0R_2$, the rotation of
+#   frame 2 relative to the base; the superscript 0 is missing.
+# * (3.13) writes "$z_1 = {}^0R_1 = \dots$", setting a vector equal to a $3\times3$ matrix.
+#   What is meant is $z_1 = {}^0R_1\,[0\;0\;1]^T$, the third column of ${}^0R_1$, as in (3.8)
+#   and in the cell above.
 
 # %% [markdown]
 # **Step 5: assemble (3.7).** All joints are revolute, so $\zeta_1=\zeta_2=\zeta_3=1$ and
@@ -261,8 +288,6 @@ columns = [sp.Matrix.vstack(sp.diff(p, qi), zeta_i * z[i])
            for i, (qi, zeta_i) in enumerate(zip(sym.q, zeta))]
 J_by_hand = sp.Matrix.hstack(*columns)
 display(cl.show(J_by_hand, lhs="J(q)", tag="3.14"))
-print("identical to course_lib's sym.jacobian():",
-      cl.is_zero(J_by_hand - sym.jacobian()))
 
 # %% [markdown] box="erratum" heading="equation (3.14)"
 # The printed (3.14) ends with the row $[1\;1\;1\;1]$, four entries. A 3-joint arm has
@@ -287,12 +312,37 @@ display(Math(lhs + " = " + cl.tex(J_planar)
 # ($-a_3S_{123}$, $a_3C_{123}$), joint 1 through all three links, and every joint turns
 # the tool at the same rate about $z_0$ (the row of ones).
 #
-# ## 1.4 Checking a Jacobian
+# ## N1.1 The geometric column: $\partial p/\partial q_i = z_{i-1}\times(p - o_{i-1})$
+#
+# There is a physical reading of the linear part of each column. Turning revolute joint $i$
+# alone at unit rate spins everything beyond it about the axis $z_{i-1}$ through the joint's
+# origin $o_{i-1}$. A point of a spinning body moves at right angles to both the axis and its
+# lever arm from the axis, with speed proportional to that lever arm:
+#
+# $$
+# \frac{\partial p}{\partial q_i} = z_{i-1} \times (p - o_{i-1}) \qquad \text{(revolute joint $i$)},
+# \qquad \frac{\partial p}{\partial q_i} = z_{i-1} \qquad \text{(prismatic joint $i$)}.
+# $$
+#
+# This is how most texts write the Jacobian (the *geometric* Jacobian), and the lever-arm
+# arguments of notebooks 2-4 (why $e_x$ grows with height, why a stretched arm cannot move
+# along itself, why a wrist joint cannot move the wrist centre) are this formula read aloud.
+# For the 3R arm, with the joint origins $o_0, o_1, o_2$ from the forward kinematics:
+
+# %%
+origins = [sym.transforms()[i][:3, 3] for i in range(3)]          # o_0, o_1, o_2
+lever = sp.Matrix.hstack(*[z[i].cross(p - origins[i]) for i in range(3)])
+display(cl.show(lever, lhs=r"\left[z_{i-1}\times(p - o_{i-1})\right]_{i=1,2,3}"))
+print("equals the derivatives dp/dtheta_i of (3.14), column by column:",
+      cl.is_zero(lever - J_by_hand[:3, :]))
+
+# %% [markdown]
+# ## N1.2 Checking a Jacobian numerically
 #
 # A derivation can go wrong in many small ways; a numerical test catches most of them.
-# Evaluate the symbolic $J$ at numbers and compare it with (a) `course_lib`'s numeric
-# Jacobian and (b) finite differences of the forward kinematics (position rows, central
-# differences), at a few random configurations that vary every joint.
+# Evaluate the hand-derived $J$ at numbers and compare its position rows with finite
+# differences of the forward kinematics (central differences), at a few random
+# configurations that vary every joint.
 
 # %%
 rng = np.random.default_rng(0)
@@ -300,19 +350,17 @@ lengths = {"a1": 0.5, "a2": 0.5, "a3": 0.1}
 J_func = sp.lambdify([*sym.q, *[sp.Symbol(k) for k in lengths]], J_by_hand, "numpy")
 
 h = 1e-6
-worst_sym, worst_fd = 0.0, 0.0
+worst_fd = 0.0
 for _ in range(5):
     qr = rng.uniform(-np.pi, np.pi, 3)
-    J_num = arm.jacobian(qr)
-    worst_sym = max(worst_sym, np.abs(np.array(J_func(*qr, *lengths.values()), dtype=float) - J_num).max())
+    J_hand = np.array(J_func(*qr, *lengths.values()), dtype=float)
     fd = np.column_stack([(arm.fkine(qr + h * e)[:3, 3] - arm.fkine(qr - h * e)[:3, 3]) / (2 * h)
                           for e in np.eye(3)])
-    worst_fd = max(worst_fd, np.abs(fd - J_num[:3]).max())
-print("symbolic J == numeric J (to 1e-12) at 5 random poses:", worst_sym < 1e-12)
-print("position rows == finite differences (to 1e-8):      ", worst_fd < 1e-8)
+    worst_fd = max(worst_fd, np.abs(fd - J_hand[:3]).max())
+print("hand-derived position rows == finite differences (to 1e-8) at 5 random poses:", worst_fd < 1e-8)
 
 # %% [markdown]
-# ## 1.5 In-class exercise 3.1 (posed here, solved in the exercises)
+# ### In-class exercise 3.1 (posed here, solved in the exercises)
 #
 # Derive the manipulator Jacobian of the **RRP spherical arm**: two revolute joints and a
 # prismatic one (joint variable $d_3$). Its DH matrices and forward kinematics, computed
@@ -351,16 +399,22 @@ print("printed R^T R == I:", orthogonal(R_printed))
 # Write your derivation in the exercise notebook for this chapter (`exercises/`), where the
 # checks tell you whether your $J$ is right without giving it away.
 #
-# ## 1.6 Explore: the Jacobian as the arm moves
+# ## N1.3 Explore: the Jacobian as the arm moves
 #
 # Drag the joint sliders (degrees; the library works in radians). The panel shows $J$ in
 # the chapter's notation and as numbers at the current pose, $\det J$ for the square block,
-# the manipulability $\sqrt{\det(JJ^T)}$, and the **velocity ellipse**: all tool velocities
-# reachable with joint rates of unit length, $\{J\dot q : \|\dot q\| = 1\}$, drawn at the
-# tool point. Where the ellipse collapses to a segment the arm has lost a direction of
-# motion, which is a singularity (notebook 4); the explorer warns when it gets close.
-# Try $\theta_2 \to 0$ on the planar arms (stretched out), and on the elbow arm below
-# $\theta_3 \to 0$, or a pose that puts the wrist centre on the $z_0$ axis.
+# the manipulability $\sqrt{\det(JJ^T)}$, and the **velocity ellipse**: the set of tool
+# velocities the joints can produce with joint rates of length at most one,
+# $\{J\dot q : \|\dot q\| \le 1\}$, drawn at the tool point. (For a square invertible $J$ its
+# boundary is the image of the unit sphere $\|\dot q\| = 1$. With more joints than rows, e.g.
+# the $2\times3$ position Jacobian of the 3R arm, the image of the unit sphere is already the
+# whole filled ellipse, which is why the set is defined with $\le$.) Notebook 4 (N4.1) shows
+# that its semi-axes are the singular values of $J$ times their directions. Where the ellipse
+# collapses to a segment the arm has lost a direction of motion, which is a singularity
+# (notebook 4); the explorer warns when it gets close. Try $\theta_2 \to 0$ on the planar
+# arms (stretched out), and on the elbow arm below $\theta_3 \to 0$, or a pose that puts the
+# wrist centre on the $z_0$ axis. (The 3R explorer's rows $[v_x, v_y, \omega_z]$ mix m/s and
+# rad/s; notebook 4 explains why its manipulability then depends on the units.)
 
 # %%
 rr = cl.robots.planar_rr(0.5, 0.5)
@@ -375,11 +429,11 @@ for k, deg in enumerate((120.0, 90.0, 60.0, 30.0, 8.0)):
 ax.set_xlim(-0.6, 1.25)
 ax.set_ylim(-0.35, 1.0)
 ax.legend(fontsize=8, loc="upper left")
-ax.set_title(r"RR arm ($a_1 = a_2 = 0.5$ m): velocity ellipses, $\|\dot q\| = 1$ rad/s, drawn x0.3")
+ax.set_title(r"RR arm ($a_1 = a_2 = 0.5$ m): velocity ellipses, $\|\dot q\| \leq 1$ rad/s, drawn x0.3 s")
 plt.show()
 
 # %% [markdown]
-# **Figure 1.2.** The RR arm at $\theta_1 = 10^\circ$ and five elbow angles, each with its
+# **Figure N1.1.** The RR arm at $\theta_1 = 10^\circ$ and five elbow angles, each with its
 # velocity ellipse at the tool. As the arm straightens ($\theta_2 \to 0$) the ellipse
 # flattens into a segment across the arm: the tool can still move sideways, but no choice
 # of joint rates moves it along the arm.
@@ -405,29 +459,19 @@ explorer_elbow = widgets.arm_explorer("elbow", (0.5, 0.5), q0=np.radians([30.0, 
 explorer_elbow
 
 # %% [markdown]
-# A check that the explorer computes what it shows (this is also how the course's tests
-# drive it without a browser): move it with `update(q)` in radians and compare its
-# $\det J$ readout with $a_1a_2\sin\theta_2$ for the RR arm.
-
-# %%
-probe = widgets.arm_explorer("planar_rr", (0.5, 0.5), symbolic=False, render=False)  # undisplayed
-for deg in (-90.0, -30.0, -2.0):
-    probe.update(np.radians([-deg / 2, deg]))
-    expected = 0.5 * 0.5 * np.sin(np.radians(deg))
-    print(f"theta2 = {deg:6.1f} deg: readout '{probe.det_text}', a1 a2 S2 = {expected:.4f}, "
-          f"near singular: {probe.near_singular}")
-
-# %% [markdown]
 # ## Summary
 #
 # * A Jacobian maps small changes of inputs to small changes of outputs, and rates to
 #   rates (3.1)-(3.4). The manipulator Jacobian maps joint rates to the tool's linear and
 #   angular velocity in the base frame (3.5), (3.6); it depends on the pose.
 # * Schilling's partition (3.7) builds it a column per joint: $\partial p/\partial q_i$ on
-#   top, $\zeta_i z_{i-1}$ below, with $z_{i-1}$ the third column of ${}^0R_{i-1}$ (3.8).
+#   top, $\zeta_i z_{i-1}$ below, with $z_{i-1}$ the third column of ${}^0R_{i-1}$ (3.8). For a
+#   revolute joint the top part is the lever-arm product $z_{i-1}\times(p - o_{i-1})$.
 # * For the planar 3R arm (Example 3.1) the rows $v_z,\omega_x,\omega_y$ vanish and the
 #   planar Jacobian (3.15) is $3\times3$; its last row is $[1\;1\;1]$ (the print has a
 #   typo).
-# * Always check a derived Jacobian numerically: against the library and against finite
-#   differences of the forward kinematics.
+# * Always check a derived Jacobian numerically, against finite differences of the forward
+#   kinematics.
+# * The velocity ellipse $\{J\dot q : \|\dot q\| \le 1\}$ shows how easily the tool moves in
+#   each direction; it flattens as the arm nears a singularity.
 # * Next: what the Jacobian predicts about a robot's repeatability (notebook 2).
