@@ -337,6 +337,16 @@ def bench_notebooks(timeout):
         verdict(min(total, cpu) <= 120 and not failed, f"{cpu:.0f} s CPU / {total:.0f} s wall"), seconds=cpu)
 
 
+#: the explorers the browser rows drive, with the slider each moves and the values it sweeps
+_BROWSER_EXPLORERS = [
+    ("arm explorer, planar 3R", 'widgets.arm_explorer("planar_3r", (0.5, 0.5, 0.1))', "q1", (20.0, 160.0)),
+    ("arm explorer, elbow (3D)", 'widgets.arm_explorer("elbow", (0.5, 0.5))', "q1", (-60.0, 80.0)),
+    ("repeatability explorer", "widgets.RepeatabilityExplorer()", "phi", (60.0, 120.0)),
+    ("singularity approach", "widgets.SingularityApproach()", "theta2", (-90.0, -1.0)),
+    ("null-space explorer", "widgets.nullspace_explorer()", "phi", (-60.0, 60.0)),
+]
+
+
 def bench_widget():
     try:
         from course_lib import widgets
@@ -350,8 +360,85 @@ def bench_widget():
         it = iter(qs * 100)
         ex.update(next(it))
         ours = best(lambda: ex.update(next(it)), number=5, repeat=6)
-        row(f"one widget update of the arm explorer ({robot}: J, readouts, blitted redraw, PNG; Agg)",
+        row(f"Python side of one arm explorer update ({robot}: J, det, manipulability; kernel)",
             fmt_t(ours), "", "<= 30 ms", verdict(ours <= 0.03, fmt_t(ours)), seconds=ours)
+    bench_widget_browser()
+
+
+def bench_widget_browser(moves=60):
+    """Explorer updates in chromium, in the offline site (no kernel): input event -> DOM laid out."""
+    import shutil
+    import statistics
+    import tempfile
+    from pathlib import Path
+
+    exe = "/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else shutil.which("chromium")
+    try:
+        import nbclient
+        import nbformat
+        from playwright.sync_api import sync_playwright
+
+        from course_lib import notes
+    except ImportError as exc:
+        row("explorer update in the offline notes (chromium)", f"skipped ({exc.name} missing)", "",
+            "<= 16 ms (one frame)", "skipped")
+        return
+    if exe is None:
+        row("explorer update in the offline notes (chromium)", "skipped (no chromium)", "",
+            "<= 16 ms (one frame)", "skipped")
+        return
+    with tempfile.TemporaryDirectory(prefix="robocourse-bench-") as tmp:
+        root = Path(tmp) / "course"
+        (root / "notebooks").mkdir(parents=True)
+        (root / "exercises").mkdir()
+        (root / "pyproject.toml").write_text("")
+        cells = [nbformat.v4.new_markdown_cell("# Explorers"),
+                 nbformat.v4.new_code_cell("import numpy as np\nfrom course_lib import widgets")]
+        cells += [nbformat.v4.new_code_cell(src) for _, src, _, _ in _BROWSER_EXPLORERS]
+        nb = nbformat.v4.new_notebook(cells=cells)
+        nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+        nbclient.NotebookClient(nb, timeout=120, kernel_name="python3", store_widget_state=True).execute()
+        nbformat.write(nb, root / "notebooks" / "01-explorers.ipynb")
+        site = notes.build_notes(out=Path(tmp) / "site", course=root).outdir
+        prefix = site.resolve().as_uri() + "/"
+        blocked = []
+        with sync_playwright() as pw:
+            browser = pw.chromium.launch(executable_path=exe, args=["--no-sandbox"])
+            page = browser.new_page()
+            page.route("**/*", lambda r: r.continue_() if r.request.url.startswith(prefix)
+                       else (blocked.append(r.request.url), r.abort()))
+            page.goto(prefix + "notebooks/01-explorers.html")
+            page.wait_for_function(f"() => document.querySelectorAll('.rc-explorer').length === "
+                                   f"{len(_BROWSER_EXPLORERS)}", timeout=60_000)
+            roots = page.locator(".rc-explorer")
+            for i, (label, _, name, (lo, hi)) in enumerate(_BROWSER_EXPLORERS):
+                values = list(np.linspace(lo, hi, moves))
+                times = roots.nth(i).evaluate(
+                    """(root, [name, values]) => values.map(v => {
+                         const input = root.querySelector(`input.rc-slider[data-name="${name}"]`);
+                         const t0 = performance.now();
+                         input.value = v;
+                         input.dispatchEvent(new Event("input", { bubbles: true }));
+                         root.getBoundingClientRect();
+                         return performance.now() - t0; })""", [name, values])
+                med, worst = statistics.median(times), max(times)
+                row(f"one update in the offline notes, chromium, no kernel ({label}; median of {moves}, "
+                    f"max {worst:.1f} ms)", f"{med:.1f} ms", "", "<= 16 ms (one frame)",
+                    verdict(med <= 16.0 and not blocked, f"{med:.1f} ms"))
+            browser.close()
+        if blocked:
+            row("offline notes: requests leaving the site", str(len(blocked)), "", "0", verdict(False, str(len(blocked))))
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="robocourse-bench-site-") as tmp:
+        try:
+            notes.build_notes(out=Path(tmp) / "site", course=ROOT)
+        except notes.NotesBuildError as exc:
+            row("robocourse notes (stored outputs, no network)", f"failed: {str(exc)[:60]}", "",
+                "< 60 s", verdict(False, "failed"))
+            return
+    dt = time.perf_counter() - t0
+    row("robocourse notes: the whole site from stored outputs, no network", f"{dt:.1f} s wall", "",
+        "< 60 s", verdict(dt < 60, f"{dt:.1f} s"))
 
 
 def bench_grading(timeout):
