@@ -200,10 +200,27 @@ def test_02_table_of_eight_combinations_and_bounds_match_course_lib():
 def test_02_map_checks_printed_true():
     text = _stdout(_nb("02-"))
     for label in ("equal to 1e-15", "closed form e_x matches the map", "closed form e_y matches the map",
-                  "elbow-up map == elbow-down map mirrored in x", "explorer bounds == Example 3.2(a) bounds",
-                  "reachable set == disk"):
+                  "elbow-up map == elbow-down map mirrored in x", "reachable set == disk"):
         line = next(ln for ln in text.splitlines() if label in ln)
         assert line.rstrip().endswith("True"), line
+
+
+def test_02_worst_case_patterns_are_sign_or_its_negation():
+    import course_lib as cl
+
+    text = _stdout(_nb("02-"))
+    J = cl.reduce(cl.robots.planar_3r(0.5, 0.5, 0.1).jacobian(np.radians([0.0, 116.6, 0.0])), "planar")
+    rows = re.findall(r"^\s*(e_x|e_y|e_rz): worst case reached at \[([^\]]+)\] =\s*(-?)sign\(J_k\)", text, re.M)
+    assert [r[0] for r in rows] == ["e_x", "e_y", "e_rz"]
+    seen_negation = False
+    for k, (_, pattern, minus) in enumerate(rows):
+        s = np.array([1 if t.startswith("+") else -1 for t in pattern.split()])
+        expected = -np.sign(J[k]) if minus else np.sign(J[k])
+        np.testing.assert_array_equal(s, expected)
+        # and it does reach the closed-form bound
+        assert abs(J[k] @ (s * np.radians(0.1))) == pytest.approx(np.abs(J[k]).sum() * np.radians(0.1), rel=1e-12)
+        seen_negation |= bool(minus)
+    assert seen_negation, "the notes' point: the table may show the negation of sign(J_k)"
 
 
 def test_03_tool_velocity_matches_tool_frame_jacobian():

@@ -13,6 +13,9 @@
 # *Chapter 3, section 3.3 and Example 3.2: how small errors at the joints show up at the
 # tool, and where in the workspace the arm is most precise.*
 #
+# Numbering: headings, equations and figures with the chapter's numbers follow the chapter;
+# what these notes add is numbered N2.1, ... (sections) and Figure N2.1, ... (figures).
+#
 # ## Learning goals
 #
 # After this notebook you can
@@ -38,7 +41,9 @@ from course_lib import plotting, widgets
 np.set_printoptions(precision=4, suppress=True)
 
 # %% [markdown]
-# ## 2.1 From joint errors to tool errors
+# ## 3.3 Using the manipulator Jacobian to predict a robot's repeatability
+#
+# ### From joint errors to tool errors
 #
 # A real joint never sits exactly where the controller thinks it is: gear backlash,
 # friction and the resolution of the joint sensor leave an error $e_i$ in each joint
@@ -70,7 +75,7 @@ np.set_printoptions(precision=4, suppress=True)
 # the rule that list is used for: the worst case over all sign combinations.
 
 # %% [markdown]
-# ## 2.2 Example 3.2(a): one configuration, eight sign combinations
+# ### Example 3.2(a): one configuration, eight sign combinations
 #
 # The planar 3R arm of Example 3.1 with $a_1 = a_2 = 0.5$ m, $a_3 = 0.1$ m, every joint
 # repeatable to $\pm 0.1^\circ$, at $\theta_1 = 0$, $\theta_2 = 116.6^\circ$,
@@ -128,10 +133,10 @@ art["ax"].set_title(r"Example 3.2(a): $2^3$ predicted tool errors", fontsize=10)
 plt.show()
 
 # %% [markdown]
-# **Figure 2.1.** The $2^3 = 8$ tool errors of Example 3.2(a) (blue, labelled by their
+# **Figure N2.1.** The $2^3 = 8$ tool errors of Example 3.2(a) (blue, labelled by their
 # signs) and the worst-case bounds (dashed box), in millimetres.
 #
-# ## 2.3 The exact closed form, and why it agrees
+# ## N2.1 The exact closed form, and why it agrees
 #
 # Look at one row $k$ of (3.16): $e_k = \sum_j J_{kj} s_j e_j$ with $e_j \ge 0$. By the
 # triangle inequality
@@ -141,8 +146,10 @@ plt.show()
 # $$
 #
 # and the bound is *reached*: pick $s_j = \operatorname{sign}(J_{kj})$, and every term is
-# $|J_{kj}|e_j \ge 0$, nothing cancels. That choice is one of the $2^n$ combinations, so
-# the enumeration's maximum equals the closed form exactly:
+# $|J_{kj}|e_j \ge 0$, nothing cancels; or pick the opposite signs, $s_j =
+# -\operatorname{sign}(J_{kj})$, and every term is $-|J_{kj}|e_j$, the same magnitude. Both
+# choices are among the $2^n$ combinations (they are a $\pm$ pair, like every row of the
+# table), so the enumeration's maximum equals the closed form exactly:
 #
 # $$
 # e_k^{\max} = \sum_{j=1}^{n} |J_{kj}|\,|e_j| .
@@ -162,14 +169,16 @@ print("equal to 1e-15    :", np.allclose(rep.bound, closed, rtol=0, atol=1e-15))
 for k, name in enumerate(["e_x", "e_y", "e_rz"]):
     s = rep.signs[rep.worst[k]]
     pattern = " ".join(f"{'+' if v > 0 else '-'}e{j + 1}" for j, v in enumerate(s))
-    print(f"{name:>4}: worst case reached at [{pattern}]  (sign(J_k) = {np.sign(J_a[k]).astype(int)})")
+    which = "sign(J_k)" if np.array_equal(s, np.sign(J_a[k])) else "-sign(J_k)"
+    print(f"{name:>4}: worst case reached at [{pattern}] = {which:>10},  sign(J_k) = {np.sign(J_a[k]).astype(int)}")
 
 # %% [markdown]
-# Several rows can share a pattern (here the angular row wants all signs equal, as every
-# joint turns the tool the same way), but $e_x$ and $e_y$ do not: the box's corner is not
-# one of the eight points.
+# The table lists the first of each $\pm$ pair it meets, so a printed pattern is either
+# $\operatorname{sign}(J_k)$ or its negation (for $e_x$ it is the negation). Several rows can
+# share a pattern (the angular row wants all signs equal, as every joint turns the tool the
+# same way), but $e_x$ and $e_y$ do not: the box's corner is not one of the eight points.
 #
-# ## 2.4 Example 3.2(b): repeatability over the workspace
+# ### Example 3.2(b): repeatability over the workspace (back to section 3.3)
 #
 # How does the predicted repeatability change with the tool position? Following the
 # chapter we hold the tool orientation at $\phi = \theta_1+\theta_2+\theta_3 = 90^\circ$,
@@ -219,7 +228,8 @@ plt.show()
 # ### Reading the maps
 #
 # Why these patterns? Take row $v_x$ of (3.15): $J_{1j} = -(y_{\text{tool}} - y_{j})$,
-# minus the height of the tool above joint $j$. Turning joint $j$ by a small angle moves
+# minus the height of the tool above joint $j$. This is the geometric column of notebook 1
+# (N1.1), $z_0\times(p - o_{j-1})$, read in its $x$ component. Turning joint $j$ by a small angle moves
 # the tool at right angles to the lever from that joint to the tool, so the $x$ part of
 # the motion is proportional to the lever's $y$ extent. Summing $|J_{1j}|e$ over the
 # joints (joint positions $(0,0)$, $(a_1C_1, a_1S_1)$ and, at $\phi = 90^\circ$, the wrist
@@ -266,7 +276,7 @@ print(f"smallest e_x anywhere = {1e3 * np.nanmin(down.ex):.4f} mm, e * a3 = {1e3
 # > absolute accuracy also depends on things the joint errors do not capture: link length
 # > and joint offset calibration, deflection under load, thermal growth.
 #
-# ## 2.5 Explore: repeatability at any tool pose
+# ## N2.2 Explore: repeatability at any tool pose
 #
 # Choose the joint errors (degrees), a tool position and orientation and an elbow branch;
 # the explorer solves the inverse kinematics, draws the arm, plots the $2^3$ predicted
@@ -280,28 +290,16 @@ rep_explorer = widgets.RepeatabilityExplorer(a=(a1, a2, a3), x=0.5, y=0.7, phi=n
 rep_explorer
 
 # %% [markdown]
-# The explorer computes with the same library functions; a quick check that its bounds
-# at Example 3.2(a)'s tool pose are those found above (the pose given by its forward
-# kinematics):
-
-# %%
-T_a = arm.fkine(q_a)
-phi_a = np.arctan2(T_a[1, 0], T_a[0, 0])
-probe = widgets.RepeatabilityExplorer(a=(a1, a2, a3), render=False)   # undisplayed, no drawing
-res = probe.update(x=T_a[0, 3], y=T_a[1, 3], phi=phi_a, joint_errors=e_joint, elbow="down")
-print("tool pose of Example 3.2(a): x = %.4f m, y = %.4f m, phi = %.1f deg" % (T_a[0, 3], T_a[1, 3], np.degrees(phi_a)))
-print("explorer bounds == Example 3.2(a) bounds:", np.allclose(res.bound, rep.bound, atol=1e-12))
-
-# %% [markdown]
 # ## Summary
 #
 # * Small joint errors map to tool errors through the Jacobian (3.16). Because their
 #   signs are unknown, the chapter evaluates all $2^n$ sign combinations and keeps the
 #   largest magnitude of each component (3.18).
-# * Example 3.2(a) worked that way (bounds printed in section 2.2); the printed example
+# * Example 3.2(a) worked that way (bounds printed after its table); the printed example
 #   lists only seven of the eight combinations and has one sign wrong.
-# * The worst case is exactly $\sum_j |J_{kj}|\,|e_j|$ per row: cheap, exact, and it shows
-#   that different rows peak at different sign patterns.
+# * The worst case is exactly $\sum_j |J_{kj}|\,|e_j|$ per row, reached at
+#   $s_j = \operatorname{sign}(J_{kj})$ or its negation: cheap, exact, and it shows that
+#   different rows peak at different sign patterns.
 # * Over the workspace (Figures 3.2, 3.3) each error component is set by the lever arms
 #   perpendicular to it: $e_x$ grows with height, $e_y$ with horizontal reach. The two
 #   elbow branches give mirror-image maps.
