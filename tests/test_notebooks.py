@@ -235,10 +235,36 @@ def test_03_tool_velocity_matches_tool_frame_jacobian():
     expected = cl.reduce(arm.jacobian(q, frame="tool"), "planar") @ qdot
     np.testing.assert_allclose([float(v) for v in m.groups()], expected, atol=6e-5)
     np.testing.assert_allclose(expected, [0.0, 0.1 * np.pi, np.pi], atol=1e-12)   # errata item 5
-    for label in ("simplified form == raw product", "same as cl.change_frame", "same as arm.jacobian(q, frame='tool')",
-                  "(3.20) == arm.jacobian(frame='tool')", "0R3 * 3J == 0J:"):
+    for label in ("simplified form == raw product", "direct derivation == 3R0 0J:", "0R3 * 3J == 0J:"):
         line = next(ln for ln in text.splitlines() if label in ln)
         assert line.rstrip().endswith("True"), line
+    by_def = re.search(r"Example 3.3 by definition \[vx3, vy3, wz3\]: \[([^\]]+)\]", text).group(1)
+    np.testing.assert_allclose([float(v) for v in by_def.split()], expected, atol=6e-5)
+
+
+def _velocity_by_definition(arm, q, qdot, h=1e-6):
+    Tp, Tm, T = arm.fkine(q + h * qdot), arm.fkine(q - h * qdot), arm.fkine(q)
+    v = (Tp[:3, 3] - Tm[:3, 3]) / (2 * h)
+    W = (Tp[:3, :3] @ Tm[:3, :3].T - np.eye(3)) / (2 * h)
+    w = np.array([W[2, 1] - W[1, 2], W[0, 2] - W[2, 0], W[1, 0] - W[0, 1]]) / 2
+    R = T[:3, :3]
+    return np.concatenate([R.T @ v, R.T @ w])
+
+
+def test_03_tool_frame_jacobian_is_3_20_and_matches_its_definition():
+    """Moved out of notebook 03: (3.20) applied by cl.change_frame is arm.jacobian(frame='tool'),
+    and both give the tool-frame velocity by finite differences, planar and spatial."""
+    import course_lib as cl
+
+    rng = np.random.default_rng(3)
+    for robot in (cl.robots.planar_3r(0.5, 0.5, 0.1), cl.robots.elbow(0.5, 0.4),
+                  cl.robots.elbow_spherical_wrist(0.4, 0.3, 0.1)):
+        for _ in range(5):
+            q, qd = rng.uniform(-np.pi, np.pi, robot.n), rng.uniform(-2, 2, robot.n)
+            J_tool = robot.jacobian(q, frame="tool")
+            R = robot.fkine(q)[:3, :3]
+            np.testing.assert_allclose(cl.change_frame(robot.jacobian(q), R.T), J_tool, atol=1e-12)
+            np.testing.assert_allclose(J_tool @ qd, _velocity_by_definition(robot, q, qd), atol=1e-6)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -12,15 +12,20 @@
 #
 # *Chapter 3, section 3.4 and Example 3.3: the same velocities, seen from another frame.*
 #
+# Numbering: headings, equations and figures with the chapter's numbers follow the chapter;
+# what these notes add is numbered N3.1, ... (sections) and Figure N3.1, ... (figures).
+#
 # ## Learning goals
 #
 # After this notebook you can
 #
-# - explain why changing the frame of a Jacobian needs only a rotation, never the
-#   translation between the frames;
+# - tell apart two questions: the velocity of the *same point* expressed in another frame
+#   (a rotation only) and the velocity of a *different point* (which also needs the lever arm
+#   between the points);
 # - change the frame of a planar Jacobian (3.19) and of a spatial one (3.20);
 # - derive the tool-frame Jacobian of the planar 3R arm (Example 3.3) and use it to
-#   find the tool's velocity in its own frame;
+#   find the tool's velocity in its own frame; derive the same ${}^3J$ directly in the tool
+#   frame;
 # - check a frame change against its definition, by differentiating the forward
 #   kinematics and rotating the result.
 
@@ -36,16 +41,31 @@ from course_lib import plotting
 
 np.set_printoptions(precision=4, suppress=True)
 
+
+def tidy(x, decimals=4):
+    # round for printing, and turn -0.0 into 0.0
+    return np.round(np.asarray(x, dtype=float), decimals) + 0.0
+
 # %% [markdown]
-# ## 3.1 Only the rotation matters
+# ## 3.4 Applying transformations to Jacobian matrices
 #
-# The Jacobian of notebook 1 gives the tool's velocity in base coordinates, frame {0}.
-# Often another frame is more natural: the tool's own frame (is the gripper moving along
-# its approach direction or sideways?), a camera's, or a workpiece's. Both are the *same*
-# velocity vector, only its components differ. A velocity is a free vector: moving the
-# origin of the frame does not change it, so the translation between the frames plays no
-# part; turning the axes does. If ${}^AR_B$ is the rotation part of ${}^AT_B$, the
-# components in {A} are ${}^AR_B$ times those in {B}, column by column of the Jacobian.
+# The Jacobian of notebook 1 gives the velocity of the tool point in base coordinates, frame
+# {0}. Often another frame is more natural for *reading* it: the tool's own frame (is the
+# gripper moving along its approach direction or sideways?), a camera's, or a workpiece's.
+# That is a change of the **frame of expression**: the same velocity vector of the same
+# point, with its components taken along other axes. Moving the origin of the frame does not
+# change a vector, so the translation between the frames plays no part; turning the axes
+# does. If ${}^AR_B$ is the rotation part of ${}^AT_B$, the components in {A} are ${}^AR_B$
+# times those in {B}, column by column of the Jacobian.
+#
+# A different question is the velocity of a **different point**, say the origin of another
+# frame instead of the tool point. Then the translation matters: a point at offset $r$ from
+# the tool point, on the same body, moves with $v + \omega\times r$, so the linear rows change
+# by $-S(r)\,\omega$ (with $S(r)$ the cross-product matrix), and the Jacobian becomes
+# $\begin{bmatrix} I & -S(r) \\ 0 & I \end{bmatrix} J$. Notebook 4 uses exactly this to move
+# the reference point to the wrist centre. The chapter's equations below are the first kind:
+# same point, new axes. In Example 3.3 the tool point is the origin of {3}, so "the tool
+# velocity expressed in {3}" needs only the rotation.
 #
 # For a planar arm, with rows $[v_x, v_y, \omega_z]$ and frames that differ by a rotation
 # about $z$ (the third component, $\omega_z$, is the same in both):
@@ -69,7 +89,7 @@ np.set_printoptions(precision=4, suppress=True)
 # and the bottom three (angular velocity) are each rotated by ${}^AR_B$.
 
 # %% [markdown]
-# ## 3.2 Example 3.3: the tool-frame Jacobian of the planar 3R arm
+# ### Example 3.3: the tool-frame Jacobian of the planar 3R arm
 #
 # **(a) Derive ${}^3J$.** The tool frame is frame 3, so ${}^3R_0 = ({}^0R_3)^{-1} =
 # ({}^0R_3)^T$ (the inverse of a rotation is its transpose). We take the base-frame planar
@@ -94,16 +114,6 @@ J3_raw = R30 * J0                                 # eq. (3.19) with A = {3}, B =
 J3 = J3_raw.applyfunc(sp.fu)                      # Fu's trigonometric simplification
 display(cl.show(J3, lhs=r"{}^{3}J(q) = {}^{3}R_{0}\,{}^{0}J(q)"))
 print("simplified form == raw product (exact):", cl.is_zero(J3 - J3_raw))
-print("same as cl.change_frame(0J, 3R0):      ", cl.is_zero(cl.change_frame(J0, R30) - J3))
-
-# and the same numbers as course_lib's own tool-frame Jacobian, at random poses:
-arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
-J3_f = sp.lambdify([*sym.q, *sp.symbols("a1 a2 a3")], J3, "numpy")
-rng = np.random.default_rng(2)
-poses = rng.uniform(-np.pi, np.pi, (5, 3))
-print("same as arm.jacobian(q, frame='tool') at 5 random poses:",
-      all(np.allclose(np.array(J3_f(*qq, 0.5, 0.5, 0.1), dtype=float),
-                      cl.reduce(arm.jacobian(qq, frame="tool"), "planar")) for qq in poses))
 
 # %% [markdown]
 # Read it in the tool's frame: joint 3 moves the tool point along $y_3$ only (by $a_3$
@@ -132,6 +142,7 @@ print("same as arm.jacobian(q, frame='tool') at 5 random poses:",
 # Everything is converted to radians and rad/s first.
 
 # %%
+arm = cl.robots.planar_3r(0.5, 0.5, 0.1)
 lengths = {sp.Symbol("a1"): 0.5, sp.Symbol("a2"): 0.5, sp.Symbol("a3"): 0.1}
 q_b = np.radians([90.0, 0.0, 0.0])
 qdot_b = np.radians([-90.0, 180.0, 90.0])        # rad/s: -pi/2, pi, pi/2
@@ -186,18 +197,17 @@ print("base-frame velocity v0 =", v0[:2], "m/s;  rotated into {3}: 3R0 v0 =", (T
 
 
 # %% [markdown]
-# **Figure 3.A.** The arm of Example 3.3 at $\theta = (90^\circ, 0, 0)$: frames {0} and {3}
+# **Figure N3.1.** The arm of Example 3.3 at $\theta = (90^\circ, 0, 0)$: frames {0} and {3}
 # ($x$ vermillion, $y$ green) and the tool-point velocity (purple), which is along $-x_0$
 # in base coordinates and along $y_3$ in tool coordinates.
 #
-# ## 3.3 Checking the frame change against its definition
+# ## N3.1 Checking the frame change against its definition
 #
 # "${}^3v$ is the tool velocity expressed in frame 3" has a definition that needs no
 # Jacobian: move the joints along $\dot\theta$ for a tiny time $h$, difference the tool pose
-# (central differences), and rotate the resulting base-frame velocity into frame 3. For
-# the angular velocity, $R(t+h)R(t-h)^T \approx I + 2h[\omega]_\times$ gives $\omega$ in
-# base coordinates. Compare with ${}^3J\dot\theta$, here and at random poses and rates,
-# and for the spatial elbow arm with the full (3.20):
+# (central differences), and rotate the resulting base-frame velocity into frame 3. For the
+# angular velocity, $R(t+h)R(t-h)^T \approx I + 2h[\omega]_\times$ gives $\omega$ in base
+# coordinates. For Example 3.3:
 
 # %%
 def velocity_by_definition(arm, q, qdot, h=1e-6):
@@ -211,26 +221,45 @@ def velocity_by_definition(arm, q, qdot, h=1e-6):
 
 
 v_def = velocity_by_definition(arm, q_b, qdot_b)
-print("Example 3.3 by definition [vx3, vy3, wz3]:", cl.reduce(v_def[:, None], "planar").ravel())
-
-rng = np.random.default_rng(3)
-elbow = cl.robots.elbow(0.5, 0.4)
-worst = 0.0
-for robot in (arm, elbow):
-    for _ in range(5):
-        q, qd = rng.uniform(-np.pi, np.pi, 3), rng.uniform(-2, 2, 3)
-        J_tool = robot.jacobian(q, frame="tool")
-        R = robot.fkine(q)[:3, :3]
-        J_changed = cl.change_frame(robot.jacobian(q), R.T)          # (3.20), A = {n}, B = {0}
-        worst = max(worst, np.abs(J_tool @ qd - velocity_by_definition(robot, q, qd)).max(),
-                    np.abs(J_changed - J_tool).max())
-print("tool-frame J qdot == definition, and (3.20) == arm.jacobian(frame='tool'), "
-      "planar 3R and elbow, 5 random poses each (to 1e-6):", worst < 1e-6)
+print("Example 3.3 by definition [vx3, vy3, wz3]:", tidy(cl.reduce(v_def[:, None], "planar").ravel()))
+print("Example 3.3 from 3J (3.22)             :", tidy(v3))
 
 # %% [markdown]
-# Going back is the same rule with the inverse rotation: ${}^0J = {}^0R_3\,{}^3J$, which
-# is how the chapter suggests one could also have reached the base-frame Jacobian from a
-# directly derived ${}^3J$:
+# ## N3.2 Deriving ${}^3J$ directly in the tool frame
+#
+# The chapter remarks that ${}^3J$ could also have been derived directly, without going
+# through ${}^0J$, and that the base-frame Jacobian then follows by rotating back. Here is
+# one direct way, with the geometric column of notebook 1 (N1.1) written in tool
+# coordinates. The tool point is the origin of {3}, so seen from the tool the lever arm of
+# joint $i$ is $-{}^3o_{i-1}$, the position of that joint's origin in frame 3, and its axis is
+# ${}^3z_{i-1}$. Both come from ${}^3T_{i-1} = ({}^{i-1}T_3)^{-1}$, which involves only the
+# joints from $i$ on:
+#
+# $$
+# {}^3J_{v,i} = {}^3z_{i-1}\times\big(0 - {}^3o_{i-1}\big), \qquad {}^3J_{\omega,i} = {}^3z_{i-1}.
+# $$
+#
+# That is why ${}^3J$ does not contain $\theta_1$: nothing seen from the tool depends on how
+# far joint 1 has turned the whole arm.
+
+# %%
+A = [sym.A(i) for i in (1, 2, 3)]
+direct_cols = []
+for i in range(3):                                   # joint i+1 turns about z_i, at origin o_i
+    T_i3 = sp.eye(4)
+    for Ak in A[i:]:
+        T_i3 = T_i3 * Ak                             # {i}T{3}: only joints i+1..3
+    R_3i = T_i3[:3, :3].T                            # {3}T{i} = inverse: rotation R^T ...
+    z_i, o_i = R_3i[:, 2], -R_3i * T_i3[:3, 3]       # ... and origin -R^T p
+    v_col = z_i.cross(-o_i)
+    direct_cols.append(sp.Matrix([v_col[0], v_col[1], z_i[2]]))   # rows vx3, vy3, wz3
+J3_direct = sp.Matrix.hstack(*direct_cols).applyfunc(sp.fu)
+display(cl.show(J3_direct, lhs=r"{}^{3}J(q)\ \text{(direct)}"))
+print("direct derivation == 3R0 0J:", cl.is_zero(J3_direct - J3))
+
+# %% [markdown]
+# Going back is the same rule with the inverse rotation, ${}^0J = {}^0R_3\,{}^3J$, as the
+# chapter says:
 
 # %%
 print("0R3 * 3J == 0J:", cl.is_zero(R03 * J3 - J0))
@@ -238,13 +267,16 @@ print("0R3 * 3J == 0J:", cl.is_zero(R03 * J3 - J0))
 # %% [markdown]
 # ## Summary
 #
-# * Velocities are free vectors, so a Jacobian changes frame by a rotation only: (3.19)
-#   for planar rows $[v_x, v_y, \omega_z]$, the block-diagonal (3.20) for a spatial
-#   Jacobian. The printed chapter omits (3.20).
+# * Expressing the velocity of the *same point* in another frame is a rotation only: (3.19)
+#   for planar rows $[v_x, v_y, \omega_z]$, the block-diagonal (3.20) for a spatial Jacobian
+#   (the printed chapter omits (3.20)). The velocity of a *different point* also needs the
+#   lever arm, $\begin{bmatrix} I & -S(r) \\ 0 & I \end{bmatrix} J$.
 # * Example 3.3: ${}^3J = {}^3R_0\,{}^0J$, which simplifies to entries in $\theta_2,\theta_3$
 #   only; with the lengths of Example 3.2 and $\dot\theta_3 = \pi/2$ rad/s (not 1) the tool
 #   velocity in its own frame is the vector computed in (3.22), with $v_{x_3} = 0$ because the
 #   stretched arm cannot move the tool along itself.
-# * A frame change can always be checked against its definition: finite differences of
-#   the forward kinematics, rotated into the new frame.
+# * ${}^3J$ can also be derived directly from the joints' axes and lever arms seen from the
+#   tool (N3.2); rotating it by ${}^0R_3$ gives back ${}^0J$.
+# * A frame change can always be checked against its definition: finite differences of the
+#   forward kinematics, rotated into the new frame.
 # * Next: inverting the Jacobian, and where that fails: singularities (notebook 4).
