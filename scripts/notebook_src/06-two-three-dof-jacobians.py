@@ -17,6 +17,10 @@
 # the rows the arm *can* control. That gives a square Jacobian with as many rows as
 # joints, which is what (3.24) and $\det J$ need.
 #
+# Numbering: the chapter's addendum has three unnumbered parts, and the headings
+# "Addendum: ..." below follow them; what these notes add is numbered N6.1, ... (sections)
+# and Figure N6.1, ... (figures).
+#
 # ## Learning goals
 #
 # - Write the reduced Jacobian of a planar 2-DOF arm, $[v_x, v_y]$, of a planar 3-DOF arm,
@@ -63,7 +67,7 @@ def numeric_jacobian(arm, q, rows, h=1e-6):
 
 
 # %% [markdown]
-# ## 1. Planar robot with two DOF: $[v_x, v_y]$
+# ## Addendum: planar robot with two DOF, $[v_x, v_y]$
 #
 # A planar RR arm can put its tool anywhere in an annulus but cannot also choose the
 # tool's orientation: it controls $v_x$ and $v_y$ only. The relation (3.6) shrinks to
@@ -96,7 +100,7 @@ print("rows vz, wx, wy are identically zero:", J_full[2:5, :] == sp.zeros(3, 2))
 # simply follows from the position (for a given elbow branch). Keeping the two
 # controllable rows gives a square $2\times 2$ matrix, the one of Example 3.4.
 #
-# ## 2. Planar robot with three DOF: $[v_x, v_y, \omega_z]$
+# ## Addendum: planar robot with three DOF, $[v_x, v_y, \omega_z]$
 #
 # With a third joint the arm can also set the tool's angle $\phi$ in the plane, so we keep
 # $\omega_z$:
@@ -122,7 +126,7 @@ print("rows vz, wx, wy are identically zero:", J_full[2:5, :] == sp.zeros(3, 2))
 # component of (3.7)'s angular part. For the 3R arm of Example 3.1 every axis points out
 # of the page and the row is $[1, 1, 1]$, which is (3.15).
 #
-# ### A joint whose axis points into the page
+# ### N6.1 A joint whose axis points into the page
 #
 # DH frames do not have to keep every $z$ axis pointing up. A twist $\alpha_1 = 180^\circ$
 # flips $z_1$ into the page; a second $\alpha_2 = 180^\circ$ flips $z_2$ back. Joint 2 then
@@ -166,11 +170,11 @@ fig, ax = figures.planar_axis_directions(flipped_num, np.radians([30.0, 60.0, 45
 plt.show()
 
 # %% [markdown]
-# **Where the joint axes point.** The flipped 3R arm seen from above ($x_0$, $y_0$ in m,
+# **Figure N6.1.** Where the joint axes point. The flipped 3R arm seen from above ($x_0$, $y_0$ in m,
 # equal scale): joints 1 and 3 turn about axes out of the page ($t = +1$), joint 2 about an
 # axis into the page ($t = -1$).
 #
-# ### A prismatic joint: $t_i = 0$
+# ### N6.2 A prismatic joint: $t_i = 0$
 #
 # An RPR arm: joint 1 turns about $z_0$, joint 2 slides in the plane (its axis $z_1$ lies in
 # the plane), joint 3 turns about $z_0$ again. The prismatic joint changes the tool's
@@ -197,14 +201,14 @@ fig, ax = figures.planar_axis_directions(rpr_num, np.array([np.radians(-120.0), 
 plt.show()
 
 # %% [markdown]
-# **The planar RPR arm** ($a_3 = 0.2$ m, $d_2 = 0.45$ m; axes in m, equal scale): the
+# **Figure N6.2.** The planar RPR arm ($a_3 = 0.2$ m, $d_2 = 0.45$ m; axes in m, equal scale): the
 # prismatic joint's axis (green arrow) lies in the plane.
 
 # %% [markdown]
 # The RPR arm is singular only when the slide is retracted to $d_2 = 0$: then the tool
 # circles about the base axis with joint 1 and joint 3 doing the same thing.
 #
-# ## 3. Spatial robot with three DOF: $[v_x, v_y, v_z]$
+# ## Addendum: spatial robot with three DOF, $[v_x, v_y, v_z]$
 #
 # A spatial arm with three joints can place its tool (or wrist centre) in space but not
 # also orient it: we keep the linear rows, the **position Jacobian**
@@ -233,7 +237,7 @@ print("position Jacobian == finite differences of p:",
 print("rank of the full 6x3 Jacobian:", np.linalg.matrix_rank(J6))
 
 # %% [markdown]
-# ### The RRP spherical arm
+# ### N6.3 The RRP spherical arm
 #
 # The RRP arm of in-class exercise 3.1 (its full Jacobian is the exercise, so we show only
 # its determinant here): two revolute joints aim a prismatic joint, which slides the tool
@@ -258,7 +262,7 @@ print("numeric check at theta1 = 0.7, theta2 = 1.1 rad, d3 = 0.45 m:",
 # joint 1 only spins the tool about its own line, and when $d_3 = 0$, tool at the
 # origin, where neither rotation moves it.
 #
-# ### The SCARA arm (RRPR)
+# ### N6.4 The SCARA arm (RRPR)
 #
 # A SCARA has four joints: two revolute joints with vertical axes, a vertical slide, and a
 # tool roll about the vertical. It controls $[v_x, v_y, v_z, \omega_z]$: a $4\times 4$
