@@ -597,6 +597,16 @@ plt.show()
 # base-tool to below it and the arm bends. Right: the
 # manipulability of the position task rises and levels off at the best pose for this tool
 # position: the arm has moved itself away from the stretched singularity with no tool motion.
+#
+# Try it yourself: the explorer below holds the tool point of the same arm at $(0.9, 0.2)$ m
+# and lets you slide along the self-motion (its parameter is the last link's angle $\phi$);
+# it shows the null-space direction, the elbow's velocity along it and the manipulability.
+# Start at the poor pose above and find the best one.
+
+# %%
+# NBVAL_IGNORE_OUTPUT
+null_explorer = cl.widgets.nullspace_explorer(a=(a1, a2, a3), x=p_goal[0], y=p_goal[1], phi=np.radians(-125.0))
+null_explorer
 
 # %% [markdown]
 # ## Summary
