@@ -237,9 +237,22 @@ def test_wrist_decoupling_outputs(nbs):
     table = stdout(cell_with(nb, "def refer_to(arm, q, k):"))
     rows = [ln.split() for ln in table.splitlines()[1:]]
     assert len(rows) == 5
-    for k, ok12, det_tool, prod, same in rows:
-        assert ok12 == "True" and same == "True"
+    for k, ok12, det_tool, prod in rows:
+        assert ok12 == "True"
         assert abs(float(det_tool) - float(prod)) <= 1e-6
+    # moved out of the notes: the shifted Jacobian is arm.jacobian(q, point=wrist centre), whose
+    # linear rows vanish in the wrist columns while its angular rows there are J22 = [z3 z4 z5]
+    arm6 = cl.robots.elbow_spherical_wrist(0.4, 0.3, 0.1)
+    rng = np.random.default_rng(7)
+    for q in rng.uniform(-np.pi, np.pi, size=(5, 6)):
+        T = arm6.transforms(q)
+        r = T[-1][:3, 3] - T[arm6.wrist_centre][:3, 3]
+        S = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+        J_c = np.block([[np.eye(3), S], [np.zeros((3, 3)), np.eye(3)]]) @ arm6.jacobian(q)
+        np.testing.assert_allclose(J_c, arm6.jacobian(q, point=arm6.wrist_centre), atol=1e-12)
+        np.testing.assert_allclose(J_c[:3, 3:], 0.0, atol=1e-12)
+        np.testing.assert_allclose(J_c[3:, 3:], np.column_stack([T[i][:3, 2] for i in (3, 4, 5)]), atol=1e-12)
+        assert np.abs(J_c[3:, 3:]).max() > 0.5
     # the offset wrist is the counter-example: the two numbers differ
     off = stdout(cell_with(nb, "offset_wrist = cl.SerialArm.from_dh"))
     d1 = float(lines_after(off, "det J (tool point)")[0].split("=")[1])

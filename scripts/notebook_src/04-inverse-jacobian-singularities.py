@@ -404,12 +404,11 @@ def refer_to(arm, q, k):
 
 arm6 = cl.robots.elbow_spherical_wrist(0.4, 0.3, 0.1)
 wc = arm6.wrist_centre
-print(f"{'config':>6} {'J12 = 0':>8} {'det J (tool point)':>19} {'det J11 * det J22':>18}  J_c == jacobian(point=wc)")
+print(f"{'config':>6} {'J12 = 0':>8} {'det J (tool point)':>19} {'det J11 * det J22':>18}")
 for k, q in enumerate(rng.uniform(-np.pi, np.pi, size=(5, 6))):
     J_c = refer_to(arm6, q, wc)
     prod = np.linalg.det(J_c[:3, :3]) * np.linalg.det(J_c[3:, 3:])
-    print(f"{k:6d} {str(np.allclose(J_c[:3, 3:], 0.0, atol=1e-12)):>8} {np.linalg.det(arm6.jacobian(q)):19.6f} {prod:18.6f}  "
-          f"{np.allclose(J_c, arm6.jacobian(q, point=wc))}")
+    print(f"{k:6d} {str(np.allclose(J_c[:3, 3:], 0.0, atol=1e-12)):>8} {np.linalg.det(arm6.jacobian(q)):19.6f} {prod:18.6f}")
 
 # %% [markdown]
 # $J_{12}$ vanishes (to round-off), and the determinant of the tool-point Jacobian equals
