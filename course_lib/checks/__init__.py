@@ -39,6 +39,7 @@ from ._core import (NOT_ATTEMPTED, PARTS, CheckResult, Part, Progress, check, is
                     progress, score)
 from ._serial import AnswerError, Unsupported, dump_answer, load_answer
 from ._key import find_key, load_key
+from ._channel import check  # noqa: F811  (sends the answer to the grader when grading)
 from .exercises import DATA, EXERCISES
 
 __all__ = ["PARTS", "Part", "CheckResult", "parts_for", "score", "check", "dump_answer",

@@ -219,6 +219,12 @@ def add_arguments(parser):
                         help="course folder holding solutions/ (default: this course)")
     parser.add_argument("--checks", metavar="MODULE", default="course_lib.checks",
                         help="module with the checks (default course_lib.checks)")
+    parser.add_argument("--key", metavar="FILE", default=None,
+                        help="answer key with the hidden parts (default: solutions/answer_key.py "
+                             "of the course)")
+    parser.add_argument("--no-sandbox", action="store_true",
+                        help="run submissions without the bubblewrap sandbox (only for "
+                             "notebooks you trust: their code then runs as you)")
     parser.add_argument("--keep-temp", action="store_true",
                         help="keep each submission's temporary folder (for debugging)")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress output")
@@ -236,8 +242,19 @@ def run(args):
     if args.workers < 1:
         print("robocourse grade: --workers must be at least 1", file=sys.stderr)
         return 2
+    from .sandbox import NO_SANDBOX_RISK, sandbox_problem
+
+    if not args.no_sandbox:
+        why = sandbox_problem()
+        if why:
+            print(f"robocourse grade: refusing to grade: {why}.\n"
+                  "Install bubblewrap, or pass --no-sandbox to grade anyway; "
+                  f"{NO_SANDBOX_RISK}.", file=sys.stderr)
+            return 2
+    elif not args.quiet:
+        print(f"robocourse grade: WARNING: --no-sandbox: {NO_SANDBOX_RISK}.", file=sys.stderr)
     try:
-        course = Course(args.course, checks_module=args.checks)
+        course = Course(args.course, checks_module=args.checks, key=args.key)
     except (ValueError, ImportError, OSError) as exc:
         print(f"robocourse grade: {exc}", file=sys.stderr)
         return 2
@@ -247,7 +264,7 @@ def run(args):
                                                 out.parent / f"{out.stem}-summary")
     options = Options(timeout=args.timeout, cell_timeout=args.cell_timeout,
                       score_timeout=args.score_timeout, keep_temp=args.keep_temp,
-                      memory_limit_mb=args.memory_limit)
+                      memory_limit_mb=args.memory_limit, sandbox=not args.no_sandbox)
     progress = None if args.quiet else sys.stderr
     results = grade(args.paths, out, course=course, options=options, workers=args.workers,
                     feedback=feedback, summary=summary, progress=progress)

@@ -1,16 +1,29 @@
-"""pytest plugin loaded into the nbval run of a submission (by file, see ``runner._PYTEST_BOOT``).
+"""pytest plugin loaded into the nbval run of a submission (by file, see ``sandbox.PYTEST_BOOT``).
 
-It runs in the pytest process, never in the student's kernel, and does two things:
+It runs in the pytest process, which is the grader's own code: in a sandboxed run it is outside
+the sandbox, and the student's kernel inside it can reach it only through the kernel's messages.
+It does four things:
 
-* it notices a kernel that died (``os._exit``, a segfault, the out-of-memory killer) while a cell
-  ran. nbval by itself waits for the cell timeout and then reports a timeout; here the waits for
-  kernel messages are cut into half-second slices, and between slices the kernel process is
-  polled, so the cell fails at once with "the kernel died" and the rest of the notebook is not
-  kept waiting;
-* for every cell it appends a JSON line to ``$ROBOCOURSE_GRADE_LOG``: when the cell started, and
-  when it ended with its outcome, a short message and whether the kernel died. The grader reads
-  this log (and nbval's junit XML); unlike the XML, it survives the grader killing the run when
-  the submission's time is up.
+* **the answer door.** While the canonical check cell of part P runs (the grader names those
+  cells in ``$ROBOCOURSE_CHECK_CELLS``), the first display item of type
+  :data:`course_lib.checks._channel.MIME` that the kernel sends for P is written to
+  ``$ROBOCOURSE_ANSWERS_OUT/P.json``. Items sent by any other cell, for another part, a second
+  time, or larger than the answer budget are dropped, so a run can neither write another run's
+  answers (each run has its own pytest process and folder) nor change its own answer after the
+  check cell ran;
+* **kernel death.** nbval by itself waits for the cell timeout when the kernel dies; here the
+  waits for kernel messages are cut into half-second slices, and between slices the kernel
+  process is polled, so the cell fails at once with "the kernel died";
+* **an output budget.** Text and display data beyond ``$ROBOCOURSE_OUTPUT_LIMIT`` bytes per run
+  are cut, so printing gigabytes cannot fill the grader's memory;
+* **a cell log.** For every cell it appends a JSON line to ``$ROBOCOURSE_GRADE_LOG``: when the
+  cell started, and when it ended with its outcome, a short message and whether the kernel died.
+
+In a sandboxed run (``$ROBOCOURSE_IPC`` set) the kernel is reached over Unix sockets in the one
+folder the sandbox shares with the grader: the kernel manager waits until the kernel has made
+its sockets before connecting, and never reconnects, so the kernel cannot point the grader at
+another socket later. The variables above are removed from the environment before the kernel
+starts.
 """
 from __future__ import annotations
 
@@ -25,15 +38,116 @@ import pytest
 _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 MAX_MESSAGE = 4000
 SLICE = 0.5
+MIME = "application/vnd.robocourse.answer+json"   # course_lib.checks._channel.MIME (not imported:
+#                                                   this process never imports course_lib)
+_ENV = ("ROBOCOURSE_GRADE_LOG", "ROBOCOURSE_ANSWERS_OUT", "ROBOCOURSE_CHECK_CELLS",
+        "ROBOCOURSE_OUTPUT_LIMIT", "ROBOCOURSE_ANSWER_LIMIT", "ROBOCOURSE_IPC")
+CONF = {k: os.environ.pop(k, None) for k in _ENV}
+CHECK_CELLS = {int(k): v for k, v in json.loads(CONF["ROBOCOURSE_CHECK_CELLS"] or "{}").items()}
+OUTPUT_LIMIT = int(CONF["ROBOCOURSE_OUTPUT_LIMIT"] or 16_000_000)
+ANSWER_LIMIT = int(CONF["ROBOCOURSE_ANSWER_LIMIT"] or 20_000_000)
+_state = {"output": 0, "answered": set()}
 
 
 def _log(record):
-    path = os.environ.get("ROBOCOURSE_GRADE_LOG")
+    path = CONF["ROBOCOURSE_GRADE_LOG"]
     if not path:
         return
     with open(path, "a", encoding="utf-8") as fh:
         fh.write(json.dumps(record) + "\n")
         fh.flush()
+
+
+# ------------------------------------------------------------------ sandboxed kernel transport
+def _use_ipc(prefix):
+    """Kernel managers talk to the kernel over Unix sockets named ``prefix-PORT``."""
+    import zmq
+    from jupyter_client import manager
+
+    km_cls = manager.KernelManager
+    orig_init, orig_start = km_cls.__init__, km_cls.start_kernel
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("transport", "ipc")
+        kwargs.setdefault("ip", prefix)
+        # the connection file in the run's runtime folder, the one the sandbox can read
+        runtime = os.environ.get("JUPYTER_RUNTIME_DIR") or os.path.dirname(prefix)
+        kwargs.setdefault("connection_file",
+                          os.path.join(runtime, f"kernel-{os.getpid()}-{id(self):x}.json"))
+        orig_init(self, *args, **kwargs)
+
+    def start_kernel(self, *args, **kwargs):
+        out = orig_start(self, *args, **kwargs)
+        ports = [self.shell_port, self.iopub_port, self.stdin_port, self.control_port, self.hb_port]
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:      # connect only once every socket is there
+            if all(os.path.exists(f"{self.ip}-{p}") for p in ports):
+                break
+            if not self.is_alive():
+                break
+            time.sleep(0.02)
+        return out
+
+    km_cls.__init__, km_cls.start_kernel = __init__, start_kernel
+    sock_cls = zmq.sugar.socket.Socket
+    orig_connect = sock_cls.connect
+
+    def connect(self, addr):
+        if isinstance(addr, str) and addr.startswith("ipc://"):
+            self.setsockopt(zmq.RECONNECT_IVL, -1)      # never follow a replaced socket file
+        return orig_connect(self, addr)
+
+    sock_cls.connect = connect
+
+
+if CONF["ROBOCOURSE_IPC"]:
+    _use_ipc(CONF["ROBOCOURSE_IPC"])
+
+
+# ------------------------------------------------------------------ the answer door
+def _take_answer(msg, part):
+    """Write the answer item of ``msg`` for ``part`` (the first one only)."""
+    if part in _state["answered"]:
+        return
+    data = (msg.get("content") or {}).get("data") or {}
+    text = data.get(MIME)
+    if not isinstance(text, str):
+        return
+    _state["answered"].add(part)                  # first item wins, even a bad one
+    out = CONF["ROBOCOURSE_ANSWERS_OUT"]
+    if not out:
+        return
+    # the scorer reads it as untrusted input (and checks that it names this part)
+    body = text if len(text) <= ANSWER_LIMIT else json.dumps(
+        {"format": "robocourse-answer", "version": 1, "part": part,
+         "answer": {"t": "unsupported", "type": "answer too large"}})
+    tmp = os.path.join(out, f".{part}.tmp")
+    with open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(body)
+    os.replace(tmp, os.path.join(out, f"{part}.json"))
+
+
+def _budget(msg):
+    """Cut stream text and display data once the run's output budget is spent."""
+    content = msg.get("content") or {}
+    kind = msg.get("msg_type") or (msg.get("header") or {}).get("msg_type")
+    if kind == "stream":
+        text = content.get("text") or ""
+        left = OUTPUT_LIMIT - _state["output"]
+        _state["output"] += len(text)
+        if len(text) > max(left, 0):
+            content["text"] = text[:max(left, 0)] + ("\n[output cut: over the grader's limit]\n"
+                                                     if left > 0 else "")
+    elif kind in ("display_data", "execute_result", "update_display_data"):
+        data = content.get("data") or {}
+        for k in list(data):
+            if k == MIME:
+                continue
+            v = data[k]
+            size = len(v) if isinstance(v, str) else len(json.dumps(v))
+            _state["output"] += size
+            if _state["output"] > OUTPUT_LIMIT:
+                data[k] = "" if isinstance(v, str) else {}
 
 
 class KernelDied(Exception):
@@ -48,24 +162,20 @@ def _exit_code(kernel):
 
 
 class _Guard:
-    """Wraps ``kernel.get_message`` for one cell so that a dead kernel is noticed at once."""
+    """Wraps ``kernel.get_message`` for one cell: a dead kernel is noticed at once, answers of
+    the cell's own part are taken, output is budgeted."""
 
-    def __init__(self, kernel):
+    def __init__(self, kernel, part=None):
         self.kernel = kernel
+        self.part = part
         self.died = False
         self.exit_code = None
         self.stopped = False
-        self.alive_at_start = self._alive_now()
+        self.alive_at_start = self._alive()
         self._orig_get = kernel.get_message
         self._orig_stop = kernel.stop
         kernel.get_message = self._get_message
         kernel.stop = self._stop
-
-    def _alive_now(self):
-        try:
-            return bool(self.kernel.km.is_alive())
-        except Exception:  # noqa: BLE001
-            return False
 
     def _alive(self):
         try:
@@ -82,7 +192,7 @@ class _Guard:
         while True:
             step = SLICE if deadline is None else max(0.0, min(SLICE, deadline - time.monotonic()))
             try:
-                return self._orig_get(stream, timeout=step)
+                msg = self._orig_get(stream, timeout=step)
             except Empty:
                 if not self.stopped and not self._alive():
                     self.died = True
@@ -91,16 +201,19 @@ class _Guard:
                     raise KernelDied(f"The kernel died while this cell ran{code}.") from None
                 if deadline is not None and time.monotonic() >= deadline:
                     raise
+                continue
+            if isinstance(msg, dict):
+                if self.part is not None and msg.get("msg_type") == "display_data":
+                    _take_answer(msg, self.part)
+                _budget(msg)
+            return msg
 
     def restore(self):
         self.kernel.get_message = self._orig_get
         self.kernel.stop = self._orig_stop
+        self.part = None
         if not self.died and not self.stopped and self.alive_at_start:
-            try:
-                alive = self.kernel.km.is_alive()
-            except Exception:  # noqa: BLE001
-                alive = True
-            if not alive:
+            if not self._alive():
                 self.died, self.exit_code = True, _exit_code(self.kernel)
 
 
@@ -111,7 +224,7 @@ def pytest_runtest_call(item):
     _log({"event": "start", "cell": cell, "t": time.time()})
     guard = None
     if kernel is not None and hasattr(kernel, "get_message") and hasattr(kernel, "stop"):
-        guard = _Guard(kernel)
+        guard = _Guard(kernel, CHECK_CELLS.get(cell))
     try:
         yield
     finally:

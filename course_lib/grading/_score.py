@@ -1,18 +1,26 @@
 """Scorer process: scores the recorded answers of one submission with the course's checks.
 
-Started by the grader as ``python -I -c ...`` (``-I``: no ``PYTHONPATH``, no current directory
-on ``sys.path``), in a folder of its own; it never runs student code, it only reads the answer
-files (safe JSON, :func:`course_lib.checks.load_answer`) after the student's kernel has been
-killed. It is kept alive between submissions so the checks are imported once per worker.
+Started by the grader (:mod:`.scorer`) as ``python -I -B -c BOOT _score.py --checks MODULE
+[--key FILE] [--path DIR]...``, outside every sandbox, in a folder of its own. What to import
+comes only from that command line: the checks module, the instructor's answer key (the hidden
+parts, :func:`course_lib.checks.load_key`) and the folders put first on ``sys.path``. It never
+runs student code; it reads answer files (safe JSON, :func:`course_lib.checks.load_answer`)
+that the grader's nbval process took from the canonical check cells. It is kept alive between
+submissions so the checks are imported once per worker.
 
-Protocol: one JSON job per line on stdin, ``{"checks": module, "path": [sys.path entries],
-"parts": [[part id, answer file], ...]}``; for each part it writes ``{"event": "begin"}`` and then
-``{"event": "result", ...}`` on stdout, and ``{"event": "done"}`` at the end, so the grader can
-stop a part that takes too long (kill, restart, carry on with the others).
+Protocol: one JSON job per line on stdin, ``{"parts": [[part id, answer file], ...]}``; for each
+part it writes ``{"event": "begin"}`` and then ``{"event": "result", ...}`` on stdout, and
+``{"event": "done"}`` at the end, so the grader can stop a part that takes too long (kill,
+restart, carry on with the others).
+
+Budget per answer: at most :data:`MAX_ANSWER_BYTES` of JSON, the nesting and node limits of
+``load_answer``, and at most :data:`MAX_EXPR_NODES` nodes in the sympy expressions it holds.
 """
 from __future__ import annotations
 
+import argparse
 import importlib
+import inspect
 import json
 import math
 import os
@@ -20,6 +28,8 @@ import sys
 
 MAX_MESSAGE = 2000
 MAX_MISTAKES = 20
+MAX_ANSWER_BYTES = 20_000_000
+MAX_EXPR_NODES = 200_000
 
 
 def _plain(x):
@@ -30,9 +40,69 @@ def _plain(x):
     return v
 
 
+class _TooBig(Exception):
+    pass
+
+
+def _expr_nodes(answer, limit=MAX_EXPR_NODES):
+    """Count the nodes of the sympy expressions in ``answer`` (stops past ``limit``)."""
+    try:
+        import sympy as sp
+    except ImportError:  # pragma: no cover
+        return 0
+    count = 0
+    stack = [answer]
+    while stack:
+        x = stack.pop()
+        if isinstance(x, sp.MatrixBase):
+            stack.extend(list(x))
+            count += 1
+        elif isinstance(x, sp.Basic):
+            for _node in sp.preorder_traversal(x):
+                count += 1
+                if count > limit:
+                    raise _TooBig
+        elif isinstance(x, (list, tuple, set, frozenset)):
+            stack.extend(x)
+            count += 1
+        elif isinstance(x, dict):
+            stack.extend(x.keys())
+            stack.extend(x.values())
+            count += 1
+        else:
+            count += 1
+        if count > limit:
+            raise _TooBig
+    return count
+
+
+def _load(checks, part, path):
+    fn = checks.load_answer
+    try:
+        takes_part = "with_part" in inspect.signature(fn).parameters
+    except (TypeError, ValueError):
+        takes_part = False
+    if takes_part:
+        named, answer = fn(path, with_part=True)
+        if named != part:
+            raise ValueError(f"the answer file is for part {named}, not {part}")
+        return answer
+    return fn(path)
+
+
 def score_one(checks, part, path):
     try:
-        answer = checks.load_answer(path)
+        if os.path.getsize(path) > MAX_ANSWER_BYTES:
+            return {"part": part, "error": "the recorded answer is larger than the grader "
+                                           f"accepts ({MAX_ANSWER_BYTES // 1_000_000} MB)"}
+    except OSError:
+        pass
+    try:
+        answer = _load(checks, part, path)
+        _expr_nodes(answer)
+    except _TooBig:
+        return {"part": part, "error": "the recorded answer is too large to check "
+                                       f"(more than {MAX_EXPR_NODES} expression nodes)"}
     except ValueError as exc:
         why = str(exc).replace(str(path), os.path.basename(str(path)))   # no temp paths
         return {"part": part, "error": f"the recorded answer could not be read ({why[:300]})"}
@@ -53,38 +123,52 @@ def score_one(checks, part, path):
             "message": message, "mistakes": mistakes}
 
 
+def _load_checks(args):
+    for p in reversed(args.path):
+        if p not in sys.path:
+            sys.path.insert(0, p)
+    checks = importlib.import_module(args.checks)
+    if args.key:
+        loader = getattr(checks, "load_key", None)
+        if loader is None:
+            raise ImportError(f"{args.checks} has no load_key for the answer key {args.key}")
+        loader(args.key)
+    return checks
+
+
 def main(argv=None):
     """Serve jobs: one JSON line per job on stdin, JSON lines back on the original stdout."""
+    ap = argparse.ArgumentParser(prog="robocourse-scorer")
+    ap.add_argument("--checks", required=True)
+    ap.add_argument("--key", default="")
+    ap.add_argument("--path", action="append", default=[])
+    args = ap.parse_args(sys.argv[1:] if argv is None else argv)
     proto = os.fdopen(os.dup(1), "w", encoding="utf-8")
     os.dup2(2, 1)                       # anything the checks print goes to stderr
     sys.stdout = sys.stderr
-    modules = {}
+
+    def say(rec):
+        proto.write(json.dumps(rec) + "\n")
+        proto.flush()
+
+    try:
+        checks = _load_checks(args)
+        fatal = None
+    except Exception as exc:  # noqa: BLE001
+        checks, fatal = None, f"{type(exc).__name__}: {str(exc)[:200]}"
     for line in sys.stdin:
         if not line.strip():
             continue
         job = json.loads(line)
-        for p in job.get("path", []):
-            if p not in sys.path:
-                sys.path.insert(0, p)
-        name = job["checks"]
-        try:
-            if name not in modules:
-                modules[name] = importlib.import_module(name)
-            checks = modules[name]
-        except Exception as exc:  # noqa: BLE001
-            proto.write(json.dumps({"event": "fatal", "error": f"{type(exc).__name__}: "
-                                                              f"{str(exc)[:200]}"}) + "\n")
-            proto.flush()
+        if fatal:
+            say({"event": "fatal", "error": fatal})
             continue
         for part, path in job["parts"]:
-            proto.write(json.dumps({"event": "begin", "part": part}) + "\n")
-            proto.flush()
+            say({"event": "begin", "part": part})
             res = score_one(checks, part, path)
             res["event"] = "result"
-            proto.write(json.dumps(res) + "\n")
-            proto.flush()
-        proto.write(json.dumps({"event": "done"}) + "\n")
-        proto.flush()
+            say(res)
+        say({"event": "done"})
     return 0
 
 

@@ -93,11 +93,7 @@ def feedback_markdown(res):
         lines += ["## When your notebook ran", ""]
         lines += [f"- {n}" for n in res.notes if not n.startswith("(temporary")]
         lines += [""]
-    repairs = res.repairs or {}
-    fixed = len(repairs.get("deleted", [])) + len(repairs.get("edited", []))
-    if fixed:
-        lines += ["Check cells that were deleted or edited in your notebook were put back in "
-                  "their original form before grading.", ""]
+    lines += _repair_lines(res.repairs or {})
     lines += ["| part | points | result |", "| --- | ---: | --- |"]
     for r in res.rows:
         label = f"{r.part} (hidden check)" if r.hidden else r.part
@@ -122,6 +118,29 @@ def feedback_markdown(res):
                   "Hidden checks test your answers further, with cases you have not seen; only "
                   "their result is shown here.", ""]
     return "\n".join(lines) + "\n"
+
+
+def _cells_named(ids):
+    parts = [str(i).replace("check-", "").replace("-", ".", 1) for i in ids]
+    return ", ".join(parts)
+
+
+def _repair_lines(repairs):
+    """What the grader put back, said only when it happened (hidden checks, which a student's
+    notebook never has, are not counted)."""
+    out = []
+    deleted = [i for i in repairs.get("deleted", []) if not str(i).startswith("hidden-")]
+    edited = [i for i in repairs.get("edited", []) if not str(i).startswith("hidden-")]
+    if deleted:
+        many = len(deleted) > 1
+        out.append(f"- The check cell{'s' if many else ''} of {_cells_named(deleted)} "
+                   f"{'were' if many else 'was'} missing from your notebook; the grader put "
+                   f"{'them' if many else 'it'} back after your answer.")
+    if edited:
+        many = len(edited) > 1
+        out.append(f"- The check cell{'s' if many else ''} of {_cells_named(edited)} had been "
+                   "changed; the grader ran the original check after your version of the cell.")
+    return (["## Check cells put back", "", *out, ""]) if out else []
 
 
 def _result_word(r):
