@@ -54,7 +54,6 @@ STATIC_NOTE = (
 )
 
 _ROW_NAMES = ["v_x", "v_y", "v_z", r"\omega_x", r"\omega_y", r"\omega_z"]
-_ROWSETS = {"full": [0, 1, 2, 3, 4, 5], "planar": [0, 1, 5], "position": [0, 1, 2], "xy": [0, 1]}
 
 _FRONT_CLASS = None
 
@@ -185,7 +184,8 @@ class ArmExplorer(_Explorer):
     ----------
     arm : numeric :class:`course_lib.SerialArm`
     q0 : initial joint values (radians / metres); default a bent pose.
-    rows : "xy", "planar", "position", "full" or a list of row indices of J (default: "xy" for
+    rows : a task of :mod:`course_lib.tasks` ("xy", "planar", "position", "full") or a list of
+        row indices of J (default: "xy" for
         a planar 2-joint arm, "planar" for a planar 3-joint arm, "position" for a spatial 3-joint
         arm, "full" otherwise). det J is shown when the chosen block is square.
     symbolic : a sympy Matrix of the same block in the chapter's notation (default: derived from
@@ -202,7 +202,7 @@ class ArmExplorer(_Explorer):
     def __init__(self, arm, q0=None, *, rows=None, symbolic=None, sym_arm=None,
                  singular_ratio=0.05, ellipse_scale=0.3, title=None, dims=None, render=True,
                  prismatic_range=(0.0, 1.0)):
-        from . import plotting
+        from . import tasks
 
         self.render = bool(render)
         self.arm = arm
@@ -214,17 +214,12 @@ class ArmExplorer(_Explorer):
         q0 = np.asarray(q0, dtype=float)
         if q0.shape != (n,):
             raise ValueError(f"ArmExplorer: q0 must have {n} joint values, got shape {q0.shape}")
-        planar = plotting._looks_planar(np.asarray(arm.transforms(q0)))
+        planar = tasks.looks_planar(np.asarray(arm.transforms(q0)))
         if rows is None:
             rows = ("xy" if n == 2 else "planar" if n == 3 else "full") if planar else (
                 "position" if n == 3 else "full")
-        if isinstance(rows, str) and rows not in _ROWSETS:
-            raise ValueError(f"ArmExplorer: rows must be one of {sorted(_ROWSETS)} or a list of "
-                             f"row indices, got {rows!r}")
         self.rows_name = rows if isinstance(rows, str) else "custom"
-        self.rows = list(_ROWSETS[rows]) if isinstance(rows, str) else [int(r) for r in rows]
-        if not self.rows or any(not 0 <= r < 6 for r in self.rows):
-            raise ValueError(f"ArmExplorer: row indices must be 0..5, got {self.rows}")
+        self.rows = list(tasks.row_indices(rows))  # ValueError naming the problem
         self.square = len(self.rows) == n
         self.singular_ratio = float(singular_ratio)
         self.ellipse_scale = float(ellipse_scale)

@@ -25,7 +25,7 @@ from pathlib import Path
 import pytest
 
 from test_browser import browser_missing, shared_browser
-from test_notes import NOTEBOOKS, REPO
+from test_notes import COURSE, NOTEBOOKS, REPO
 
 ARTIFACTS = REPO / "test-artifacts" / "lab"
 
@@ -175,7 +175,7 @@ def test_arm_explorer_slider_changes_det_j_in_jupyterlab(tmp_path):
     nb = _explorer_notebook()
     assert nb is not None, "no chapter notebook calls widgets.arm_explorer(...)"
     root = tmp_path / "course"
-    shutil.copytree(REPO / "notebooks", root / "notebooks")
+    shutil.copytree(COURSE / "notebooks", root / "notebooks")
     for sub in ("config", "runtime", "data", "ipython", "workspaces"):
         (tmp_path / sub).mkdir()
     env = dict(os.environ)

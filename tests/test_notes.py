@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import html
 import json
+import os
 import re
 from pathlib import Path
 
@@ -19,8 +20,12 @@ from course_lib import notes
 from course_lib.notes import _ext
 
 REPO = Path(__file__).resolve().parents[1]
-NOTEBOOKS = sorted((REPO / "notebooks").glob("*.ipynb"))
-EXERCISES = sorted((REPO / "exercises").glob("*.ipynb"))
+#: the course whose site is tested (default: this repository). ROBOCOURSE_TEST_COURSE points the
+#: site tests (here, test_browser.py, test_lab_live.py) at a copy, e.g. one whose notebooks were
+#: re-executed elsewhere, so that notebooks/ itself is never written by a test run
+COURSE = Path(os.environ.get("ROBOCOURSE_TEST_COURSE") or REPO).resolve()
+NOTEBOOKS = sorted((COURSE / "notebooks").glob("*.ipynb"))
+EXERCISES = sorted((COURSE / "exercises").glob("*.ipynb"))
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
 TAG_RE = re.compile(r"\\tag\{([^{}]*)\}")
@@ -31,7 +36,7 @@ def built_site(tmp_path_factory) -> Path:
     out = tmp_path_factory.getbasetemp() / "notes-site"
     done = out / ".robocourse-built"
     if not done.exists():
-        result = notes.build_notes(out=out, course=REPO)
+        result = notes.build_notes(out=out, course=COURSE)
         assert result.index.is_file()
         done.write_text(json.dumps({"seconds": result.seconds, "warnings": result.warnings}))
     return out

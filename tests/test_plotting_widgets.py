@@ -214,7 +214,7 @@ def test_arm_explorer_bad_input_is_a_value_error():
         ex.update([0.1, np.nan])
     with pytest.raises(ValueError, match="unknown robot"):
         widgets.arm_explorer("no_such_arm")
-    with pytest.raises(ValueError, match="rows must be one of"):
+    with pytest.raises(ValueError, match="unknown reduction"):
         widgets.arm_explorer("planar_rr", (0.5, 0.5), rows="diagonal")
     with pytest.raises(ValueError, match="dims"):
         widgets.arm_explorer("planar_rr", (0.5, 0.5), dims=4)
