@@ -360,7 +360,7 @@ for _ in range(5):
 print("hand-derived position rows == finite differences (to 1e-8) at 5 random poses:", worst_fd < 1e-8)
 
 # %% [markdown]
-# ### In-class exercise 3.1 (posed here, solved in the exercises)
+# ## 3.2, continued: in-class exercise 3.1 (posed here, solved in the exercises)
 #
 # Derive the manipulator Jacobian of the **RRP spherical arm**: two revolute joints and a
 # prismatic one (joint variable $d_3$). Its DH matrices and forward kinematics, computed

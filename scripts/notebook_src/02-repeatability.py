@@ -178,7 +178,7 @@ for k, name in enumerate(["e_x", "e_y", "e_rz"]):
 # share a pattern (the angular row wants all signs equal, as every joint turns the tool the
 # same way), but $e_x$ and $e_y$ do not: the box's corner is not one of the eight points.
 #
-# ### Example 3.2(b): repeatability over the workspace (back to section 3.3)
+# ## 3.3, continued: Example 3.2(b), repeatability over the workspace
 #
 # How does the predicted repeatability change with the tool position? Following the
 # chapter we hold the tool orientation at $\phi = \theta_1+\theta_2+\theta_3 = 90^\circ$,

@@ -224,7 +224,7 @@ plt.show()
 # $$
 #
 # which is $J_{11}$ of (3.31). The elbow manipulator of Example 3.5 is one such arm
-# ([Part 4](04-inverse-jacobian-singularities.ipynb)). Unlike the planar case, the rows we
+# ([notebook 4](04-inverse-jacobian-singularities.ipynb)). Unlike the planar case, the rows we
 # drop are **not** zero: the tool's orientation changes, we just cannot choose it.
 
 # %%
