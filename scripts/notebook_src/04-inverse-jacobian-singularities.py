@@ -857,10 +857,10 @@ print("produced  tool velocity (along, across the arm):", tidy([v_got @ u_along,
 #
 # ## N4.3 Statics: what a singular arm can hold for free
 #
-# The Jacobian also maps forces, the other way round. If the tool pushes on its surroundings
-# with a force $F$ (and the joints hold still against it), the power balance $\tau^T\dot q =
-# F^T v = F^T J\dot q$ must hold for every $\dot q$, so the joint torques that balance the load
-# are
+# The Jacobian also maps forces, the other way round. For the tool to push on its
+# surroundings with a force $F$ (the arm at rest), the joints must supply torques $\tau$. The
+# work done in any small joint motion must agree, $\tau^T\delta q = F^T\delta x = F^T J\,\delta q$
+# for every $\delta q$, so the torques are
 #
 # $$
 # \tau = J^T F .
