@@ -1,0 +1,565 @@
+"""A corpus of student answers, correct and wrong, in the forms students write.
+
+``CORPUS[exercise][part]`` is a list of :class:`A` entries: ``code`` is what a student would type
+in place of the solution block of that part's answer cell (it assigns the answer variable, and
+may use the exercise's setup cell), ``ok`` whether a careful TA would give full marks, ``must``
+strings the feedback must contain and ``must_not`` strings it must not contain (on top of the
+rules every message follows, see ``tests/test_corpus.py``). Every entry stands on its own: it
+never relies on another part's answer, so the entries of one part can be combined freely with
+those of the others into submission notebooks.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class A:
+    ok: bool
+    code: str
+    must: tuple = ()
+    must_not: tuple = ()
+    note: str = field(default="")
+
+
+def ok(code, *must, must_not=()):
+    return A(True, code, tuple(must), tuple(must_not))
+
+
+def bad(code, *must, must_not=()):
+    return A(False, code, tuple(must), tuple(must_not))
+
+
+# ------------------------------------------------------------------ ex01 (planar 3R)
+P3 = ("sp.Matrix([{a1}*sp.cos({t1}) + {a2}*sp.cos({t1}+{t2}) + {a3}*sp.cos({t1}+{t2}+{t3}), "
+      "{a1}*sp.sin({t1}) + {a2}*sp.sin({t1}+{t2}) + {a3}*sp.sin({t1}+{t2}+{t3}), 0])")
+STD = dict(t1="theta1", t2="theta2", t3="theta3", a1="a1", a2="a2", a3="a3")
+
+
+def p3(**kw):
+    return P3.format(**(STD | kw))
+
+
+J3 = ("_p = {p}\n_q = [{t1}, {t2}, {t3}]\n"
+      "J = _p.jacobian(_q).col_join(sp.Matrix([[0, 0, 0], [0, 0, 0], [1, 1, 1]]))")
+
+
+def j3(**kw):
+    names = STD | kw
+    return J3.format(p=p3(**kw), **names)
+
+
+EX01_NUM = ("_a = DATA['ex01']['a']; _q = np.deg2rad(DATA['ex01']['q_deg'])\n"
+            "_arm = cl.robots.planar_3r(*_a)\n")
+
+CORPUS = {}
+CORPUS["ex01"] = {
+    "ex01.a": [
+        ok(f"p = {p3()}"),
+        ok(f"_t = sp.symbols('t1 t2 t3')\np = {p3(t1='_t[0]', t2='_t[1]', t3='_t[2]')}"),
+        ok(f"_t = sp.symbols(r'\\theta_{{1}} \\theta_{{2}} \\theta_{{3}}')\n"
+           f"p = {p3(t1='_t[0]', t2='_t[1]', t3='_t[2]')}"),
+        ok(f"_l = sp.symbols('l1 l2 l3')\np = {p3(a1='_l[0]', a2='_l[1]', a3='_l[2]')}"),
+        ok(f"p = list({p3()})"),
+        ok(f"p = sp.Array(list({p3()}))"),
+        ok(f"p = np.array(list({p3()}), dtype=object)"),
+        ok(f"p = {p3()}.T"),
+        ok("p = cl.robots.planar_3r().symbolic().fkine()[:3, 3]"),
+        ok(f"p = sp.simplify(sp.expand_trig({p3()}))"),
+        bad(f"p = {p3(a3='0')}", "a3", must_not=("a3*cos",)),
+        bad("p = sp.Matrix([a1*sp.cos(theta1) + a2*sp.cos(theta2) + a3*sp.cos(theta3), "
+            "a1*sp.sin(theta1) + a2*sp.sin(theta2) + a3*sp.sin(theta3), 0])", "absolute angles"),
+        bad(f"p = {p3()}[:2, :]", "Wrong shape"),
+        bad(f"_p = {p3()}\np = sp.Matrix([_p[0], -_p[1], 0])", "entry 2"),
+        bad(f"_x = sp.Symbol('x')\np = {p3()} * _x", "x"),
+    ],
+    "ex01.b": [
+        ok(j3()),
+        ok(f"_t = sp.symbols('t1:4')\n" + j3(t1="_t[0]", t2="_t[1]", t3="_t[2]")),
+        ok(f"_t = sp.symbols('q1:4')\n" + j3(t1="_t[0]", t2="_t[1]", t3="_t[2]")),
+        ok(j3() + "\nJ = sp.Array(J.tolist())"),
+        ok(j3() + "\nJ = J.tolist()"),
+        ok(j3() + "\nJ = sp.simplify(J)"),
+        ok("J = cl.robots.planar_3r().symbolic().jacobian()"),
+        bad(j3() + "\nJ = J.T", "transpose"),
+        bad(j3() + "\nJ = J[[0, 1, 5], :]", "Wrong shape"),
+        bad(j3() + "\nJ = J[[3, 4, 5, 0, 1, 2], :]", "[ω; v]"),
+        bad(j3(a2="0"), "a2"),
+        bad(j3() + "\nJ = J.subs(theta3, 0)", "theta3"),
+        bad(j3() + "\nJ[0, 0] = -J[0, 0]", "row 1 (v_x), column 1"),
+    ],
+    "ex01.c": [
+        ok(EX01_NUM + "J_planar = cl.reduce(_arm.jacobian(_q), 'planar')"),
+        ok(EX01_NUM + "J_planar = cl.reduce(_arm.jacobian(_q), 'planar').tolist()"),
+        ok(EX01_NUM + "J_planar = np.matrix(cl.reduce(_arm.jacobian(_q), 'planar'))"),
+        ok(EX01_NUM + "J_planar = np.round(cl.reduce(_arm.jacobian(_q), 'planar'), 5)"),
+        ok(EX01_NUM + "J_planar = sp.Matrix(cl.reduce(_arm.jacobian(_q), 'planar'))"),
+        bad(EX01_NUM + "J_planar = _arm.jacobian(_q)[:3]", "v_z"),
+        bad(EX01_NUM + "J_planar = np.round(cl.reduce(_arm.jacobian(_q), 'planar'), 1)", "tolerance"),
+    ],
+    "ex01.d": [
+        ok(EX01_NUM + "v_tool = cl.reduce(_arm.jacobian(_q), 'planar') @ np.array(DATA['ex01']['qdot'])"),
+        ok(EX01_NUM + "v_tool = list(cl.reduce(_arm.jacobian(_q), 'planar') @ np.array(DATA['ex01']['qdot']))"),
+        bad(EX01_NUM + "v_tool = cl.reduce(_arm.jacobian(_q), 'planar') @ np.rad2deg(DATA['ex01']['qdot'])"),
+    ],
+    "ex01.e": [
+        ok("_T = cl.robots.planar_3r().symbolic().fkine()\n_pp = _T[:3, 3] + b * _T[:3, 1]\n"
+           "J_pen = _pp.jacobian([theta1, theta2, theta3])[:2, :].col_join(sp.Matrix([[1, 1, 1]]))"),
+        ok("_bb = sp.Symbol('b')\n_T = cl.robots.planar_3r().symbolic().fkine()\n"
+           "_pp = _T[:3, 3] + _bb * _T[:3, 1]\n"
+           "J_pen = _pp.jacobian([theta1, theta2, theta3])[:2, :].col_join(sp.Matrix([[1, 1, 1]]))"),
+        bad("_T = cl.robots.planar_3r().symbolic().fkine()\n_pp = _T[:3, 3] + b * _T[:3, 0]\n"
+            "J_pen = _pp.jacobian([theta1, theta2, theta3])[:2, :].col_join(sp.Matrix([[1, 1, 1]]))",
+            "x3"),
+        bad("_T = cl.robots.planar_3r().symbolic().fkine()\n_pp = _T[:3, 3]\n"
+            "J_pen = _pp.jacobian([theta1, theta2, theta3])[:2, :].col_join(sp.Matrix([[1, 1, 1]]))",
+            "origin of frame 3"),
+    ],
+}
+
+# ------------------------------------------------------------------ ex02 (RRP spherical)
+DH = "[[theta1, 0, 0, -sp.pi/2], [theta2, 0, 0, sp.pi/2], [0, d3, 0, 0]]"
+T03 = ("_A = lambda th, dd, aa, al: sp.Matrix([[sp.cos(th), -sp.sin(th)*sp.cos(al), sp.sin(th)*sp.sin(al), aa*sp.cos(th)],"
+       "[sp.sin(th), sp.cos(th)*sp.cos(al), -sp.cos(th)*sp.sin(al), aa*sp.sin(th)],[0, sp.sin(al), sp.cos(al), dd],[0, 0, 0, 1]])\n"
+       "_A1, _A2, _A3 = _A(theta1, 0, 0, -sp.pi/2), _A(theta2, 0, 0, sp.pi/2), _A(0, d3, 0, 0)\n")
+JRRP = T03 + ("_T1, _T2 = _A1, _A1*_A2\n_pp = (_A1*_A2*_A3)[:3, 3]\n"
+              "J = _pp.jacobian([theta1, theta2, d3]).col_join(sp.Matrix.hstack(sp.Matrix([0, 0, 1]), _T1[:3, 2], sp.zeros(3, 1)))\n")
+CORPUS["ex02"] = {
+    "ex02.a": [
+        ok(f"dh_table = sp.Matrix({DH})"),
+        ok(f"dh_table = {DH}"),
+        ok("dh_table = np.array([[theta1, 0, 0, -np.pi/2], [theta2, 0, 0, np.pi/2], [0, d3, 0, 0]], dtype=object)"),
+        ok("dh_table = [[theta1, 0, 0, -1.5708], [theta2, 0, 0, 1.5708], [0, d3, 0, 0]]"),
+        ok("_t = sp.symbols('q1:4')\ndh_table = [[_t[0], 0, 0, -sp.pi/2], [_t[1], 0, 0, sp.pi/2], [0, _t[2], 0, 0]]"),
+        ok(f"dh_table = sp.Array({DH})"),
+        bad(f"dh_table = sp.Matrix({DH}).T", "transpose", "θ, d, a, α"),
+        bad("dh_table = [[theta1, 0, 0, -90], [theta2, 0, 0, 90], [0, d3, 0, 0]]", "degrees"),
+        bad("dh_table = [[theta1, 0, 0, sp.pi/2], [theta2, 0, 0, -sp.pi/2], [0, d3, 0, 0]]", "swapped",
+            must_not=("[0, -1, 0, 0]",)),
+        bad("dh_table = [[theta1, 0, 0, -sp.pi/2], [theta2, 0, 0, sp.pi/2], [d3, 0, 0, 0]]", "prismatic"),
+        bad("dh_table = [[theta1, 0, 0, -sp.pi/2], [theta2, 0, 0, sp.pi/2]]", "Wrong shape"),
+    ],
+    "ex02.b": [
+        ok(T03 + "T03 = _A1*_A2*_A3"),
+        ok(T03 + "T03 = sp.simplify(_A1*_A2*_A3)"),
+        ok(T03 + "T03 = (_A1*_A2*_A3).tolist()"),
+        ok("T03 = cl.robots.rrp_spherical().symbolic().fkine()"),
+        ok(T03 + "T03 = np.array(_A1*_A2*_A3)"),
+        bad(T03 + "T03 = _A1*_A2*_A3\nT03[2, 0] = -T03[2, 0]", "misprint", must_not=("-S θ2", "correct entry is")),
+        bad(T03 + "T03 = _A3*_A2*_A1"),
+        bad(T03 + "T03 = (_A1*_A2*_A3)[:3, :]", "Wrong shape"),
+    ],
+    "ex02.c": [
+        ok(JRRP),
+        ok(JRRP + "J = sp.simplify(J)"),
+        ok("J = cl.robots.rrp_spherical().symbolic().jacobian()"),
+        ok(JRRP + "J = np.array(J)"),
+        bad(JRRP + "J[3:, 0] = _T1[:3, 2]\nJ[3:, 1] = _T2[:3, 2]", "z_i"),
+        bad(JRRP + "J[3:, 2] = _T2[:3, 2]", "prismatic"),
+        bad(JRRP + "J = J[:3, :]", "missing"),
+    ],
+    "ex02.d": [
+        ok(JRRP + "det_Jv = sp.simplify(J[:3, :].det())"),
+        ok(JRRP + "det_Jv = J[:3, :].det()"),
+        bad(JRRP + "det_Jv = -J[:3, :].det()"),
+    ],
+}
+
+# ------------------------------------------------------------------ ex03 (repeatability)
+J3Q = "_J = cl.reduce(arm.jacobian(q), 'planar')\n"
+SIGNS = "_S = np.array(list(itertools.product([1, -1], repeat=3)))\n"
+CORPUS["ex03"] = {
+    "ex03.a": [
+        ok("J = cl.reduce(arm.jacobian(q), 'planar')"),
+        ok("J = arm.jacobian(q)[[0, 1, 5], :]"),
+        ok("J = arm.jacobian(q)[[0, 1, 5], :].tolist()"),
+        ok("J = np.matrix(arm.jacobian(q)[[0, 1, 5], :])"),
+        bad("J = arm.jacobian(q)[:3, :]"),
+    ],
+    "ex03.b": [
+        ok(J3Q + SIGNS + "table = np.array([_J @ (s * e) for s in _S])"),
+        ok(J3Q + SIGNS + "table = (_J @ (_S * e).T).T"),
+        ok(J3Q + SIGNS + "table = [list(_J @ (s * e)) for s in _S[::-1]]"),
+        ok(J3Q + SIGNS + "table = (_J @ (_S * e).T)"),
+        ok(J3Q + "table = cl.repeatability(_J, e).table"),
+        bad(J3Q + SIGNS + "table = np.array([_J @ (s * np.array(d['e_deg'])) for s in _S])", "degrees"),
+        bad(J3Q + SIGNS + "_t = np.array([_J @ (s * e) for s in _S])\n_t[4] = _t[1]\ntable = _t", "row 5 repeats row 2"),
+        bad(J3Q + SIGNS + "table = np.array([_J @ (s * e) for s in _S])[:6]", "missing"),
+        bad(J3Q + SIGNS + "table = np.array([_J @ (s * e) for s in _S])\ntable[0, 0] += 0.01", "match no expected row: 1"),
+    ],
+    "ex03.c": [
+        ok(J3Q + "bound = np.abs(_J) @ np.abs(e)"),
+        ok(J3Q + SIGNS + "bound = np.abs(np.array([_J @ (s * e) for s in _S])).max(axis=0)"),
+        ok(J3Q + "bound = cl.repeatability(_J, e).bound.tolist()"),
+        ok(J3Q + "bound = np.abs(_J) @ np.abs(e)\nbound = bound.reshape(3, 1)"),
+        bad(J3Q + "bound = np.abs(_J @ e)", "all-positive"),
+        bad(J3Q + "bound = np.abs(_J) @ np.array(d['e_deg'])", "degrees"),
+    ],
+    "ex03.d": [
+        ok("_Jn = cl.reduce(arm.jacobian(np.deg2rad(d['q_new_deg'])), 'planar')\nbound_new = np.abs(_Jn) @ np.abs(e)"),
+        ok("_Jn = cl.reduce(arm.jacobian(np.deg2rad(d['q_new_deg'])), 'planar')\nbound_new = tuple(np.abs(_Jn) @ np.abs(e))"),
+        bad(J3Q + "bound_new = np.abs(_J) @ np.abs(e)", "first configuration"),
+        bad("_Jn = cl.reduce(arm.jacobian(np.deg2rad(d['q_new_deg'])), 'planar')\nbound_new = np.abs(_Jn @ e)"),
+    ],
+    "ex03.e": [
+        ok("_qp = cl.ik_planar_3r(*d['xy'], np.deg2rad(d['phi_deg']), *lengths, elbow='down')\n"
+           "e_x_at_point = (np.abs(cl.reduce(arm.jacobian(_qp), 'planar')) @ np.abs(e))[0]"),
+        ok("_qp = cl.ik_planar_3r(*d['xy'], np.deg2rad(d['phi_deg']), *lengths, elbow='down')\n"
+           "e_x_at_point = np.array([(np.abs(cl.reduce(arm.jacobian(_qp), 'planar')) @ np.abs(e))[0]])"),
+        bad("_qp = cl.ik_planar_3r(*d['xy'], np.deg2rad(d['phi_deg']), *lengths, elbow='up')\n"
+            "e_x_at_point = (np.abs(cl.reduce(arm.jacobian(_qp), 'planar')) @ np.abs(e))[0]", "elbow"),
+        bad("_qp = cl.ik_planar_3r(*d['xy'], np.deg2rad(d['phi_deg']), *lengths, elbow='down')\n"
+            "e_x_at_point = (np.abs(cl.reduce(arm.jacobian(_qp), 'planar')) @ np.abs(e))[1]", "e_y"),
+    ],
+    "ex03.f": [
+        ok("largest_e_y = 'A'"),
+        ok("largest_e_y = ' a '"),
+        bad("largest_e_y = 'C'"),
+    ],
+}
+
+# ------------------------------------------------------------------ ex04 (tool frame)
+JB4 = ("_px = a1*sp.cos(t1) + a2*sp.cos(t1+t2) + a3*sp.cos(t1+t2+t3)\n"
+       "_py = a1*sp.sin(t1) + a2*sp.sin(t1+t2) + a3*sp.sin(t1+t2+t3)\n"
+       "_Jb = sp.Matrix([_px, _py]).jacobian([t1, t2, t3]).col_join(sp.Matrix([[1, 1, 1]]))\n"
+       "_ph = t1 + t2 + t3\n_R = sp.Matrix([[sp.cos(_ph), -sp.sin(_ph)], [sp.sin(_ph), sp.cos(_ph)]])\n")
+V4 = (JB4 + "_q = np.deg2rad(d['q_deg']); _qd = np.deg2rad(d['qdot_deg'])\n"
+      "_vals = {a1: d['a'][0], a2: d['a'][1], a3: d['a'][2], t1: _q[0], t2: _q[1], t3: _q[2]}\n")
+RRP4 = ("_r = cl.robots.rrp_spherical(); _th1, _th2, _d3 = d['rrp_q']\n"
+        "_qr = np.array([np.deg2rad(_th1), np.deg2rad(_th2), _d3])\n"
+        "_J0 = _r.jacobian(_qr); _R3 = _r.fkine(_qr)[:3, :3]; _Z = np.zeros((3, 3))\n")
+CORPUS["ex04"] = {
+    "ex04.a": [
+        ok(JB4 + "J_tool = sp.diag(_R.T, 1) * _Jb"),
+        ok(JB4 + "J_tool = sp.simplify(sp.diag(_R.T, 1) * _Jb)"),
+        ok(JB4 + "J_tool = (sp.diag(_R.T, 1) * _Jb).tolist()"),
+        ok("_a = cl.robots.planar_3r().symbolic()\n"
+           "J_tool = cl.reduce(_a.jacobian(frame='tool'), 'planar')"),
+        ok("_t = sp.symbols('th1:4')\n" + JB4.replace("t1", "_t[0]").replace("t2", "_t[1]").replace("t3", "_t[2]")
+           + "J_tool = sp.diag(_R.T, 1) * _Jb"),
+        ok(JB4 + "J_tool = sp.Array((sp.diag(_R.T, 1) * _Jb).tolist())"),
+        ok("_t = sp.symbols('q1:4')\n" + JB4.replace("t1", "_t[0]").replace("t2", "_t[1]").replace("t3", "_t[2]")
+           + "J_tool = sp.diag(_R.T, 1) * _Jb"),
+        bad(JB4 + "J_tool = _Jb", "base-frame"),
+        bad(JB4 + "J_tool = sp.diag(_R, 1) * _Jb", "0R3"),
+        bad(JB4 + "J_tool = (sp.diag(_R.T, 1) * _Jb).T", "transpose"),
+    ],
+    "ex04.b": [
+        ok(V4 + "v_tool = np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ _qd"),
+        ok(V4 + "v_tool = list(np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ _qd)"),
+        ok(V4 + "v_tool = sp.Matrix(np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ _qd)"),
+        ok(V4 + "v_tool = tuple(float(x) for x in np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ _qd)"),
+        bad(V4 + "v_tool = np.array(_Jb.subs(_vals), dtype=float) @ _qd", "base coordinates"),
+        bad(V4 + "v_tool = np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ np.array(d['qdot_deg'])", "degrees"),
+        bad(V4 + "v_tool = np.array((sp.diag(_R, 1) * _Jb).subs(_vals), dtype=float) @ _qd", "0R3"),
+    ],
+    "ex04.c": [
+        ok(RRP4 + "J3_rrp = np.block([[_R3.T, _Z], [_Z, _R3.T]]) @ _J0"),
+        ok(RRP4 + "J3_rrp = _r.jacobian(_qr, frame='tool')"),
+        ok(RRP4 + "J3_rrp = np.vstack([_R3.T @ _J0[:3], _R3.T @ _J0[3:]]).tolist()"),
+        ok(RRP4 + "J3_rrp = np.matrix(np.block([[_R3.T, _Z], [_Z, _R3.T]]) @ _J0)"),
+        bad(RRP4 + "J3_rrp = _J0", "base-frame"),
+        bad(RRP4 + "J3_rrp = np.vstack([_R3.T @ _J0[:3], _J0[3:]])", "both halves"),
+        bad(RRP4 + "J3_rrp = np.block([[_R3, _Z], [_Z, _R3]]) @ _J0", "transpose"),
+    ],
+    "ex04.d": [
+        ok(V4 + "v_base = np.array(_Jb.subs(_vals), dtype=float) @ _qd"),
+        bad(V4 + "v_base = np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ _qd"),
+    ],
+}
+
+# ------------------------------------------------------------------ ex05 (RR)
+JRR = ("sp.Matrix([[-{a1}*sp.sin({t1}) - {a2}*sp.sin({t1}+{t2}), -{a2}*sp.sin({t1}+{t2})], "
+       "[{a1}*sp.cos({t1}) + {a2}*sp.cos({t1}+{t2}), {a2}*sp.cos({t1}+{t2})]])")
+S2 = dict(t1="theta1", t2="theta2", a1="a1", a2="a2")
+
+
+def jrr(**kw):
+    return JRR.format(**(S2 | kw))
+
+
+RATES = ("_l1, _l2 = d['a']\n_v = np.array(d['v'])\n"
+         "def _Jn(t1, t2):\n    return np.array([[-_l1*np.sin(t1) - _l2*np.sin(t1+t2), -_l2*np.sin(t1+t2)],"
+         " [_l1*np.cos(t1) + _l2*np.cos(t1+t2), _l2*np.cos(t1+t2)]])\n"
+         "_t1 = np.deg2rad(d['theta1_deg'])\n")
+CORPUS["ex05"] = {
+    "ex05.a": [
+        ok(f"J = {jrr()}"),
+        ok(f"_t = sp.symbols('t1 t2')\nJ = {jrr(t1='_t[0]', t2='_t[1]')}"),
+        ok(f"_t = sp.symbols(r'\\theta_{{1}} \\theta_{{2}}')\nJ = {jrr(t1='_t[0]', t2='_t[1]')}"),
+        ok(f"_l = sp.symbols('L1 L2', positive=True)\nJ = {jrr(a1='_l[0]', a2='_l[1]')}"),
+        ok(f"J = sp.Array({jrr()}.tolist())"),
+        ok(f"_u = sp.Symbol('u')\nJ = {jrr(a1='_u')}.applyfunc(lambda e: sp.Subs(e, _u, a1))"),
+        ok("J = sp.Matrix([a1*sp.cos(theta1) + a2*sp.cos(theta1+theta2), "
+           "a1*sp.sin(theta1) + a2*sp.sin(theta1+theta2)]).jacobian([theta1, theta2])"),
+        ok("_t = sp.symbols('θ₁ θ₂')\n_p = sp.Matrix([a1*sp.cos(_t[0]) + a2*sp.cos(_t[0]+_t[1]), "
+           "a1*sp.sin(_t[0]) + a2*sp.sin(_t[0]+_t[1])])\nJ = _p.jacobian(_t)"),
+        bad(f"J = {jrr()}.T", "transpose"),
+        bad("J = sp.Matrix([a1*sp.cos(theta1) + a2*sp.cos(theta2), a1*sp.sin(theta1) + a2*sp.sin(theta2)]).jacobian([theta1, theta2])",
+            "absolute"),
+        bad(f"J = {jrr(a1='0')}", "a1"),
+        bad("_p = sp.Matrix([a1*sp.cos(theta1) + a2*sp.cos(theta1+theta2), a1*sp.sin(theta1) + a2*sp.sin(theta1+theta2)])\n"
+            "J = sp.Derivative(_p, theta1)", "unevaluated derivative", ".doit()"),
+        bad(f"J = {jrr()}\nJ[1, 1] = -J[1, 1]", "row 2 (v_y), column 2"),
+        bad(f"_x = sp.symbols('x y')\nJ = {jrr(t1='_x[0]', t2='_x[1]')}", "x, y", "theta1"),
+    ],
+    "ex05.b": [
+        ok("det_J = a1*a2*sp.sin(theta2)"),
+        ok(f"det_J = {jrr()}.det()"),
+        ok(f"det_J = sp.expand({jrr()}.det())"),
+        ok(f"det_J = sp.Poly(sp.expand({jrr()}.det()), a1)"),
+        ok(f"det_J = cl.det_factors({jrr()})[0]"),
+        ok("_t = sp.symbols('t1 t2')\ndet_J = a1*a2*sp.sin(_t[1])"),
+        ok("det_J = sp.Matrix([[a1*a2*sp.sin(theta2)]])"),
+        bad(f"det_J = cl.det_factors({jrr()})", "cl.det_factors", "first element",
+            must_not=("different lengths",)),
+        bad("det_J = sp.Eq(sp.Symbol('D'), a1*a2*sp.sin(theta2))", "equation"),
+        bad("det_J = a1*sp.sin(theta2)", "a2"),
+        bad("det_J = -a1*a2*sp.sin(theta2)", "negative"),
+        bad(f"_J = {jrr()}\ndet_J = _J[0, 0]*_J[1, 1]", "j11 j22", must_not=("theta1, but",)),
+        bad(f"_J = {jrr()}\ndet_J = _J[0, 0]*_J[1, 1] + _J[0, 1]*_J[1, 0]", "minus"),
+        bad("det_J = a1*a2*sp.cos(theta2)", must_not=("does not depend on theta1",)),
+        bad("det_J = a1*a2*sp.sin(theta1)", "theta2"),
+    ],
+    "ex05.c": [
+        ok("theta2_singular = [0.0, np.pi]"),
+        ok("theta2_singular = [0, 3.1416]"),
+        ok("theta2_singular = [np.float32(np.pi), 0]"),
+        ok("theta2_singular = [np.pi + 1e-8, 0.0]"),
+        ok("theta2_singular = sp.solveset(sp.sin(theta2), theta2, sp.Interval.Lopen(-sp.pi, sp.pi))"),
+        ok("theta2_singular = sp.solve(a1*a2*sp.sin(theta2), theta2)"),
+        ok("theta2_singular = np.array([0.0, np.pi])"),
+        ok("theta2_singular = {0.0, np.pi}"),
+        ok("theta2_singular = (0, sp.pi)"),
+        ok("theta2_singular = sp.Tuple(0, sp.pi)"),
+        ok("theta2_singular = [0, 3.14]"),
+        ok("theta2_singular = [0.0, np.pi, np.pi]"),
+        bad("theta2_singular = [0, -np.pi]", "Outside the range", "-3.142"),
+        bad("theta2_singular = [0, np.pi, 2*np.pi]", "Outside the range", "6.283"),
+        bad("theta2_singular = [0, 180]", "degrees"),
+        bad("theta2_singular = [0.0]", "missing"),
+        bad("theta2_singular = [0.0, np.pi / 2]", "1.571", must_not=("-3.142",)),
+        bad("theta2_singular = sp.solveset(sp.sin(theta2), theta2, sp.S.Reals)", "infinite set"),
+        bad("theta2_singular = []", "empty"),
+        bad("theta2_singular = [np.pi]", "missing", must_not=("-3.142",)),
+    ],
+    "ex05.d": [
+        ok(RATES + "rates = np.array([np.linalg.solve(_Jn(_t1, np.deg2rad(t)), _v) for t in d['theta2_deg']])"),
+        ok(RATES + "rates = [list(np.linalg.inv(_Jn(_t1, np.deg2rad(t))) @ _v) for t in d['theta2_deg']]"),
+        ok(RATES + "rates = np.vstack([np.linalg.solve(_Jn(_t1, np.deg2rad(t)), _v) for t in d['theta2_deg']])"),
+        bad(RATES + "rates = np.array([_Jn(_t1, np.deg2rad(t)) @ _v for t in d['theta2_deg']])", "J^{-1}"),
+        bad(RATES + "rates = np.array([np.linalg.solve(_Jn(d['theta1_deg'], t), _v) for t in d['theta2_deg']])", "degrees"),
+        bad(RATES + "rates = np.array([np.linalg.solve(_Jn(_t1, np.deg2rad(t)), _v) for t in d['theta2_deg']]).T", "transpose"),
+        bad(RATES + "rates = np.array([_Jn(_t1, np.deg2rad(t)).T @ _v for t in d['theta2_deg']])", "J^T"),
+    ],
+    "ex05.e": [
+        ok(RATES + "_Jm = _Jn(*np.deg2rad(d['manip_q_deg']))\nw = float(np.sqrt(np.linalg.det(_Jm @ _Jm.T)))"),
+        ok(RATES + "_Jm = _Jn(*np.deg2rad(d['manip_q_deg']))\nw = abs(np.linalg.det(_Jm))"),
+        bad(RATES + "_Jm = _Jn(*np.deg2rad(d['manip_q_deg']))\nw = np.linalg.det(_Jm @ _Jm.T)"),
+    ],
+}
+
+# ------------------------------------------------------------------ ex06 (elbow)
+PC = ("_r = a2*sp.cos(theta2) + a3*sp.cos(theta2 + theta3)\n"
+      "_pc = sp.Matrix([_r*sp.cos(theta1), _r*sp.sin(theta1), a2*sp.sin(theta2) + a3*sp.sin(theta2 + theta3)])\n")
+J11 = PC + "_J11 = _pc.jacobian([theta1, theta2, theta3])\n"
+LAB = "{'A': 'boundary', 'B': 'boundary', 'C': 'interior', 'D': 'none'}"
+CORPUS["ex06"] = {
+    "ex06.a": [
+        ok(PC + "p_c = _pc"),
+        ok(PC + "p_c = list(_pc)"),
+        ok("p_c = cl.robots.elbow().symbolic().fkine()[:3, 3]"),
+        ok("_l = sp.symbols('l2 l3')\n" + PC.replace("a2*", "_l[0]*").replace("a3*", "_l[1]*") + "p_c = _pc"),
+        bad(PC + "p_c = _pc.subs(a3, 0)", "a3"),
+        bad(PC + "p_c = _pc[:2, :]", "Wrong shape"),
+    ],
+    "ex06.b": [
+        ok(J11 + "J11 = _J11"),
+        ok(J11 + "J11 = sp.simplify(_J11)"),
+        ok("J11 = cl.robots.elbow().symbolic().jacobian()[:3, :]"),
+        ok(J11 + "J11 = sp.Array(_J11.tolist())"),
+        bad(J11 + "J11 = _J11.T", "transpose"),
+        bad(J11 + "J11 = _J11.subs(a2, 0)", "a2"),
+        bad(J11 + "J11 = _J11\nJ11[2, 1] = -J11[2, 1]", "row 3"),
+    ],
+    "ex06.c": [
+        ok(J11 + "det_J11 = sp.factor(sp.simplify(_J11.det()))"),
+        ok(J11 + "det_J11 = _J11.det()"),
+        ok("det_J11 = -a2*a3*sp.sin(theta3)*(a2*sp.cos(theta2) + a3*sp.cos(theta2 + theta3))"),
+        ok(J11 + "det_J11 = cl.det_factors(_J11)[0]"),
+        bad("det_J11 = a2*a3*sp.sin(theta3)*(a2*sp.cos(theta2) + a3*sp.cos(theta2 + theta3))", "errata",
+            must_not=("-a2 a3", "S3 (a2 C2", "does not depend on theta1")),
+        bad("det_J11 = -a2*a3*sp.sin(theta3)", "theta2", must_not=("does not depend on theta1",)),
+        bad(J11 + "det_J11 = cl.det_factors(_J11)", "first element"),
+    ],
+    "ex06.d": [
+        ok(f"labels = {LAB}"),
+        ok("labels = {'A': 'Boundary', 'B': 'BOUNDARY', 'C': 'Interior', 'D': 'not singular'}"),
+        ok("labels = {'a': 'boundary', 'b': 'boundary singularity', 'c': 'interior', 'd': 'none'}"),
+        ok("labels = ['boundary', 'boundary', 'interior', 'none']"),
+        ok("l2, l3 = d['a']\nlabels = {}\nfor _n, (_q1, _q2, _q3) in configs.items():\n"
+           "    if abs(np.sin(_q3)) < 1e-6: labels[_n] = 'boundary'\n"
+           "    elif abs(l2*np.cos(_q2) + l3*np.cos(_q2 + _q3)) < 1e-6: labels[_n] = 'interior'\n"
+           "    else: labels[_n] = 'none'"),
+        bad("labels = {'A': None, 'B': None, 'C': None, 'D': None}", "Not attempted"),
+        bad("labels = {'A': 'boundary', 'B': None, 'C': None, 'D': None}", "No answer for configuration B, C, D"),
+        bad("labels = {'A': 'boundary', 'B': 'boundary', 'C': 'none', 'D': 'none'}", "configuration C"),
+        bad("labels = {'A': 'interior', 'B': 'boundary', 'C': 'interior', 'D': 'none'}", "configuration A"),
+    ],
+    "ex06.e": [
+        ok("_l2, _l3 = d['a']\n_th3 = np.deg2rad(d['theta3_C_deg'])\n"
+           "_r = np.arctan2(_l2 + _l3*np.cos(_th3), _l3*np.sin(_th3))\ntheta2_interior = [_r, _r - np.pi]"),
+        ok("_l2, _l3 = d['a']\n_th3 = np.deg2rad(d['theta3_C_deg'])\n"
+           "_r = np.arctan2(_l2 + _l3*np.cos(_th3), _l3*np.sin(_th3))\ntheta2_interior = np.array([_r - np.pi, _r])"),
+        bad("_l2, _l3 = d['a']\n_th3 = np.deg2rad(d['theta3_C_deg'])\n"
+            "_r = np.arctan2(_l2 + _l3*np.cos(_th3), _l3*np.sin(_th3))\ntheta2_interior = [_r]"),
+        bad("_l2, _l3 = d['a']\n_th3 = np.deg2rad(d['theta3_C_deg'])\n"
+            "_r = np.arctan2(_l2 + _l3*np.cos(_th3), _l3*np.sin(_th3))\ntheta2_interior = [_r, _r + np.pi]"),
+    ],
+}
+
+# ------------------------------------------------------------------ ex07 (wrist)
+J22 = ("_A = lambda th, dd, aa, al: sp.Matrix([[sp.cos(th), -sp.sin(th)*sp.cos(al), sp.sin(th)*sp.sin(al), aa*sp.cos(th)],"
+       "[sp.sin(th), sp.cos(th)*sp.cos(al), -sp.cos(th)*sp.sin(al), aa*sp.sin(th)],[0, sp.sin(al), sp.cos(al), dd],[0, 0, 0, 1]])\n"
+       "_rows = [(q[0], 0, 0, sp.pi/2), (q[1], 0, a2, 0), (q[2], 0, a3, 0), (q[3], 0, 0, -sp.pi/2), (q[4], 0, 0, sp.pi/2), (q[5], d6, 0, 0)]\n"
+       "_T = [sp.eye(4)]\nfor _r in _rows:\n    _T.append(_T[-1] * _A(*_r))\n"
+       "_J22 = sp.Matrix.hstack(_T[3][:3, 2], _T[4][:3, 2], _T[5][:3, 2])\n")
+DETJ = ("_arm6 = cl.robots.elbow_spherical_wrist(d['a2'], d['a3'], d['d6'])\n"
+        "_qn = np.deg2rad(d['q_deg'])\n")
+CORPUS["ex07"] = {
+    "ex07.a": [
+        ok(J22 + "J22 = _J22"),
+        ok(J22 + "J22 = sp.simplify(_J22)"),
+        ok(J22 + "J22 = [list(_T[3][:3, 2]), list(_T[4][:3, 2]), list(_T[5][:3, 2])]\nJ22 = sp.Matrix(J22).T"),
+        ok(J22 + "J22 = [_T[3][:3, 2], _T[4][:3, 2], _T[5][:3, 2]]"),
+        ok(J22 + "J22 = np.array(_J22)"),
+        bad(J22 + "J22 = sp.Matrix.hstack(_T[4][:3, 2], _T[5][:3, 2], _T[6][:3, 2])", "z_{i-1}"),
+        bad(J22 + "J22 = _J22.T", "transpose"),
+        bad(J22 + "J22 = sp.Matrix.hstack(_T[3][:3, 2], _T[4][:3, 2])", "Wrong shape"),
+    ],
+    "ex07.b": [
+        ok(J22 + "det_J22 = sp.simplify(_J22.det())"),
+        ok(J22 + "det_J22, _ = cl.det_factors(_J22)"),
+        ok("det_J22 = -sp.sin(q[4])"),
+        ok(J22 + "det_J22 = _J22.det()"),
+        ok("_t5 = sp.Symbol('theta_5')\ndet_J22 = -sp.sin(_t5)"),
+        bad("det_J22 = sp.sin(q[4])", "negative", must_not=("does not depend on theta1",)),
+        bad("det_J22 = -sp.cos(q[4])", must_not=("does not depend on theta1", "depend on theta2")),
+        bad(J22 + "det_J22 = cl.det_factors(_J22)", "first element", must_not=("different lengths",)),
+    ],
+    "ex07.c": [
+        ok("theta5_singular = [0.0, np.pi]"),
+        ok("theta5_singular = [np.pi, 0]"),
+        ok("theta5_singular = sp.solveset(sp.sin(q[4]), q[4], sp.Interval.Lopen(-sp.pi, sp.pi))"),
+        ok("theta5_singular = [1e-12, 3.14159]"),
+        bad("theta5_singular = [0.0, -np.pi]", "Outside the range"),
+        bad("theta5_singular = [np.pi / 2, -np.pi / 2]", "1.571", "-1.571"),
+        bad("theta5_singular = [0, 180]", "degrees"),
+    ],
+    "ex07.d": [
+        ok(DETJ + "det_J = float(np.linalg.det(_arm6.jacobian(_qn)))"),
+        ok(DETJ + "det_J = np.linalg.det(_arm6.jacobian(_qn))"),
+        ok(DETJ + "det_J = np.array([[np.linalg.det(_arm6.jacobian(_qn))]])"),
+        bad(DETJ + "det_J = float(np.linalg.det(_arm6.jacobian(_qn, point=_arm6.wrist_centre)[:3, :3]))", "J11"),
+        bad(DETJ + "det_J = -float(np.linalg.det(_arm6.jacobian(_qn)))"),
+    ],
+    "ex07.e": [
+        ok("wrist_null = [1, 0, -1]"),
+        ok("wrist_null = np.array([-2.0, 0.0, 2.0])"),
+        bad("wrist_null = [0, 0, 0]"),
+        bad("wrist_null = [1, 0, 1]"),
+    ],
+}
+
+# ------------------------------------------------------------------ ex08 (resolved rate)
+JRRN = ("def _J(q):\n    return np.array([[-l1*np.sin(q[0]) - l2*np.sin(q[0]+q[1]), -l2*np.sin(q[0]+q[1])],"
+        " [l1*np.cos(q[0]) + l2*np.cos(q[0]+q[1]), l2*np.cos(q[0]+q[1])]])\n")
+Q1 = JRRN + "_q1 = q0 + dt * np.linalg.solve(_J(q0), v)\n"
+CORPUS["ex08"] = {
+    "ex08.a": [
+        ok(JRRN + "qdot0 = np.linalg.solve(_J(q0), v)"),
+        ok(JRRN + "qdot0 = np.linalg.inv(_J(q0)) @ v"),
+        ok(JRRN + "qdot0 = list(np.linalg.pinv(_J(q0)) @ v)"),
+        ok(JRRN + "qdot0 = np.matrix(np.linalg.solve(_J(q0), v)).T"),
+        ok(JRRN + "qdot0 = np.linalg.solve(_J(q0), v).reshape(1, 2)"),
+        ok("qdot0 = cl.joint_velocities(cl.robots.planar_rr(l1, l2).jacobian(q0)[:2], v)"),
+        bad(JRRN + "qdot0 = _J(q0) @ v", "solve J q̇ = v", must_not=("Error",)),
+        bad(JRRN + "qdot0 = _J(q0).T @ v", "J^T"),
+        bad(JRRN + "qdot0 = np.linalg.solve(_J(np.array(d['q0_deg'])), v)", "degrees"),
+        bad(JRRN + "qdot0 = _J", "function"),
+    ],
+    "ex08.b": [
+        ok(Q1 + "q1 = _q1"),
+        ok(Q1 + "q1 = list(_q1)"),
+        ok(Q1 + "q1 = np.array([[_q1[0]], [_q1[1]]])"),
+        bad(JRRN + "q1 = q0 + np.linalg.solve(_J(q0), v)", "Δt"),
+        bad(JRRN + "q1 = q0 - dt * np.linalg.solve(_J(q0), v)", "subtracted"),
+        bad(Q1 + "q1 = np.round(_q1, 2)", "tolerance"),
+        bad(Q1 + "q1 = np.rad2deg(_q1)", "degrees"),
+    ],
+    "ex08.c": [
+        ok(Q1 + "step_error = float(np.linalg.norm(tool_position(_q1) - (tool_position(q0) + v*dt)))"),
+        ok(Q1 + "step_error = np.linalg.norm(tool_position(_q1) - tool_position(q0) - v*dt)"),
+        bad(Q1 + "step_error = 0.0"),
+        bad(Q1 + "step_error = tool_position(_q1) - (tool_position(q0) + v*dt)", "Wrong shape"),
+    ],
+    "ex08.d": [
+        ok(JRRN + "_Jn = _J(np.deg2rad(d['q_near_deg']))\nqdot_damped = np.linalg.solve(_Jn.T @ _Jn + d['damping']**2 * np.eye(2), _Jn.T @ v)"),
+        ok(JRRN + "_Jn = _J(np.deg2rad(d['q_near_deg']))\nqdot_damped = _Jn.T @ np.linalg.solve(_Jn @ _Jn.T + d['damping']**2 * np.eye(2), v)"),
+        ok("_Jn = cl.robots.planar_rr(l1, l2).jacobian(np.deg2rad(d['q_near_deg']))[:2]\n"
+           "qdot_damped = cl.joint_velocities(_Jn, v, damping=d['damping'])"),
+        bad(JRRN + "_Jn = _J(np.deg2rad(d['q_near_deg']))\nqdot_damped = np.linalg.solve(_Jn.T @ _Jn + d['damping'] * np.eye(2), _Jn.T @ v)", "λ I"),
+        bad(JRRN + "_Jn = _J(np.deg2rad(d['q_near_deg']))\nqdot_damped = np.linalg.solve(_Jn, v)", "undamped",
+            must_not=("blows up",)),
+    ],
+    "ex08.e": [
+        ok(Q1 + "q2 = _q1 + dt * np.linalg.solve(_J(_q1), v)"),
+        ok(Q1 + "q2 = list(_q1 + dt * np.linalg.solve(_J(_q1), v))"),
+        bad(Q1 + "q2 = _q1 + dt * np.linalg.solve(_J(q0), v)"),
+        bad(Q1 + "q2 = q0 + 2 * dt * np.linalg.solve(_J(q0), v)"),
+    ],
+}
+
+# ------------------------------------------------------------------ ex09 (reduced)
+JF = ("_p2, _p3 = theta1 - theta2, theta1 - theta2 - theta3\n"
+      "_p = sp.Matrix([a1*sp.cos(theta1) + a2*sp.cos(_p2) + a3*sp.cos(_p3), a1*sp.sin(theta1) + a2*sp.sin(_p2) + a3*sp.sin(_p3)])\n"
+      "_Jv = _p.jacobian([theta1, theta2, theta3])\n")
+JRP = "_prp = sp.Matrix([-d2*sp.sin(theta1), d2*sp.cos(theta1)])\n_Jrp = _prp.jacobian([theta1, d2])\n"
+CORPUS["ex09"] = {
+    "ex09.a": [
+        ok(JF + "J_flip = _Jv.col_join(sp.Matrix([[1, -1, -1]]))"),
+        ok(JF + "J_flip = sp.simplify(_Jv.col_join(sp.Matrix([[1, -1, -1]])))"),
+        ok(JF + "J_flip = _Jv.col_join(sp.Matrix([[1, -1, -1]])).tolist()"),
+        ok("_q = sp.symbols('q1:4')\n" + JF.replace("theta1", "_q[0]").replace("theta2", "_q[1]").replace("theta3", "_q[2]")
+           + "J_flip = _Jv.col_join(sp.Matrix([[1, -1, -1]]))"),
+        bad(JF + "J_flip = _Jv.col_join(sp.Matrix([[1, 1, 1]]))", "into the page", must_not=("t2 = t3 = -1",)),
+        bad(JF + "J_flip = _Jv.col_join(sp.Matrix([[1, -1, -1]])).T", "transpose"),
+        bad(JF + "J_flip = _Jv.col_join(sp.Matrix([[0, 0, 0]]))"),
+    ],
+    "ex09.b": [
+        ok(JRP + "J_rp = _Jrp"),
+        ok(JRP + "J_rp = _Jrp.tolist()"),
+        ok("_q = sp.symbols('q1 q2')\nJ_rp = sp.Matrix([-_q[1]*sp.sin(_q[0]), _q[1]*sp.cos(_q[0])]).jacobian(_q)"),
+        ok(JRP + "J_rp = sp.Array(_Jrp.tolist())"),
+        bad(JRP + "J_rp = _Jrp.T", "transpose"),
+        bad(JRP + "J_rp = _Jrp[:, ::-1]", "swapped"),
+        bad("_t = sp.Symbol('t')\nJ_rp = sp.Matrix([[-_t*sp.cos(theta1), -sp.sin(theta1)], [-_t*sp.sin(theta1), sp.cos(theta1)]])",
+            "symbol(s) t", "d2, theta1"),
+    ],
+    "ex09.c": [
+        ok("J_pos = rrp.jacobian(q_rrp)[:3, :]"),
+        ok("J_pos = cl.reduce(rrp.jacobian(q_rrp), 'position')"),
+        ok("J_pos = rrp.jacobian(q_rrp)[:3, :].tolist()"),
+        ok("J_pos = np.matrix(rrp.jacobian(q_rrp)[:3, :])"),
+        bad("J_pos = rrp.jacobian(q_rrp)[3:, :]", "angular rows"),
+        bad("J_pos = rrp.jacobian(q_rrp)[:3, :].T", "transpose"),
+        bad("J_pos = rrp.jacobian(np.array([th1, th2, d3]))[:3, :]"),
+    ],
+    "ex09.d": [
+        ok(JRP + "det_rp = sp.simplify(_Jrp.det())"),
+        ok("det_rp = -d2"),
+        ok(JRP + "det_rp = _Jrp.det()"),
+        bad("det_rp = d2"),
+        bad("det_rp = -d2*sp.sin(theta1)"),
+    ],
+}
