@@ -158,7 +158,8 @@ function slider(parent, o, onInput) {
   const row = h("div", { class: "rc-row" }, parent);
   h("label", { class: "rc-label" }, row, o.label);
   const input = h("input", { type: "range", class: "rc-slider", min: o.min, max: o.max,
-    step: o.step, "data-name": o.name }, row);
+    step: o.step, "data-name": o.name, "aria-label": o.label.replace(/<[^>]+>/g, "").replace(/&[a-z]+;/g, (e) =>
+      ({ "&theta;": "theta", "&phi;": "phi" }[e] || "")) }, row);
   // the exact value given (from Python) is kept until the reader moves the slider, which
   // snaps to its step: a pose such as Example 3.2's is shown exactly, not rounded
   let exact = Number(o.value);

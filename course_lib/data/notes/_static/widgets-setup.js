@@ -3,6 +3,8 @@
  * 1. Tell require.js where the manager lives, so the files it loads relative to itself
  *    (its icon fonts) come from _static/vendor/html-manager/ and not from a CDN or the
  *    page's folder.
+ *    require.js also maps "anywidget" to the vendored AMD build of anywidget's front end: the
+ *    course's explorers are anywidgets, their own code travels in the saved widget state.
  * 2. The manager typesets HTMLMath widgets with the MathJax 2 call
  *    MathJax.Hub.Queue(["Typeset", MathJax.Hub, element]); the site serves MathJax 3, so
  *    provide that one call on top of MathJax 3's typesetPromise.
