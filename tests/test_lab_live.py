@@ -1,6 +1,7 @@
 """Live check in JupyterLab: open the first chapter notebook with the arm explorer, run it,
 drag a joint slider of the explorer (the same anywidget front end as in the HTML notes) and
-see det J change, with every number shown equal to course_lib's at the new joint values.
+see det J change, with every number shown equal to course_lib's at the new joint values; a
+cell run afterwards finds the dragged joint values in the Python explorer.
 
 A real ``jupyter lab`` server is started on 127.0.0.1 (free port, token, temporary config
 and runtime folders, a copy of the notebooks so the repository is never written) and
@@ -171,6 +172,31 @@ def _check_against_course_lib(box):
     assert readouts[:len(q)] == [f"{v:.1f}" for v in np.degrees(q)], (readouts, q)
 
 
+_PROBE = ("import gc, json; from course_lib.widgets import ArmExplorer; "
+          "print('PYQ' + json.dumps([[float(v) for v in e.q] for e in gc.get_objects() "
+          "if isinstance(e, ArmExplorer) and e._front is not None]))")
+
+
+def _check_python_side_follows(page, box):
+    """The joint values dragged in the browser reached the Python explorer in the kernel."""
+    import numpy as np
+
+    shown = np.array(json.loads(box.locator(".rc-explorer").first.get_attribute("data-q")))
+    last = page.locator(".jp-Notebook .jp-Cell").last
+    last.scroll_into_view_if_needed()
+    last.locator(".jp-InputPrompt").first.click()
+    page.keyboard.press("Escape")
+    page.keyboard.press("b")                     # a new cell below, in command mode
+    page.keyboard.press("Enter")                 # edit it
+    page.keyboard.insert_text(_PROBE)            # no key events: no auto-closed brackets
+    page.keyboard.press("Shift+Enter")
+    out = page.locator(".jp-OutputArea-output", has_text="PYQ").last
+    out.wait_for(state="visible", timeout=60_000)
+    text = out.inner_text().strip()
+    qs = json.loads(text[text.index("PYQ") + 3:])
+    assert any(len(q) == len(shown) and np.allclose(q, shown, rtol=0, atol=1e-12) for q in qs), (shown, qs)
+
+
 def test_arm_explorer_slider_changes_det_j_in_jupyterlab(tmp_path):
     nb = _explorer_notebook()
     assert nb is not None, "no chapter notebook calls widgets.arm_explorer(...)"
@@ -251,6 +277,7 @@ def test_arm_explorer_slider_changes_det_j_in_jupyterlab(tmp_path):
                 box.screenshot(path=str(ARTIFACTS / "arm_explorer_after_drag.png"))
                 assert "det" in after and after != before, (before, after)
                 _check_against_course_lib(box)
+                _check_python_side_follows(page, box)
                 assert errors == [], errors
                 assert blocked == [], f"JupyterLab tried to reach outside 127.0.0.1: {blocked}"
             except Exception:
