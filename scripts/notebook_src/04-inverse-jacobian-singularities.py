@@ -740,10 +740,10 @@ print("(-S1, C1, 0), same sign:", tidy(side, 6))
 # %%
 J32 = cl.reduce(cl.robots.planar_3r(0.5, 0.5, 0.1).jacobian(np.radians([0.0, 116.6, 0.0])), "planar")
 J32_mm = np.diag([1000.0, 1000.0, 1.0]) @ J32            # rows in mm/s, mm/s, rad/s
-for name, M in (("rows in m/s, m/s, rad/s  ", J32), ("rows in mm/s, mm/s, rad/s", J32_mm)):
+print("Example 3.2(a) pose, J with rows [vx, vy, wz]:")
+for name, M in (("m/s, m/s, rad/s  ", J32), ("mm/s, mm/s, rad/s", J32_mm)):
     s = np.linalg.svd(M, compute_uv=False)
-    print(f"Example 3.2(a) pose, {name}: sigma = {tidy(s, 4)}, kappa = {s[0] / s[-1]:.2f}, "
-          f"|det J| = {abs(np.linalg.det(M)):.5g}")
+    print(f"  {name}: sigma = {tidy(s, 4)}, kappa = {s[0] / s[-1]:.2f}, |det J| = {abs(np.linalg.det(M)):.5g}")
 
 # %% [markdown]
 # Same arm, same pose, same physics: the condition number differs by orders of magnitude, and
