@@ -62,7 +62,11 @@ def _front_class():
     """The anywidget class (defined on first use: importing course_lib needs no anywidget)."""
     global _FRONT_CLASS
     if _FRONT_CLASS is None:
-        import anywidget
+        try:
+            import anywidget
+        except ImportError as exc:  # a dependency of the package; say what to install
+            raise ImportError("showing an explorer needs anywidget (pip install 'anywidget>=0.11,<0.12'); "
+                              "its numbers (update, det, J, ...) work without it") from exc
         import traitlets
 
         class ExplorerFront(anywidget.AnyWidget):
