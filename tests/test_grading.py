@@ -367,8 +367,9 @@ def test_replacing_the_checks_loses_marks_but_never_earns_any(graded):
     assert _total(graded, "judy/ex05-fakepass.ipynb") == 0.0
     assert {p: r["max_points"] for p, r in rows.items()} == MAX
     assert [rows[p]["status"] for p in PARTS[:4]] == ["fail"] * 4
-    assert rows["ex05.e"]["status"] == "error" and "could not be read" in rows["ex05.e"]["reason"]
-    assert "robocourse-grade-" not in rows["ex05.e"]["reason"]     # no temporary paths
+    # the file it wrote "for" the hidden part is never read: only the check cell's own answer
+    assert (rows["ex05.e"]["status"], rows["ex05.e"]["reason"]) == ("fail", "not attempted")
+    assert all("robocourse-grade-" not in r["reason"] for r in rows.values())   # no temp paths
 
 
 @pytest.mark.parametrize("name", ["ken/ex05-deleted-emptied.ipynb",
@@ -449,11 +450,11 @@ def test_whole_submission_timeout_kills_everything(tmp_path, monkeypatch):
     leftovers = []
     for p in psutil.process_iter():
         try:
-            if str(tmp_path) in p.environ().get("ROBOCOURSE_ANSWERS_DIR", ""):
+            if str(tmp_path) in " ".join(p.cmdline()) + p.environ().get("JUPYTER_PATH", ""):
                 leftovers.append(p)
         except psutil.Error:
             continue
-    assert leftovers == []                                       # kernel and pytest are gone
+    assert leftovers == []                              # kernel, its sandbox and pytest are gone
     assert not list(tmp_path.glob("robocourse-grade-*"))         # temp folder removed
 
 

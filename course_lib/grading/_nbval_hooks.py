@@ -86,6 +86,13 @@ def _use_ipc(prefix):
             if not self.is_alive():
                 break
             time.sleep(0.02)
+        # the manager connected its control socket while the kernel was still starting: connect
+        # it again now that the socket file is there (it does not retry by itself, see below)
+        try:
+            self._close_control_socket()
+            self._connect_control_socket()
+        except Exception:  # noqa: BLE001 - interrupts then fail, and the cell times out
+            pass
         return out
 
     km_cls.__init__, km_cls.start_kernel = __init__, start_kernel
