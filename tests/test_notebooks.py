@@ -343,3 +343,17 @@ def test_execute_script_stores_deterministic_metadata_and_widget_state(tmp_path)
     assert all("execution" not in c.metadata for c in out.cells)
     assert out.metadata["widgets"]["application/vnd.jupyter.widget-state+json"]["state"]
     assert any("image/png" in o.get("data", {}) for o in out.cells[2].outputs)
+
+
+def test_notebook_sources_pass_the_linter():
+    """The percent-format sources are plain Python: ruff checks them like the rest of the code."""
+    import shutil
+    import subprocess
+    import sys
+
+    ruff = shutil.which("ruff") or str(Path(sys.executable).with_name("ruff"))
+    if not Path(ruff).exists():
+        pytest.skip("ruff is not installed")
+    result = subprocess.run([ruff, "check", "--output-format", "concise", str(SRC)],
+                            capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert result.returncode == 0, result.stdout + result.stderr

@@ -489,7 +489,8 @@ def test_figures_label_axes_with_units_and_keep_equal_aspect():
         np.testing.assert_allclose(spans, spans[0])  # a cube: equal scale on x, y, z
         assert all(_units(lab) for lab in (ax.get_xlabel(), ax.get_ylabel(), ax.get_zlabel()))
 
-        fig, axes = figures.singular_families_3d(elbow, [[0, 0.5, 0]], [[0, 1.2, np.arccos(-0.4 * np.cos(1.2) / 0.3) - 1.2]],
+        on_z0 = [[0, 1.2, np.arccos(-0.4 * np.cos(1.2) / 0.3) - 1.2]]
+        fig, axes = figures.singular_families_3d(elbow, [[0, 0.5, 0]], on_z0,
                                                  spheres=[((0, 0, 0), 0.7)])
         assert len(axes) == 2
 

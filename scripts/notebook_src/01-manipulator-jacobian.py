@@ -92,7 +92,8 @@ np.set_printoptions(precision=4, suppress=True)
 # $$
 # \begin{bmatrix}\delta y_1\\ \delta y_2\\ \vdots\\ \delta y_i\end{bmatrix} =
 # \begin{bmatrix}
-# \dfrac{\partial f_1}{\partial x_1} & \dfrac{\partial f_1}{\partial x_2} & \cdots & \dfrac{\partial f_1}{\partial x_j}\\
+# \dfrac{\partial f_1}{\partial x_1} & \dfrac{\partial f_1}{\partial x_2} & \cdots
+# & \dfrac{\partial f_1}{\partial x_j}\\
 # \dfrac{\partial f_2}{\partial x_1} & \ddots & & \vdots\\
 # \vdots & & & \\
 # \dfrac{\partial f_i}{\partial x_1} & \cdots & & \dfrac{\partial f_i}{\partial x_j}
@@ -169,7 +170,8 @@ for step_deg in (2.0, 0.5, 0.1):
 #
 # $$
 # J(q) = \begin{bmatrix}
-# \dfrac{\partial p}{\partial q_1} & \dfrac{\partial p}{\partial q_2} & \cdots & \dfrac{\partial p}{\partial q_n} \\[2mm]
+# \dfrac{\partial p}{\partial q_1} & \dfrac{\partial p}{\partial q_2} & \cdots
+# & \dfrac{\partial p}{\partial q_n} \\[2mm]
 # \zeta_1 z_0 & \zeta_2 z_1 & \cdots & \zeta_n z_{n-1}
 # \end{bmatrix},
 # \qquad p = \begin{bmatrix} p_x\\ p_y\\ p_z \end{bmatrix}

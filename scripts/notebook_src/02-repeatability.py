@@ -199,7 +199,8 @@ maps = {b: cl.repeatability_map(arm, X, Y, phi, e_joint, elbow=b) for b in ("dow
 reach = np.hypot(X, Y - a3) <= a1 + a2 - 1e-9
 print("grid points:", X.size, "  reachable:", int(maps["down"].reachable.sum()))
 print("reachable set == disk of radius a1+a2 about (0, a3):",
-      bool(np.all(maps["down"].reachable[reach])) and not np.any(maps["down"].reachable[np.hypot(X, Y - a3) > a1 + a2 + 1e-9]))
+      bool(np.all(maps["down"].reachable[reach]))
+      and not np.any(maps["down"].reachable[np.hypot(X, Y - a3) > a1 + a2 + 1e-9]))
 print(f"e_x bound over the disk: {1e3 * np.nanmin(maps['down'].ex):.3f} .. {1e3 * np.nanmax(maps['down'].ex):.3f} mm")
 print(f"e_y bound over the disk: {1e3 * np.nanmin(maps['down'].ey):.3f} .. {1e3 * np.nanmax(maps['down'].ey):.3f} mm")
 
@@ -263,7 +264,10 @@ ey_formula = e_joint * (np.abs(X) + np.abs(X - a1 * np.cos(th1)))
 ok = down.reachable
 print("closed form e_x matches the map:", np.allclose(ex_formula[ok], down.ex[ok], rtol=0, atol=1e-12))
 print("closed form e_y matches the map:", np.allclose(ey_formula[ok], down.ey[ok], rtol=0, atol=1e-12))
-mirrored = lambda m: m[:, ::-1]                  # x -> -x on the symmetric grid
+def mirrored(m):
+    return m[:, ::-1]                            # x -> -x on the symmetric grid
+
+
 both = ok & mirrored(up.reachable)
 print("elbow-up map == elbow-down map mirrored in x:",
       np.allclose(up.ex[both], mirrored(down.ex)[both], atol=1e-12)

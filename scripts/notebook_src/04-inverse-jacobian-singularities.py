@@ -46,7 +46,7 @@ import matplotlib.pyplot as plt
 from IPython.display import Math, display
 
 import course_lib as cl
-from course_lib import figures, plotting
+from course_lib import figures, plotting, widgets
 
 np.set_printoptions(precision=5, suppress=True)
 rng = np.random.default_rng(2026)   # every random configuration below comes from here
@@ -171,7 +171,8 @@ display(Math(r"J^{-1}(q) = \frac{1}{" + cl.tex(det_rr) + "}" + cl.tex(adj_rr)))
 # %% [markdown]
 # $$
 # J^{-1}(q) = \frac{1}{\det J}\begin{bmatrix} j_{22} & -j_{12} \\ -j_{21} & j_{11} \end{bmatrix}
-# = \frac{1}{a_1 a_2 S_2}\begin{bmatrix} a_2 C_{12} & a_2 S_{12} \\ -a_1 C_1 - a_2 C_{12} & -a_1 S_1 - a_2 S_{12} \end{bmatrix}
+# = \frac{1}{a_1 a_2 S_2}\begin{bmatrix} a_2 C_{12} & a_2 S_{12} \\
+# -a_1 C_1 - a_2 C_{12} & -a_1 S_1 - a_2 S_{12} \end{bmatrix}
 # \tag{3.27}
 # $$
 #
@@ -244,7 +245,6 @@ plt.show()
 
 # %%
 # NBVAL_IGNORE_OUTPUT
-from course_lib import widgets
 approach = widgets.SingularityApproach()
 approach
 
@@ -326,7 +326,8 @@ plt.show()
 # Why $J_{12} = 0$: a wrist joint rotates about an axis through the wrist centre, so it
 # cannot move that point. In the language of the geometric column of notebook 1, the linear
 # part of column $i$ for the point $p_c$ is $z_{i-1}\times(p_c - o_{i-1})$, and for a wrist
-# joint $p_c - o_{i-1}$ lies along the axis $z_{i-1}$, so the cross product is zero. With a zero upper-right block the determinant of the block
+# joint $p_c - o_{i-1}$ lies along the axis $z_{i-1}$, so the cross product is zero. With a zero
+# upper-right block the determinant of the block
 # matrix is the product of the diagonal blocks' determinants,
 #
 # $$
@@ -408,7 +409,8 @@ print(f"{'config':>6} {'J12 = 0':>8} {'det J (tool point)':>19} {'det J11 * det 
 for k, q in enumerate(rng.uniform(-np.pi, np.pi, size=(5, 6))):
     J_c = refer_to(arm6, q, wc)
     prod = np.linalg.det(J_c[:3, :3]) * np.linalg.det(J_c[3:, 3:])
-    print(f"{k:6d} {str(np.allclose(J_c[:3, 3:], 0.0, atol=1e-12)):>8} {np.linalg.det(arm6.jacobian(q)):19.6f} {prod:18.6f}")
+    j12_zero = np.allclose(J_c[:3, 3:], 0.0, atol=1e-12)
+    print(f"{k:6d} {str(j12_zero):>8} {np.linalg.det(arm6.jacobian(q)):19.6f} {prod:18.6f}")
 
 # %% [markdown]
 # $J_{12}$ vanishes (to round-off), and the determinant of the tool-point Jacobian equals

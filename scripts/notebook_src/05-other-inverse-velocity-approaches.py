@@ -567,7 +567,8 @@ print(f"theta2: {np.degrees(qs_ns[0, 1]):.1f} -> {np.degrees(qs_ns[-1, 1]):.1f} 
       f"manipulability w: {w_ns[0]:.4f} -> {w_ns[-1]:.4f} m^2")
 print(f"largest distance of the tool from its goal during the motion: "
       f"{1e3 * np.linalg.norm(tool_ns - p_goal, axis=1).max():.3f} mm")
-print(f"the elbow moved {1e3 * np.linalg.norm(arm.transforms(qs_ns[-1])[1][:2, 3] - arm.transforms(qs_ns[0])[1][:2, 3]):.0f} mm")
+elbow_path = np.array([arm.transforms(qq)[1][:2, 3] for qq in (qs_ns[0], qs_ns[-1])])
+print(f"the elbow moved {1e3 * np.linalg.norm(elbow_path[1] - elbow_path[0]):.0f} mm")
 
 # %%
 fig, (ax, axw) = plt.subplots(1, 2, figsize=(11, 4.6), gridspec_kw={"width_ratios": [1.3, 1]})
