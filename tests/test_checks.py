@@ -686,3 +686,117 @@ def test_any_single_wrong_entry_is_located():
             assert r.status == "fail"
             assert f"Wrong entries (1 of 18): row {i + 1} ({names[i]}), column {j + 1} (θ{j + 1})." in r.message
             assert r.points == 2.0          # the other block (linear or angular) still earns its half
+
+
+# ------------------------------------------------------------------ one path for an answer (issue 10)
+from course_lib.checks._serial import recorded  # noqa: E402
+
+
+def _both(pid, answer, tmp_path):
+    """The notebook's result and the grader's, as check() makes them: the answer is recorded
+    once, scored, and that record is what the answer file holds."""
+    rec = recorded(pid, answer)
+    nb = score(pid, rec)
+    gr = score(pid, load_answer(dump_answer(pid, rec, tmp_path)))
+    assert nb.to_dict() == gr.to_dict()
+    return nb
+
+
+TH = sp.symbols(r"\theta_{1} \theta_{2}")
+
+
+@pytest.mark.parametrize("answer", [
+    sp.Array(rr_J().tolist()), rr_J().subs(a1, sp.Symbol("L1")),
+    sp.Matrix([[-a1 * S(TH[0]) - a2 * S(TH[0] + TH[1]), -a2 * S(TH[0] + TH[1])],
+               [a1 * C(TH[0]) + a2 * C(TH[0] + TH[1]), a2 * C(TH[0] + TH[1])]]),
+    rr_J().subs({t1: sp.Symbol("t1"), t2: sp.Symbol("t2")}),
+    rr_J().applyfunc(lambda e: sp.Subs(e.subs(a1, sp.Symbol("u")), sp.Symbol("u"), a1)),
+], ids=["Array", "L1", "latex", "t1", "Subs"])
+def test_correct_forms_pass_in_the_notebook_and_the_grader(answer, tmp_path):
+    assert _both("ex05.a", answer, tmp_path).status == "pass"
+
+
+@pytest.mark.parametrize("answer", [
+    sp.FiniteSet(0, sp.pi), sp.Tuple(0, sp.pi), (x for x in (0.0, np.pi)), [0, 3.1416],
+    [np.float32(np.pi), 0], [np.pi + 1e-8, 0.0], np.array([[0.0], [np.pi]]),
+], ids=["FiniteSet", "Tuple", "generator", "3.1416", "float32", "root", "column"])
+def test_angle_sets_pass_both_ways(answer, tmp_path):
+    assert _both("ex05.c", answer, tmp_path).status == "pass"
+
+
+def test_a_2x1_np_matrix_is_a_vector_both_ways(tmp_path):
+    J = np.array([[-0.5, -0.2], [0.7, 0.3]])
+    qd = np.linalg.solve(J, [1.0, 2.0])
+    from course_lib.checks.exercises import _ex08_qdot
+    assert _both("ex08.a", np.matrix(_ex08_qdot()).T, tmp_path).status == "pass"
+    assert "Wrong shape" not in _both("ex08.a", np.matrix(qd).T, tmp_path).message
+
+
+@pytest.mark.parametrize("answer, words", [
+    (sp.Eq(sp.Symbol("D"), a1 * a2 * S(t2)), "equation"),
+    (sp.Derivative(a1 * C(t2), t2), "unevaluated derivative"),
+    (lambda: 1, "function"),
+    ((a1 * a2 * S(t2), [S(t2)]), "cl.det_factors"),
+])
+def test_unscorable_answers_get_the_same_true_message_both_ways(answer, words, tmp_path):
+    r = _both("ex05.b", answer, tmp_path)
+    assert r.status == "fail" and words in r.message
+    assert not any(w in r.message for w in ("Error", "Exception", "could not be checked"))
+
+
+def test_poly_is_its_expression(tmp_path):
+    assert _both("ex05.b", sp.Poly(a1 * a2 * S(t2), a1), tmp_path).status == "pass"
+
+
+def test_blank_means_blank_and_an_undefined_name_is_named():
+    assert score("ex06.d", {"A": None, "B": None, "C": None, "D": None}).points == 0.0
+    assert score("ex06.d", {"A": None, "B": None, "C": None, "D": None}).status == "not_attempted"
+    r = score("ex06.d", {"A": "boundary", "B": None, "C": None, "D": None})
+    assert r.points == 0.5 and "No answer for configuration B, C, D" in r.message
+    r = score("ex05.a", checks.AnswerError("NameError", "name 'J' is not defined"))
+    assert r.status == "fail" and "`J` is not defined" in r.message and "Not attempted" not in r.message
+
+
+def test_dependence_is_judged_by_value_not_by_the_expression():
+    # the unsimplified determinant contains theta1 but does not depend on it
+    r = score("ex05.b", a1 * a2 * C(t2))
+    assert r.status == "fail" and "does not depend on theta1" not in r.message
+    r = score("ex05.b", a1 * a2 * S(t1))
+    assert "does not depend on theta2" in r.message
+
+
+def test_messages_name_the_right_things():
+    table = sp.Matrix([[t1, 0, 0, -sp.pi / 2], [t2, 0, 0, sp.pi / 2], [0, d3, 0, 0]])
+    r = score("ex02.a", table.T)
+    assert "transposed" in r.mistakes and "θ, d, a, α" in r.message and "joints" not in r.message
+    from course_lib.checks.exercises import _ex03_table
+    t = _ex03_table()
+    t[4] = t[1]
+    r = score("ex03.b", t)
+    assert "row 5 repeats row 2" in r.message and "match no expected row" not in r.message
+    r = score("ex06.c", -(-a2 * a3 * S(t3) * (a2 * C(t2) + a3 * C(t2 + t3))))
+    assert "errata" in r.message and "a2 C2" not in r.message
+    for pid in PARTS:
+        for m in getattr(PARTS[pid].checker(), "mistakes", []):
+            msg = getattr(m, "message", "")
+            assert "blows up" not in str(msg) and "t2 = t3 = -1" not in str(msg)
+
+
+def test_angles_outside_the_stated_range_are_named_as_typed():
+    r = score("ex05.c", [0, 2 * np.pi])
+    assert r.status == "fail" and "6.283" in r.message and "outside the range" in r.mistakes
+    r = score("ex07.c", [0.0, -np.pi])
+    assert r.status == "fail" and "-3.142" in r.message
+
+
+def test_knock_on_note_in_the_notebook_and_from_the_grader_files(tmp_path):
+    wrong_J = rr_J().T
+    wrong_det = a1 * S(t2)
+    nb = score("ex05.b", wrong_det, earlier={"ex05.a": score("ex05.a", wrong_J).status})
+    dump_answer("ex05.a", wrong_J, tmp_path)
+    gr = score("ex05.b", load_answer(dump_answer("ex05.b", wrong_det, tmp_path)))
+    assert "part (a) is not right yet" in nb.message and nb.message == gr.message
+    dump_answer("ex05.a", rr_J(), tmp_path)
+    gr = score("ex05.b", load_answer(dump_answer("ex05.b", wrong_det, tmp_path)))
+    assert "part (a)" not in gr.message
+    assert "part (a)" not in score("ex05.b", wrong_det).message      # no context, no note

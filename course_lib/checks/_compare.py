@@ -580,6 +580,9 @@ class LabelsCheck:
         return self.synonyms.get(s, s)
 
     def grade(self, answer):
+        if (isinstance(answer, (list, tuple)) and answer
+                and all(isinstance(x, (list, tuple)) and len(x) == 2 for x in answer)):
+            answer = {str(k): v for k, v in answer}       # [("A", "boundary"), ...]
         if not isinstance(answer, dict):
             if isinstance(answer, (list, tuple)) and len(answer) == len(self.expected):
                 answer = dict(zip(self.expected, answer))
@@ -739,7 +742,10 @@ class ChoiceCheck:
             return Outcome(0.0, False, ["Give one of the options as a string: "
                            + ", ".join(repr(o.upper() if len(o) == 1 else o) for o in self.options)
                            + "."], ["wrong type"])
-        a = answer.strip().lower()
+        a = " ".join(answer.strip().lower().split())
+        for prefix in ("point ", "config ", "configuration "):
+            if a.startswith(prefix) and a[len(prefix):] in self.options:
+                a = a[len(prefix):]
         if a not in self.options:
             return Outcome(0.0, False, [f"{answer[:30]!r} is not one of the options ("
                            + ", ".join(self.options) + ")."], ["not an option"])

@@ -216,6 +216,12 @@ def _encode(obj, _depth=0):
     if isinstance(obj, (fractions.Fraction, decimal.Decimal)):
         return _float(float(obj))
     name = type(obj).__name__
+    if type(obj).__module__.split(".")[0] in ("mpmath", "gmpy2") or hasattr(obj, "_mpf_"):
+        try:                       # an mpmath/gmpy number (e.g. from sp.nsolve): a plain number
+            c = complex(obj)
+            return _float(c.real) if c.imag == 0 else _encode(c, d)
+        except (TypeError, ValueError):
+            pass
     if callable(obj):
         raise _Refuse(name, "a function: call it and give the value it returns")
     if hasattr(obj, "__array__") and not isinstance(obj, type):
@@ -443,7 +449,7 @@ def decode(tree, _depth=0, _budget=None):
         return sp.ImmutableDenseNDimArray(items, tuple(shape))
     if t == "fset":
         items = [_as_sympy(decode(x, d, budget)) for x in _list(tree)]
-        return sp.FiniteSet(*items)
+        return sp.FiniteSet(*items, evaluate=False)    # no comparisons of hostile items
     if t in ("sym", "num", "const", "op", "ufunc"):
         return _decode_sympy(tree, d, budget)
     if t == "unsupported":
