@@ -281,7 +281,7 @@ def score(part_id, answer, earlier=None):
 
 
 def _evaluate(answer_or_thunk):
-    """Call a zero-argument thunk (``lambda: J``); a NameError means "not attempted"."""
+    """Call a zero-argument thunk (``lambda: J``); an exception becomes an :class:`AnswerError`."""
     f = answer_or_thunk
     if isinstance(f, (types.FunctionType, types.LambdaType, types.MethodType)) and not isinstance(f, sp.Basic):
         try:
@@ -312,7 +312,9 @@ def check(part_id, answer_or_thunk):
     """Check a part in a notebook: score it and show the feedback.
 
     Pass the answer as a thunk, ``check("ex01.b", lambda: J)``, so that an answer name that
-    was never defined reads as "not attempted yet" instead of a NameError.
+    was never defined gets a message naming it instead of a traceback. The answer is scored as
+    the grader will read it back from its answer file (:func:`recorded`), so the notebook and
+    the gradebook give the same verdict and the same message.
 
     If ``ROBOCOURSE_ANSWERS_DIR`` is set, the answer is also written there (see
     :func:`dump_answer`); if ``ROBOCOURSE_CHECKS_RAISE=1`` (set by the pytest plugin under
