@@ -76,16 +76,31 @@ def _source_line(nb_file: str) -> nodes.paragraph:
     return para
 
 
-def _live_note(nb_file: str) -> nodes.container:
+#: what follows the controls, per kind of explorer (``spec["kind"]`` in the saved state)
+_LIVE_WHAT = {
+    "arm": "the drawing, J, det J, the manipulability, the velocity ellipse and the "
+           "near-singularity warning follow the sliders",
+    "repeatability": "the arm, the 2^n predicted tool errors and the worst-case bounds follow "
+                     "the sliders",
+    "singularity": "the arm, det J and the demanded joint velocities (the points on the curve) "
+                   "follow the slider and the play button",
+    "nullspace": "the arm, J, the null-space direction, the elbow's velocity and the "
+                 "manipulability follow the sliders, with the tool point held fixed",
+}
+
+
+def _live_note(nb_file: str, spec=None) -> nodes.container:
+    spec = spec or {}
+    what = _LIVE_WHAT.get(spec.get("kind"), "its readouts and drawing follow the controls")
+    if spec.get("dims") == 3:
+        what += "; drag the 3D view to rotate it"
     box = nodes.container(classes=["widget-static-note", "widget-live-note"])
     para = nodes.paragraph()
     para += nodes.strong("", "Live in this page. ")
     para += nodes.Text(
         "This explorer computes in your browser, with no Python kernel and no network: its "
         "kinematics were generated from course_lib's DH chain into JavaScript when the notebook "
-        "ran, so the drawing, J, det J, the manipulability, the velocity ellipse and the "
-        "warnings follow the sliders (drag a 3D view to rotate it). The code cells around it "
-        "are as saved; to change them, open "
+        f"ran, so {what}. The code cells around it are as saved; to change them, open "
     )
     ref = nodes.reference("", "", refuri=nb_file, classes=["nb-source"])
     ref += nodes.literal(nb_file, nb_file)
@@ -100,21 +115,25 @@ EXPLORER_ID = "course_lib.widgets.ExplorerFront"
 _MODEL_REF = re.compile(r"IPY_MODEL_([0-9a-f]{32})")
 
 
-def _explorer_views(env, docname: str) -> set:
-    """Model ids of the saved widgets that are (or hold) a course explorer."""
+def _explorer_views(env, docname: str) -> dict:
+    """{model id: explorer spec} for the saved widgets that are (or hold) a course explorer."""
     try:
-        nb = json.loads(open(env.doc2path(docname), encoding="utf-8").read())
+        with open(env.doc2path(docname), encoding="utf-8") as fh:
+            nb = json.load(fh)
         models = nb["metadata"]["widgets"]["application/vnd.jupyter.widget-state+json"]["state"]
     except (OSError, ValueError, KeyError, TypeError):
-        return set()
-    live = {mid for mid, m in models.items()
+        return {}
+    live = {mid: m["state"].get("spec", {}) for mid, m in models.items()
             if m.get("state", {}).get("_anywidget_id") == EXPLORER_ID}
     changed = True
     while changed:  # boxes that hold an explorer, at any depth
         changed = False
         for mid, m in models.items():
-            if mid not in live and set(_MODEL_REF.findall(json.dumps(m.get("state", {})))) & live:
-                live.add(mid)
+            if mid in live:
+                continue
+            held = [live[r] for r in _MODEL_REF.findall(json.dumps(m.get("state", {}))) if r in live]
+            if held:
+                live[mid] = held[0]
                 changed = True
     return live
 
@@ -136,7 +155,8 @@ def _widget_note(nb_file: str) -> nodes.container:
     return box
 
 
-def _add_source_links(doctree: nodes.document, nb_file: str, live=frozenset()) -> None:
+def _add_source_links(doctree: nodes.document, nb_file: str, live=None) -> None:
+    live = live or {}
     section = next(iter(doctree.findall(nodes.section)), None)
     if section is not None and section.children and isinstance(section[0], nodes.title):
         section.insert(1, _source_line(nb_file))
@@ -156,7 +176,8 @@ def _add_source_links(doctree: nodes.document, nb_file: str, live=frozenset()) -
         done.add(id(holder))
         parent = holder.parent
         ids = set(re.findall(r'"model_id":\s*"([0-9a-f]+)"', raw.astext()))
-        note = _live_note(nb_file) if ids and ids <= live else _widget_note(nb_file)
+        note = (_live_note(nb_file, live[sorted(ids)[0]]) if ids and ids <= set(live)
+                else _widget_note(nb_file))
         parent.insert(parent.index(holder) + 1, note)
 
 

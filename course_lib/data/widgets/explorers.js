@@ -518,7 +518,7 @@ function renderRepeatability(model, el) {
   const read = () => ({ x: xs.value, y: ys.value, phi: ps.value * DEG, e: es.map((e) => e.value * DEG), elbow: elbow.value });
   const views = h("div", { class: "rc-views" }, root);
   const R = reach * 1.08;
-  const va = view2d(views, { box: [-R, R, -R, R], title: "arm at the tool pose", width: 360, height: 360 });
+  const va = view2d(views, { box: [-R, R, -R, R], title: "arm at the tool pose", width: 330, height: 330 });
   const arm = arm2d(va);
   const warn = text(va.layer, { x: 40, y: 30, "font-size": 12, fill: COLOURS.red, class: "rc-warn-text" }, "");
   const errHolder = h("div", {}, views);
@@ -535,7 +535,7 @@ function renderRepeatability(model, el) {
   let errView = null, lim = null, pts = [], box = null;
   function errPlot(l) {
     errHolder.innerHTML = "";
-    errView = view2d(errHolder, { box: [-l, l, -l, l], title: "predicted tool errors", xlabel: "e_x (mm)", ylabel: "e_y (mm)", width: 360, height: 360 });
+    errView = view2d(errHolder, { box: [-l, l, -l, l], title: "predicted tool errors", xlabel: "e_x (mm)", ylabel: "e_y (mm)", width: 330, height: 330 });
     s("line", { x1: errView.X(-l), y1: errView.Y(0), x2: errView.X(l), y2: errView.Y(0), stroke: "#bbb" }, errView.layer);
     s("line", { x1: errView.X(0), y1: errView.Y(-l), x2: errView.X(0), y2: errView.Y(l), stroke: "#bbb" }, errView.layer);
     box = s("rect", { fill: "none", stroke: COLOURS.orange, "stroke-width": 1.5, "stroke-dasharray": "5,3", class: "rc-box" }, errView.layer);
@@ -610,11 +610,11 @@ function renderSingularity(model, el) {
   const qdEl = h("div", { class: "robocourse-qdot" }, out);
   const views = h("div", { class: "rc-views" }, root);
   const R = (spec.a[0] + spec.a[1]) * 1.1;
-  const va = view2d(views, { box: [-0.15 * R, R, -0.6 * R, 0.6 * R], title: `RR arm, v = (${spec.v.join(", ")}) m/s`, width: 380, height: 300 });
+  const va = view2d(views, { box: [-0.15 * R, R, -0.6 * R, 0.6 * R], title: `RR arm, v = (${spec.v.join(", ")}) m/s`, width: 330, height: 280 });
   const ellipse = s("polyline", { fill: "none", stroke: COLOURS.blue, "stroke-width": 1.4, class: "rc-ellipse" }, va.layer);
   const arm = arm2d(va);
   // the demanded joint speeds along the whole path: a table computed by course_lib in Python
-  const cur = spec.curve, W = 380, H = 300, pad = 40;
+  const cur = spec.curve, W = 330, H = 280, pad = 40;
   const svg = s("svg", { width: W, height: H, viewBox: `0 0 ${W} ${H}`, class: "rc-view rc-blowup" }, views);
   const lo = Math.log10(spec.ylim[0]), hi = Math.log10(spec.ylim[1]);
   const X = (d) => pad + ((d - spec.range[0]) / (spec.range[1] - spec.range[0])) * (W - pad - 10);
