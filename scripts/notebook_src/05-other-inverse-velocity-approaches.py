@@ -424,7 +424,7 @@ plt.show()
 # N4.2). Once the target is out of reach, the motion along that direction is therefore like
 # $\dot\theta_2 \approx -k\,\theta_2$ with a rate $k = c/\lambda^2$: the smaller $\lambda$, the
 # faster (stiffer) the pull onto the stretched pose. The Euler step turns $\dot x = -kx$ into
-# $x_{k+1} = (1 - k\Delta t)\,x_k$, which settles only while $|1 - k\Delta t| < 1$, i.e.
+# $x_{j+1} = (1 - k\Delta t)\,x_j$, which settles only while $|1 - k\Delta t| < 1$, i.e.
 # $k\Delta t < 2$. Past that, each tick overshoots by more than it corrects, the sign flips
 # every tick, and only the nonlinearity (once $\sigma$ is comparable to $\lambda$) stops the
 # growth: the limit cycle above. The condition on the damping is
