@@ -427,7 +427,8 @@ def bench_widget_browser(moves=60):
                     verdict(med <= 16.0 and not blocked, f"{med:.1f} ms"))
             browser.close()
         if blocked:
-            row("offline notes: requests leaving the site", str(len(blocked)), "", "0", verdict(False, str(len(blocked))))
+            row("offline notes: requests leaving the site", str(len(blocked)), "", "0",
+                verdict(False, str(len(blocked))))
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="robocourse-bench-site-") as tmp:
         try:

@@ -27,7 +27,6 @@ undisplayed probe costs no widget state. Stable hooks for browser tests: ``.robo
 """
 from __future__ import annotations
 
-import html
 import math
 from pathlib import Path
 

@@ -530,7 +530,8 @@ def test_generated_javascript_kinematics_equal_course_lib(explorers):
     page = roots["rr"].page
     rng = np.random.default_rng(7)
     arms = [cl.robots.planar_rr(0.5, 0.4), cl.robots.planar_3r(0.5, 0.5, 0.1), cl.robots.elbow(0.5, 0.4, 0.2),
-            cl.robots.rrp_spherical(), cl.robots.elbow_spherical_wrist(0.5, 0.4, 0.1), cl.robots.scara(0.4, 0.3, 0.2, 0.05),
+            cl.robots.rrp_spherical(), cl.robots.elbow_spherical_wrist(0.5, 0.4, 0.1),
+            cl.robots.scara(0.4, 0.3, 0.2, 0.05),
             cl.robots.stanford(0.15, 0.1), cl.robots.puma560()]
     for arm in arms:
         qs = rng.uniform(-3.0, 3.0, size=(5, arm.n))

@@ -1,7 +1,6 @@
 """Tests of course_lib.plotting and course_lib.widgets, headless (Agg)."""
 from __future__ import annotations
 
-import json
 import os
 
 import matplotlib
@@ -311,7 +310,7 @@ def test_widgets_say_they_compute_in_the_page_and_have_stable_text_repr():
 def test_widgets_run_headless_in_a_notebook_executed_by_nbclient(tmp_path):
     """The headless path: display each explorer in a kernel with MPLBACKEND=Agg and no front end,
     store the widget state (as the HTML build does) and find the explorers' state in it."""
-    nbformat = pytest.importorskip("nbformat")
+    pytest.importorskip("nbformat")
     nbclient = pytest.importorskip("nbclient")
     from nbformat.v4 import new_code_cell, new_notebook
 
@@ -334,11 +333,13 @@ def test_widgets_run_headless_in_a_notebook_executed_by_nbclient(tmp_path):
             os.environ.pop("MPLBACKEND", None)
         else:
             os.environ["MPLBACKEND"] = env_backup
-    views = [o for c in nb.cells[1:4] for o in c.outputs if "application/vnd.jupyter.widget-view+json" in o.get("data", {})]
+    views = [o for c in nb.cells[1:4] for o in c.outputs
+             if "application/vnd.jupyter.widget-view+json" in o.get("data", {})]
     assert len(views) == 3
     assert nb.cells[4].outputs[0]["text"].strip() == f"det J = {0.25 * np.sin(np.radians(-30.0)):.4f}"
     state = nb.metadata["widgets"]["application/vnd.jupyter.widget-state+json"]["state"]
-    fronts = [m["state"] for m in state.values() if m["state"].get("_anywidget_id") == "course_lib.widgets.ExplorerFront"]
+    fronts = [m["state"] for m in state.values()
+              if m["state"].get("_anywidget_id") == "course_lib.widgets.ExplorerFront"]
     assert sorted(f["spec"]["kind"] for f in fronts) == ["arm", "repeatability", "singularity"]
     arm_front = next(f for f in fronts if f["spec"]["kind"] == "arm")
     np.testing.assert_allclose(arm_front["q"], np.radians([10.0, -30.0]))   # the last update is saved
