@@ -517,6 +517,23 @@ def test_updates_fit_in_a_frame(explorers):
                               ("nullspace", "phi", np.linspace(-50, 50, 25))):
         for value in values:
             _timed_set(key, roots[key], name, float(value))
+    # rotating the elbow's 3D view: pointer moves, each redrawing the floor, arm and ellipsoid
+    UPDATE_TIMES["elbow 3D drag"] = roots["elbow"].evaluate(
+        """root => {
+             const svg = root.querySelector("svg.rc-view3d"), r = svg.getBoundingClientRect();
+             const at = (type, dx) => new PointerEvent(type, { clientX: r.x + 100 + dx, clientY: r.y + 100,
+                                                               pointerId: 1, bubbles: true });
+             svg.dispatchEvent(at("pointerdown", 0));
+             const times = [];
+             for (let k = 1; k <= 25; k++) {
+               const t0 = performance.now();
+               svg.dispatchEvent(at("pointermove", 4 * k));
+               root.getBoundingClientRect();
+               times.push(performance.now() - t0);
+             }
+             svg.dispatchEvent(at("pointerup", 100));
+             return times;
+           }""")
     medians = {key: statistics.median(t) for key, t in UPDATE_TIMES.items()}
     print("median update ms:", {k: round(m, 2) for k, m in medians.items()})
     assert max(medians.values()) < 100, medians

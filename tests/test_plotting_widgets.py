@@ -191,6 +191,17 @@ def test_explorer_state_carries_kinematics_generated_from_the_chain():
     assert again.front.spec == spec and again.front._esm == ex.front._esm
 
 
+def test_front_end_loads_nothing_from_anywhere():
+    """The ES module is self-contained: no imports, no fetches, no URLs (it must run offline)."""
+    import re
+
+    src = widgets.FRONT_END.read_text(encoding="utf-8")
+    code = re.sub(r"//[^\n]*", "", src)                     # comments may name things
+    for bad in (r"\bimport\s*[\w{*(]", r"\bfetch\s*\(", r"XMLHttpRequest", r"https?://(?!www\.w3\.org/2000/svg)"):
+        assert not re.search(bad, code), bad
+    assert code.count("export default") == 1
+
+
 def test_arm_explorer_elbow_det_is_the_corrected_formula():
     a2, a3 = 0.5, 0.4
     ex = widgets.arm_explorer("elbow", (a2, a3), render=False)
