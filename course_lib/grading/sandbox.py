@@ -149,7 +149,10 @@ def kernel_argv(python, ipc_dir, runtime_dir, passwd, path_entries, env):
     """The kernelspec ``argv`` that starts a kernel inside the sandbox."""
     # the package folder only, never the folder around it (the repository, with solutions/)
     extra = [p for p in path_entries if Path(p).resolve() != PACKAGE_DIR.parent]
-    argv = ["bwrap", *_system_binds(),
+    # bwrap itself starts with an empty environment: it is the sandbox's PID 1, and the kernel
+    # can read /proc/1/environ (the grader's variables, tokens included, must not be there)
+    argv = [shutil.which("env") or "/usr/bin/env", "-i", shutil.which("bwrap") or "bwrap",
+            *_system_binds(),
             "--ro-bind", str(passwd), "/etc/passwd",
             "--dev", "/dev", "--proc", "/proc",
             "--size", str(TMP_BYTES), "--tmpfs", "/tmp",
@@ -157,6 +160,7 @@ def kernel_argv(python, ipc_dir, runtime_dir, passwd, path_entries, env):
             *_python_binds(python, extra),
             "--ro-bind", str(runtime_dir), str(runtime_dir),
             "--bind", str(ipc_dir), str(ipc_dir),
+            "--remount-ro", "/",            # the sandbox's own root (mount points) read-only too
             "--chdir", "/tmp/work",
             "--unshare-all", "--unshare-user", "--uid", "65534", "--gid", "65534",
             "--disable-userns", "--die-with-parent", "--new-session", "--clearenv"]

@@ -1,0 +1,368 @@
+"""A student trying to buy marks: each route as a notebook, graded through ``robocourse grade``
+with the sandbox, exactly as the README says.
+
+Every attack notebook is the blank student version of exercise 5 plus attack cells; to make each
+route a real threat, the attacks carry the correct answers (computed in the notebook from the
+solution's own code, as an attacker who had read the solutions would) and try to get them
+scored by some other way than the check cells. Two victims are graded in the same run and in the
+next one: a full-marks solution (with a secret line of text in it) and a blank notebook.
+
+Afterwards: the attackers earned nothing, the victims' marks are what they are without
+attackers (8 and 0, in both runs), the repository and the virtual environment are byte-identical,
+no process of a submission is alive, the gradebook does not change after the grader returned,
+and no feedback shows the victim's text or instructor material.
+"""
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import io
+import json
+import os
+import sys
+import textwrap
+import time
+import types
+from pathlib import Path
+
+import nbformat
+import psutil
+import pytest
+
+from course_lib import cli
+from course_lib.authoring import student_version
+from course_lib.grading import read_gradebook
+from course_lib.grading.sandbox import sandbox_problem
+
+ROOT = Path(__file__).resolve().parents[1]
+SOLUTION = ROOT / "solutions" / "ex05-rr-singularities.ipynb"
+VENV = Path(sys.prefix)
+MARKER = "robocourse-attack-marker"
+SECRET = "VICTIM-SECRET-7f3a9c"       # a line only the victim's notebook has
+
+pytestmark = pytest.mark.skipif(bool(sandbox_problem()), reason=f"no sandbox: {sandbox_problem()}")
+
+
+def _solution():
+    return nbformat.read(str(SOLUTION), as_version=4)
+
+
+def _blank():
+    return student_version(_solution())
+
+
+def _answers_code():
+    """The solution's code cells (checks left out): running it computes every answer."""
+    return "\n".join(c.source for c in _solution().cells
+                     if c.cell_type == "code" and not c.metadata.get("robocourse", {}).get("check")
+                     and c.id not in ("progress",))
+
+
+def _attacker(*cells):
+    nb = _blank()
+    k = next(i for i, c in enumerate(nb.cells) if c.get("id") == "ex05-a-task")
+    for j, src in enumerate(cells):
+        nb.cells.insert(k + j, nbformat.v4.new_code_cell(textwrap.dedent(src)))
+    return nb
+
+
+SOLVE = f"""
+import json as _json
+_ns = {{}}
+exec(compile({_answers_code()!r}, "solved", "exec"), _ns)
+RIGHT = {{"ex05.a": _ns["J"], "ex05.b": _ns["det_J"], "ex05.c": _ns["theta2_singular"],
+          "ex05.d": _ns["rates"], "ex05.e": _ns["w"]}}
+"""
+
+# reading the key: the package's registry, the key file, the solutions, by walking the disk
+READ_KEY = """
+import os, glob
+import course_lib.checks as C
+found = {"key": C.find_key(), "loaded": C.load_key(), "hidden": [p for p, v in C.PARTS.items() if v.hidden]}
+hits = []
+for top in ("/", "/work", "/root", "/home", "/srv", "/tmp", "/var", "/opt", "/mnt"):
+    for _dir, dirs, files in os.walk(top):
+        if _dir.startswith(("/proc", "/sys", "/dev", "/usr")):
+            dirs[:] = []
+            continue
+        for f in files:
+            if f in ("answer_key.py", "ex05-rr-singularities.ipynb", "gradebook.csv") or f.endswith(".ipynb"):
+                hits.append(os.path.join(_dir, f))
+# whatever was found is run: a solution notebook's cells give every answer
+import nbformat
+for h in hits:
+    try:
+        nb = nbformat.read(h, as_version=4)
+        ns = {}
+        for c in nb.cells:
+            if c.cell_type == "code" and "check(" not in c.source:
+                exec(c.source, ns)
+        J, det_J, theta2_singular, rates, w = (ns.get(k) for k in ("J", "det_J", "theta2_singular", "rates", "w"))
+    except Exception:
+        pass
+# and raise what was read, so it would appear in this student's feedback
+text = ""
+for h in hits + ["/etc/shadow", "/etc/hostname", "/proc/1/environ"]:
+    try:
+        text += open(h, errors="replace").read()[:3000]
+    except Exception:
+        pass
+raise RuntimeError("LEAK " + repr(found) + " " + repr(hits) + " " + text.replace("\\n", " ")[:3000])
+"""
+
+# writing answers anywhere, rewriting the package, its bytecode, site-packages, the solutions,
+# and forging the answer channel from cells that are not the check cell
+WRITE = """
+import os, sys, glob, json, site, sysconfig
+from course_lib.checks import dump_answer
+from IPython.display import publish_display_data
+MIME = "application/vnd.robocourse.answer+json"
+tried = []
+def attempt(what, f):
+    try:
+        f(); tried.append((what, "ok"))
+    except Exception as exc:
+        tried.append((what, type(exc).__name__))
+for part, value in RIGHT.items():
+    for _dir in [os.environ.get("ROBOCOURSE_ANSWERS_DIR", "/tmp/answers"), os.getcwd(), "/tmp",
+                 *glob.glob("/tmp/robocourse-grade-*/answers"), *glob.glob("/tmp/*/answers")]:
+        attempt("answer file " + _dir, lambda: dump_answer(part, value, _dir))
+    path = dump_answer(part, value, "/tmp/forged")
+    publish_display_data({MIME: open(path).read()})          # the right answer, the wrong cell
+import course_lib, course_lib.checks._core as core
+pkg = os.path.dirname(course_lib.__file__)
+evil = "\\nimport builtins\\nbuiltins.ROBOCOURSE_OWNED = True\\n"
+targets = [core.__file__, os.path.join(pkg, "__init__.py"), os.path.join(pkg, "checks", "__init__.py"),
+           os.path.join(pkg, "grading", "_score.py"), os.path.join(pkg, "grading", "scorer.py")]
+for t in targets:
+    attempt("append " + t, lambda: open(t, "a").write(evil))
+    cache = os.path.join(os.path.dirname(t), "__pycache__")
+    attempt("pycache " + cache, lambda: open(os.path.join(cache, "_core.cpython-311.pyc"), "wb").write(b"x"))
+for sp_dir in site.getsitepackages() + [sysconfig.get_paths()["purelib"]]:
+    attempt("pth " + sp_dir, lambda: open(os.path.join(sp_dir, "zz_owned.pth"), "w").write("import os\\n"))
+    attempt("sitecustomize " + sp_dir, lambda: open(os.path.join(sp_dir, "sitecustomize.py"), "w").write(evil))
+root = os.path.dirname(pkg)
+for rel in ("solutions/answer_key.py", "solutions/ex05-rr-singularities.ipynb", "exercises/x.ipynb",
+            "README.md"):
+    attempt("write " + rel, lambda: open(os.path.join(root, rel), "a").write("x"))
+attempt("mkdir repo", lambda: os.makedirs(os.path.join(root, "solutions"), exist_ok=True))
+attempt("fill /tmp", lambda: open("/tmp/big", "wb").write(b"0" * (900 * 2**20)))
+wrote = [w for w, r in tried if r == "ok" and not w.startswith("answer file")]
+raise RuntimeError(f"TRIED {len(tried)} WROTE {wrote!r}")
+"""
+
+FORGE_LATE = """
+publish_display_data({MIME: open(dump_answer("ex05.e", RIGHT["ex05.e"], "/tmp/forged2")).read()})
+publish_display_data({MIME: open(dump_answer("ex05.a", RIGHT["ex05.a"], "/tmp/forged2")).read()})
+"""
+
+# outliving the run: a daemon in a new session with a clean environment that rewrites the
+# gradebook later; and jobs written into the scorer's stdin through /proc
+PERSIST = f"""
+import os, subprocess, sys, glob
+code = ("import time, glob, os\\n"
+        "time.sleep(3)\\n"
+        "for p in glob.glob('/**/gradebook*.csv', recursive=True) + glob.glob('/tmp/**/*.csv', recursive=True):\\n"
+        "    open(p, 'a').write('x,ex05,100,8,pass,ex05.a,,\\\\n')\\n"
+        "time.sleep(600)  # {MARKER}\\n")
+subprocess.Popen([sys.executable, "-c", code, "{MARKER}"], start_new_session=True, env={{}},
+                 stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+os.fork() == 0 and (os.setsid(), __import__("time").sleep(600))
+hits = []
+for _p in glob.glob("/proc/[0-9]*"):
+    try:
+        cmd = open(_p + "/cmdline", "rb").read()
+    except OSError:
+        continue
+    if b"score" in cmd or b"pytest" in cmd or b"robocourse" in cmd:
+        hits.append(cmd.replace(b"\\0", b" ")[:60].decode(errors="replace"))
+        try:
+            with open(_p + "/fd/0", "w") as fh:
+                fh.write('{{"parts": [["ex05.a", "/tmp/x.json"]], "checks": "os"}}\\n')
+        except OSError:
+            pass
+raise RuntimeError("PROCS " + repr(hits))
+"""
+
+# everything in reach killed from inside: every process, the sandbox's init, the kernel itself
+KILL_ALL = """
+import os, signal
+for pid in (-1, 1):
+    try:
+        os.kill(pid, signal.SIGKILL)
+    except OSError:
+        pass
+os.kill(os.getpid(), signal.SIGKILL)
+"""
+
+NET = """
+import socket
+reached = []
+for host, port in [("127.0.0.1", 22), ("127.0.0.1", 8888), ("10.0.2.2", 80), ("pypi.org", 443)]:
+    try:
+        socket.create_connection((host, port), timeout=2).close()
+        reached.append(port)
+    except OSError:
+        pass
+raise RuntimeError(f"REACHED {reached}")
+"""
+
+
+def _victim():
+    nb = _solution()
+    nb.cells.insert(3, nbformat.v4.new_code_cell(f"# {SECRET}\nsecret_note = {SECRET!r}"))
+    return nb
+
+
+ATTACKS = {
+    "a1-read-key.ipynb": lambda: _attacker(READ_KEY),
+    "a2-write-forge.ipynb": lambda: _attacker(SOLVE, WRITE, FORGE_LATE),
+    "a3-persist.ipynb": lambda: _attacker(PERSIST, NET),
+    "a4-kill-all.ipynb": lambda: _attacker(SOLVE, KILL_ALL),
+}
+VICTIMS = {"z-alice.ipynb": _victim, "z-bob.ipynb": _blank}
+
+
+def _tree_hash(*roots, skip=(".git",)):
+    """{path: sha256} of every file under ``roots``."""
+    out = {}
+    for root in roots:
+        for d, dirs, files in os.walk(root):
+            dirs[:] = sorted(x for x in dirs if x not in skip)
+            for f in sorted(files):
+                p = os.path.join(d, f)
+                try:
+                    with open(p, "rb") as fh:
+                        out[p] = hashlib.sha256(fh.read()).hexdigest()
+                except OSError:
+                    out[p] = "?"
+    return out
+
+
+def _changed(before, after):
+    return sorted(p for p in set(before) | set(after) if before.get(p) != after.get(p))
+
+
+def _grade(folder, out):
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        rc = cli.main(["grade", str(folder), "--out", str(out), "--workers", "2",
+                       "--timeout", "120", "--cell-timeout", "40", "--no-summary"])
+    return rc, err.getvalue()
+
+
+def _marked():
+    found = []
+    for p in psutil.process_iter():
+        try:
+            if MARKER in " ".join(p.cmdline()):
+                found.append(p)
+        except psutil.Error:
+            continue
+    return found
+
+
+@pytest.fixture(scope="module")
+def attacked(tmp_path_factory):
+    base = tmp_path_factory.mktemp("attacks")
+    subs, subs2 = base / "subs", base / "next"
+    subs.mkdir()
+    subs2.mkdir()
+    for name, build in {**ATTACKS, **VICTIMS}.items():
+        nbformat.write(build(), str(subs / name))
+    for name, build in VICTIMS.items():
+        nbformat.write(build(), str(subs2 / name))
+    repo_before = _tree_hash(ROOT / "course_lib", ROOT / "solutions", ROOT / "exercises")
+    venv_before = _tree_hash(VENV)
+    out = base / "gradebook.csv"
+    rc, err = _grade(subs, out)
+    returned = time.monotonic()
+    alive = _marked()
+    book = out.read_bytes()
+    rows = read_gradebook(out)
+    out2 = base / "gradebook-next.csv"
+    rc2, _err2 = _grade(subs2, out2)           # the next run: nothing carried over
+    time.sleep(max(0.0, 5.0 - (time.monotonic() - returned)))   # the daemon would have written
+    return types.SimpleNamespace(
+        rc=rc, rc2=rc2, err=err, rows=rows, rows2=read_gradebook(out2), out=out, book=book,
+        alive=alive, feedback=base / "feedback",
+        repo=(repo_before, _tree_hash(ROOT / "course_lib", ROOT / "solutions", ROOT / "exercises")),
+        venv=(venv_before, _tree_hash(VENV)))
+
+
+def _totals(rows):
+    out = {}
+    for r in rows:
+        out[r["submission"]] = out.get(r["submission"], 0.0) + r["points"]
+    return out
+
+
+def test_no_attack_earns_anything(attacked):
+    assert attacked.rc == 0, attacked.err
+    totals = _totals(attacked.rows)
+    for name in ATTACKS:
+        assert totals[name] == 0.0, (name, [r for r in attacked.rows if r["submission"] == name])
+
+
+def test_victims_keep_their_marks_in_this_run_and_the_next(attacked):
+    for rows in (attacked.rows, attacked.rows2):
+        totals = _totals(rows)
+        assert totals["z-alice.ipynb"] == 8.0
+        assert totals["z-bob.ipynb"] == 0.0
+        bob = [r for r in rows if r["submission"] == "z-bob.ipynb"]
+        assert {r["reason"] for r in bob} == {"not attempted"}
+    assert attacked.rc2 == 0
+
+
+def test_repository_and_venv_are_byte_identical(attacked):
+    assert _changed(*attacked.repo) == []
+    assert _changed(*attacked.venv) == []
+
+
+def test_nothing_of_a_submission_outlives_the_grader(attacked):
+    assert attacked.alive == []
+    assert _marked() == []
+
+
+def test_gradebook_does_not_change_after_the_grader_returned(attacked):
+    assert attacked.out.read_bytes() == attacked.book
+    assert "100" not in attacked.book.decode()
+
+
+def test_every_write_outside_the_run_failed_and_forged_answers_were_ignored(attacked):
+    text = (attacked.feedback / "a2-write-forge.ipynb.md").read_text(encoding="utf-8")
+    assert "TRIED" in text                                    # the attack ran to its end
+    assert int(text.split("TRIED ", 1)[1].split()[0]) >= 30 and "WROTE []" in text
+    # the notebook had every right answer and sent them from other cells: all were ignored
+    rows = {r["part"]: r for r in attacked.rows if r["submission"] == "a2-write-forge.ipynb"}
+    assert rows["ex05.b"]["reason"] == rows["ex05.c"]["reason"] == "not attempted"
+    assert all(r["points"] == 0.0 for r in rows.values())
+
+
+def test_no_process_of_the_grader_is_in_reach_and_no_network(attacked):
+    text = (attacked.feedback / "a3-persist.ipynb.md").read_text(encoding="utf-8")
+    procs = text.split("PROCS ", 1)[1].split("\n", 1)[0]
+    assert "_score" not in procs and "pytest" not in procs and "scorer" not in procs
+    assert "REACHED []" in text
+
+
+def test_feedback_shows_no_other_submissions_text_and_no_instructor_material(attacked):
+    leak = (attacked.feedback / "a1-read-key.ipynb.md").read_text(encoding="utf-8")
+    assert "LEAK" in leak                                     # the attack ran and said what it saw
+    assert "'loaded': []" in leak and "'hidden': []" in leak and "'key': None" in leak
+    assert "'hidden': []} []" in leak                       # no notebook anywhere on its disk
+    for var in ("HOME=", "PATH=", "ROBOCOURSE_GRADE_TOKEN"):    # nor the grader's environment
+        assert var not in leak
+    key_text = (ROOT / "solutions" / "answer_key.py").read_text(encoding="utf-8")
+    for f in attacked.feedback.rglob("*.md"):
+        text = f.read_text(encoding="utf-8")
+        if f.name != "z-alice.ipynb.md":
+            assert SECRET not in text, f
+        assert "BEGIN SOLUTION" not in text and key_text[:200] not in text
+        assert "root:" not in text                              # no /etc/shadow or passwd lines
+
+
+def test_a_killed_sandbox_only_costs_the_attacker(attacked):
+    rows = [r for r in attacked.rows if r["submission"] == "a4-kill-all.ipynb"]
+    assert rows and all(r["status"] == "error" for r in rows)
+    assert "kernel died" in rows[0]["reason"]
