@@ -103,16 +103,16 @@ CORPUS["ex01"] = {
         bad(EX01_NUM + "v_tool = cl.reduce(_arm.jacobian(_q), 'planar') @ np.rad2deg(DATA['ex01']['qdot'])"),
     ],
     "ex01.e": [
-        ok("_T = cl.robots.planar_3r().symbolic().fkine()\n_pp = _T[:3, 3] + b * _T[:3, 1]\n"
-           "J_pen = _pp.jacobian([theta1, theta2, theta3])[:2, :].col_join(sp.Matrix([[1, 1, 1]]))"),
-        ok("_bb = sp.Symbol('b')\n_T = cl.robots.planar_3r().symbolic().fkine()\n"
+        ok("_arm = cl.robots.planar_3r().symbolic(); _T = _arm.fkine()\n_pp = _T[:3, 3] + b * _T[:3, 1]\n"
+           "J_pen = _pp.jacobian(_arm.q)[:2, :].col_join(sp.Matrix([[1, 1, 1]]))"),
+        ok("_bb = sp.Symbol('b')\n_arm = cl.robots.planar_3r().symbolic(); _T = _arm.fkine()\n"
            "_pp = _T[:3, 3] + _bb * _T[:3, 1]\n"
-           "J_pen = _pp.jacobian([theta1, theta2, theta3])[:2, :].col_join(sp.Matrix([[1, 1, 1]]))"),
-        bad("_T = cl.robots.planar_3r().symbolic().fkine()\n_pp = _T[:3, 3] + b * _T[:3, 0]\n"
-            "J_pen = _pp.jacobian([theta1, theta2, theta3])[:2, :].col_join(sp.Matrix([[1, 1, 1]]))",
+           "J_pen = _pp.jacobian(_arm.q)[:2, :].col_join(sp.Matrix([[1, 1, 1]]))"),
+        bad("_arm = cl.robots.planar_3r().symbolic(); _T = _arm.fkine()\n_pp = _T[:3, 3] + b * _T[:3, 0]\n"
+            "J_pen = _pp.jacobian(_arm.q)[:2, :].col_join(sp.Matrix([[1, 1, 1]]))",
             "x3"),
-        bad("_T = cl.robots.planar_3r().symbolic().fkine()\n_pp = _T[:3, 3]\n"
-            "J_pen = _pp.jacobian([theta1, theta2, theta3])[:2, :].col_join(sp.Matrix([[1, 1, 1]]))",
+        bad("_arm = cl.robots.planar_3r().symbolic(); _T = _arm.fkine()\n_pp = _T[:3, 3]\n"
+            "J_pen = _pp.jacobian(_arm.q)[:2, :].col_join(sp.Matrix([[1, 1, 1]]))",
             "origin of frame 3"),
     ],
 }

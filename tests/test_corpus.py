@@ -164,9 +164,24 @@ def _run_grader_route(tmp):
 @pytest.fixture(scope="module")
 def routes(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("corpus")
-    grader = _run_grader_route(tmp)
-    kernel = _run_kernel_route()
-    return kernel, grader
+    # the grader's runs wait on their kernels much of the time: the notebook route runs meanwhile
+    import threading
+    box = {}
+
+    def grade():
+        try:
+            box["grader"] = _run_grader_route(tmp)
+        except BaseException as exc:  # noqa: BLE001 - reported below
+            box["error"] = exc
+    th = threading.Thread(target=grade)
+    th.start()
+    try:
+        kernel = _run_kernel_route()
+    finally:
+        th.join()
+    if "error" in box:
+        raise box["error"]
+    return kernel, box["grader"]
 
 
 def test_every_verdict_right_both_ways(routes):
