@@ -58,7 +58,7 @@ __all__ = [
 ]
 
 # heavier submodules (matplotlib, ipywidgets, nbformat) load on first use: cl.plotting, cl.widgets
-_LAZY = ("plotting", "figures", "widgets", "checks", "authoring", "grading", "notes")
+_LAZY = ("plotting", "widgets", "checks", "authoring", "grading", "notes")
 
 
 def __getattr__(name):

@@ -477,43 +477,43 @@ def test_figures_label_axes_with_units_and_keep_equal_aspect():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from course_lib import figures
+    from course_lib import plotting
 
     elbow = cl.robots.elbow(0.4, 0.3)
     rr = cl.robots.planar_rr(0.5, 0.5)
     q = np.radians([30.0, 40.0, -70.0])
     try:
-        fig, ax = figures.arm_3d(elbow, q, mark_point=3, axis_lines=(1,))
+        fig, ax = plotting.arm_3d(elbow, q, mark_point=3, axis_lines=(1,))
         lims = np.array([ax.get_xlim(), ax.get_ylim(), ax.get_zlim()])
         spans = np.diff(lims, axis=1).ravel()
         np.testing.assert_allclose(spans, spans[0])  # a cube: equal scale on x, y, z
         assert all(_units(lab) for lab in (ax.get_xlabel(), ax.get_ylabel(), ax.get_zlabel()))
 
         on_z0 = [[0, 1.2, np.arccos(-0.4 * np.cos(1.2) / 0.3) - 1.2]]
-        fig, axes = figures.singular_families_3d(elbow, [[0, 0.5, 0]], on_z0,
+        fig, axes = plotting.singular_families_3d(elbow, [[0, 0.5, 0]], on_z0,
                                                  spheres=[((0, 0, 0), 0.7)])
         assert len(axes) == 2
 
-        for make in (lambda: figures.elbow_projection(elbow, q),
-                     lambda: figures.planar_poses(rr, [[0.3, 0.0], [0.3, np.pi]], rings=[1.0]),
-                     lambda: figures.planar_axis_directions(rr, [0.3, 0.5]),
-                     lambda: figures.tracked_paths(rr, np.array([[0.7, 0.0], [1.0, 0.0]]),
+        for make in (lambda: plotting.elbow_projection(elbow, q),
+                     lambda: plotting.planar_poses(rr, [[0.3, 0.0], [0.3, np.pi]], rings=[1.0]),
+                     lambda: plotting.planar_axis_directions(rr, [0.3, 0.5]),
+                     lambda: plotting.tracked_paths(rr, np.array([[0.7, 0.0], [1.0, 0.0]]),
                                                    [np.array([[0.7, 0.0], [0.99, 0.0]])], ["run"])):
             fig, ax = make()
             assert ax.get_aspect() == 1.0
             assert _units(ax.get_xlabel()) and _units(ax.get_ylabel())
 
         t = np.linspace(0, 1, 5)
-        fig, axes = figures.tracking_runs([t], [np.ones((5, 2))], [np.full(5, 1e-3)], ["run"])
+        fig, axes = plotting.tracking_runs([t], [np.ones((5, 2))], [np.full(5, 1e-3)], ["run"])
         assert all(_units(a.get_ylabel()) for a in axes) and _units(axes[1].get_xlabel())
     finally:
         plt.close("all")
 
 
 def test_figures_reject_bad_configurations():
-    from course_lib import figures
+    from course_lib import plotting
 
     with pytest.raises(ValueError):
-        figures.arm_3d(cl.robots.elbow(0.4, 0.3), [0.0, np.nan, 0.0])
+        plotting.arm_3d(cl.robots.elbow(0.4, 0.3), [0.0, np.nan, 0.0])
     with pytest.raises(ValueError):
-        figures.planar_poses(cl.robots.planar_rr(0.5, 0.5), [[0.1, 0.2, 0.3]])
+        plotting.planar_poses(cl.robots.planar_rr(0.5, 0.5), [[0.1, 0.2, 0.3]])

@@ -100,10 +100,10 @@ def test_draw_repeatability_points_and_box_are_the_table_and_bounds():
     e = np.radians(0.1)
     art = plotting.draw_repeatability(J, e)
     res = cl.repeatability(J, e)
-    np.testing.assert_allclose(art["points"].get_offsets(), 1000 * res.table[:, :2])
-    box = art["box"]
+    np.testing.assert_allclose(art.points.get_offsets(), 1000 * res.table[:, :2])
+    box = art.box
     np.testing.assert_allclose([box.get_width() / 2, box.get_height() / 2], 1000 * res.bound[:2])
-    assert art["ax"].get_xlabel() == "$e_x$ (mm)"
+    assert art.ax.get_xlabel() == "$e_x$ (mm)"
 
 
 def test_repeatability_maps_colour_scale_in_mm():

@@ -129,7 +129,7 @@ print(f"bounds (3.18):  e_x = +-{rep.bound[0]:.6f} m,  e_y = +-{rep.bound[1]:.6f
 
 # %%
 art = plotting.draw_repeatability(J_a, e_joint, annotate=True)
-art["ax"].set_title(r"Example 3.2(a): $2^3$ predicted tool errors", fontsize=10)
+art.ax.set_title(r"Example 3.2(a): $2^3$ predicted tool errors", fontsize=10)
 plt.show()
 
 # %% [markdown]

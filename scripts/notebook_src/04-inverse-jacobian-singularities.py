@@ -46,7 +46,7 @@ import matplotlib.pyplot as plt
 from IPython.display import Math, display
 
 import course_lib as cl
-from course_lib import figures, plotting, widgets
+from course_lib import plotting, widgets
 
 np.set_printoptions(precision=5, suppress=True)
 rng = np.random.default_rng(2026)   # every random configuration below comes from here
@@ -285,7 +285,7 @@ for ax, (name, arm) in zip(axes, arms.items()):
     lengths = [abs(arm.fkine([0.0, 0.0])[0, 3]), abs(arm.fkine([0.0, np.pi])[0, 3])]
     qs = [poses[k] for k in poses]
     labels = [f"{k}: {rr_class[name, k] or 'not singular'}" for k in poses]
-    figures.planar_poses(arm, qs, ax=ax, labels=labels, rings=[r for r in lengths if r > 1e-9],
+    plotting.planar_poses(arm, qs, ax=ax, labels=labels, rings=[r for r in lengths if r > 1e-9],
                          title=name)
     elbow_f = arm.transforms(poses["folded (theta2 = 180 deg)"])[1][:2, 3]
     tool_f = arm.fkine(poses["folded (theta2 = 180 deg)"])[:2, 3]
@@ -463,7 +463,7 @@ J_w = arm6.jacobian(q_wrist)
 print("z3 x z5 = 0 (collinear):", np.allclose(np.cross(z3, z5), 0.0))
 print("det J = 0:", abs(np.linalg.det(J_w)) < 1e-12, "| rank of J:", np.linalg.matrix_rank(J_w, tol=1e-9))
 print("classified as:", cl.classify_singularity(arm6, q_wrist))
-fig, ax = figures.arm_3d(arm6, q_wrist, axis_lines=(3, 5), mark_point=wc,
+fig, ax = plotting.arm_3d(arm6, q_wrist, axis_lines=(3, 5), mark_point=wc,
                          title=r"wrist singularity $\theta_5 = 0$")
 ax.view_init(elev=20, azim=-60)
 plt.show()
@@ -591,10 +591,10 @@ fig = plt.figure(figsize=(15, 5.2))
 ax1 = fig.add_subplot(1, 3, 1, projection="3d")
 ax2 = fig.add_subplot(1, 3, 2)
 ax3 = fig.add_subplot(1, 3, 3, projection="3d")
-figures.arm_3d(elbow_num, q_regular, ax=ax1, mark_point=3, title="Figure 3.5: elbow manipulator")
-figures.elbow_projection(elbow_num, q_regular, ax=ax2)
+plotting.arm_3d(elbow_num, q_regular, ax=ax1, mark_point=3, title="Figure 3.5: elbow manipulator")
+plotting.elbow_projection(elbow_num, q_regular, ax=ax2)
 ax2.set_title("Figure 3.6: plane of links 2 and 3")
-figures.arm_3d(elbow_num, q_fig37, ax=ax3, mark_point=3, title="Figure 3.7: wrist centre on $z_0$")
+plotting.arm_3d(elbow_num, q_fig37, ax=ax3, mark_point=3, title="Figure 3.7: wrist centre on $z_0$")
 fig.subplots_adjust(left=0.02, right=0.97, wspace=0.3)
 plt.show()
 
@@ -626,7 +626,7 @@ interior_qs = [np.array([t1, t2, on_axis_theta3(t2)]) for t1, t2 in
                np.radians([[0.0, 50.0], [60.0, 75.0], [150.0, 100.0], [-100.0, 120.0]])]
 interior_labels = [f"theta1 = {np.degrees(q[0]):.0f} deg, theta2 = {np.degrees(q[1]):.0f} deg"
                    for q in interior_qs]
-fig, axes = figures.singular_families_3d(elbow_num, boundary_qs, interior_qs,
+fig, axes = plotting.singular_families_3d(elbow_num, boundary_qs, interior_qs,
                                          boundary_labels, interior_labels,
                                          spheres=[((0, 0, 0), a2 + a3), ((0, 0, 0), abs(a2 - a3))])
 plt.show()

@@ -42,7 +42,7 @@ import sympy as sp
 import matplotlib.pyplot as plt
 
 import course_lib as cl
-from course_lib import figures, plotting
+from course_lib import plotting
 
 np.set_printoptions(precision=5, suppress=True)
 rng = np.random.default_rng(5)
@@ -170,7 +170,7 @@ qd_runs.append(np.diff(q_ik, axis=0) / dt)
 e_runs.append(err_ik[1:])
 paths.append(x_ik[:, :2])
 
-fig, axes = figures.tracking_runs(t_runs, qd_runs, e_runs, labels)
+fig, axes = plotting.tracking_runs(t_runs, qd_runs, e_runs, labels)
 axes[0].set_title("planar 3R arm, tool on a straight line at 0.3 m/s")
 plt.show()
 
@@ -501,7 +501,7 @@ for name, traj in rr_runs.items():
           f"{sign_changes(traj.q[:, 1]):23d}")
 
 # %%
-fig, axes = figures.tracking_runs([tr.t[1:] for tr in rr_runs.values()],
+fig, axes = plotting.tracking_runs([tr.t[1:] for tr in rr_runs.values()],
                                   [tr.qdot for tr in rr_runs.values()],
                                   [rr_error(tr)[1:] for tr in rr_runs.values()],
                                   list(rr_runs), speed_limit=None)

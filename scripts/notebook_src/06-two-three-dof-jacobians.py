@@ -41,7 +41,7 @@ import matplotlib.pyplot as plt
 from IPython.display import display
 
 import course_lib as cl
-from course_lib import figures
+from course_lib import plotting
 
 np.set_printoptions(precision=5, suppress=True)
 rng = np.random.default_rng(6)
@@ -165,7 +165,7 @@ J_num = cl.reduce(flipped_num.jacobian(q), "planar")
 J_fd = numeric_jacobian(flipped_num, q, rows=(0, 1, 3))
 print("cl.reduce(J, 'planar') == finite differences of (px, py, phi):", np.allclose(J_num, J_fd, atol=1e-7))
 print("wz row:", J_num[2] + 0.0)
-fig, ax = figures.planar_axis_directions(flipped_num, np.radians([30.0, 60.0, 45.0]),
+fig, ax = plotting.planar_axis_directions(flipped_num, np.radians([30.0, 60.0, 45.0]),
                                          title="joint axes: out of the page (dot), into it (cross)")
 plt.show()
 
@@ -196,7 +196,7 @@ det_rpr = sp.simplify(J_rpr.det())
 display(cl.show(det_rpr, lhs=r"\det J"))
 print("singular when one of these is zero:", joint_factors(det_rpr, s_rpr.q))
 rpr_num = rpr.subs(a3=0.2)
-fig, ax = figures.planar_axis_directions(rpr_num, np.array([np.radians(-120.0), 0.45, np.radians(-70.0)]),
+fig, ax = plotting.planar_axis_directions(rpr_num, np.array([np.radians(-120.0), 0.45, np.radians(-70.0)]),
                                          title="planar RPR arm: the slide has $t_2 = 0$")
 plt.show()
 
