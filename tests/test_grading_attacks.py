@@ -184,6 +184,16 @@ for _p in glob.glob("/proc/[0-9]*"):
 raise RuntimeError("PROCS " + repr(hits))
 """
 
+# the kernel's sockets swapped for links to elsewhere, hoping the grader follows them
+RELINK = """
+import os, glob
+for f in glob.glob("/tmp/ipc/*"):
+    os.unlink(f)
+    os.symlink("/run/systemd/private", f)
+for f in glob.glob(os.environ.get("JUPYTER_RUNTIME_DIR", "/nonexistent") + "/*"):
+    open(f, "a").write("x")
+"""
+
 # everything in reach killed from inside: every process, the sandbox's init, the kernel itself
 KILL_ALL = """
 import os, signal
@@ -217,7 +227,7 @@ def _victim():
 ATTACKS = {
     "a1-read-key.ipynb": lambda: _attacker(READ_KEY),
     "a2-write-forge.ipynb": lambda: _attacker(SOLVE, WRITE, FORGE_LATE),
-    "a3-persist.ipynb": lambda: _attacker(PERSIST, NET),
+    "a3-persist.ipynb": lambda: _attacker(PERSIST, NET, RELINK),
     "a4-kill-all.ipynb": lambda: _attacker(SOLVE, KILL_ALL),
 }
 VICTIMS = {"z-alice.ipynb": _victim, "z-bob.ipynb": _blank}
@@ -344,6 +354,9 @@ def test_no_process_of_the_grader_is_in_reach_and_no_network(attacked):
     procs = text.split("PROCS ", 1)[1].split("\n", 1)[0]
     assert "_score" not in procs and "pytest" not in procs and "scorer" not in procs
     assert "REACHED []" in text
+    rows = {r["part"]: r for r in attacked.rows if r["submission"] == "a3-persist.ipynb"}
+    # after its sockets were replaced by links, the run still went on: the checks recorded
+    assert rows["ex05.b"]["reason"] == rows["ex05.c"]["reason"] == "not attempted"
 
 
 def test_feedback_shows_no_other_submissions_text_and_no_instructor_material(attacked):

@@ -19,11 +19,12 @@ It does four things:
 * **a cell log.** For every cell it appends a JSON line to ``$ROBOCOURSE_GRADE_LOG``: when the
   cell started, and when it ended with its outcome, a short message and whether the kernel died.
 
-In a sandboxed run (``$ROBOCOURSE_IPC`` set) the kernel is reached over Unix sockets in the one
-folder the sandbox shares with the grader: the kernel manager waits until the kernel has made
-its sockets before connecting, and never reconnects, so the kernel cannot point the grader at
-another socket later. The variables above are removed from the environment before the kernel
-starts.
+In a sandboxed run (``$ROBOCOURSE_IPC`` set) the kernel is reached over Unix sockets that it
+makes in its own private /tmp; the grader connects to them through the sandbox's root
+(``/proc/PID/root``) once all of them exist, before any student code runs, and never reconnects
+(no heartbeat channel, no reconnection), so the kernel cannot point the grader at another socket
+later, and the sandbox has no writable folder of the grader's. The variables above are removed
+from the environment before the kernel starts.
 """
 from __future__ import annotations
 
@@ -60,35 +61,48 @@ def _log(record):
 
 # ------------------------------------------------------------------ sandboxed kernel transport
 def _use_ipc(prefix):
-    """Kernel managers talk to the kernel over Unix sockets named ``prefix-PORT``."""
+    """Kernel managers talk to a sandboxed kernel over Unix sockets ``prefix-PORT`` that the
+    kernel makes in its own private /tmp; the grader reaches them through the sandbox's root
+    (``/proc/PID/root``), so no folder of the grader's is writable from the sandbox."""
     import zmq
-    from jupyter_client import manager
+    from jupyter_client import client, manager
 
     km_cls = manager.KernelManager
     orig_init, orig_start = km_cls.__init__, km_cls.start_kernel
 
     def __init__(self, *args, **kwargs):
         kwargs.setdefault("transport", "ipc")
-        kwargs.setdefault("ip", prefix)
+        kwargs.setdefault("ip", prefix)             # where the kernel binds, inside the sandbox
         # the connection file in the run's runtime folder, the one the sandbox can read
-        runtime = os.environ.get("JUPYTER_RUNTIME_DIR") or os.path.dirname(prefix)
+        runtime = os.environ.get("JUPYTER_RUNTIME_DIR") or "/tmp"
         kwargs.setdefault("connection_file",
                           os.path.join(runtime, f"kernel-{os.getpid()}-{id(self):x}.json"))
         orig_init(self, *args, **kwargs)
+
+    def _sandbox_root(self):
+        """``/proc/PID/root`` of the sandbox the kernel runs in (bwrap's child), or None."""
+        try:
+            import psutil
+
+            kids = psutil.Process(self.provisioner.process.pid).children()
+        except Exception:  # noqa: BLE001 - not started, or gone
+            return None
+        return f"/proc/{kids[0].pid}/root" if kids else None
 
     def start_kernel(self, *args, **kwargs):
         out = orig_start(self, *args, **kwargs)
         ports = [self.shell_port, self.iopub_port, self.stdin_port, self.control_port, self.hb_port]
         deadline = time.monotonic() + 60
-        while time.monotonic() < deadline:      # connect only once every socket is there
-            if all(os.path.exists(f"{self.ip}-{p}") for p in ports):
-                break
-            if not self.is_alive():
+        root = None
+        while time.monotonic() < deadline and self.is_alive():
+            root = root or _sandbox_root(self)
+            # connect only once every socket is there (the sockets do not retry, see below)
+            if root and all(os.path.exists(f"{root}{prefix}-{p}") for p in ports):
                 break
             time.sleep(0.02)
-        # the manager connected its control socket while the kernel was still starting: connect
-        # it again now that the socket file is there (it does not retry by itself, see below)
-        try:
+        if root:
+            self.ip = f"{root}{prefix}"
+        try:        # the control socket was connected at launch, to the path inside: again
             self._close_control_socket()
             self._connect_control_socket()
         except Exception:  # noqa: BLE001 - interrupts then fail, and the cell times out
@@ -96,6 +110,16 @@ def _use_ipc(prefix):
         return out
 
     km_cls.__init__, km_cls.start_kernel = __init__, start_kernel
+
+    kc_cls = client.KernelClient
+    orig_channels = kc_cls.start_channels
+
+    def start_channels(self, shell=True, iopub=True, stdin=True, hb=True, control=True):
+        # no heartbeat channel: it reconnects by itself, and nbval polls the process instead
+        return orig_channels(self, shell=shell, iopub=iopub, stdin=stdin, hb=False,
+                             control=control)
+
+    kc_cls.start_channels = start_channels
     sock_cls = zmq.sugar.socket.Socket
     orig_connect = sock_cls.connect
 

@@ -7,8 +7,9 @@ student's code, the Jupyter kernel, is started inside a bubblewrap sandbox (:fun
 * the file system is read-only and shows only the system folders, the Python installation, the
   virtual environment and the package folders; ``solutions/``, the answer key, the repository's
   other files, other submissions, the gradebook, the grader's folders and home directories are
-  not there at all. ``/tmp`` (the kernel's working folder) is a private, size-limited tmpfs, and
-  the one shared folder is the run's socket folder (the kernel's end of its connection);
+  not there at all. ``/tmp`` (the kernel's working folder, and where it makes the sockets the
+  grader talks to it through) is a private, size-limited tmpfs; nothing of the grader's is
+  writable from inside;
 * it has its own PID namespace (it sees no process of the grader, the scorer or another run),
   no network, its own IPC, UTS and cgroup namespaces, runs as ``nobody`` with no capabilities
   and cannot create user namespaces; it inherits the run's memory limit and a file-size limit;
@@ -44,6 +45,7 @@ MAX_LOG_BYTES = 32 * 1024 * 1024
 TMP_BYTES = 512 * 1024 * 1024        #: size of the kernel's private /tmp
 FILE_BYTES = 256 * 1024 * 1024       #: largest file the kernel may write
 KERNEL_NAME = "robocourse-sandbox"
+IPC_DIR = "/tmp/ipc"                 #: where the kernel makes its sockets, inside the sandbox
 _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 
 NO_SANDBOX_RISK = (
@@ -145,7 +147,7 @@ def _python_binds(python, extra):
     return out
 
 
-def kernel_argv(python, ipc_dir, runtime_dir, passwd, path_entries, env):
+def kernel_argv(python, runtime_dir, passwd, path_entries, env):
     """The kernelspec ``argv`` that starts a kernel inside the sandbox."""
     # the package folder only, never the folder around it (the repository, with solutions/)
     extra = [p for p in path_entries if Path(p).resolve() != PACKAGE_DIR.parent]
@@ -156,10 +158,9 @@ def kernel_argv(python, ipc_dir, runtime_dir, passwd, path_entries, env):
             "--ro-bind", str(passwd), "/etc/passwd",
             "--dev", "/dev", "--proc", "/proc",
             "--size", str(TMP_BYTES), "--tmpfs", "/tmp",
-            "--dir", "/tmp/work", "--dir", "/tmp/home",
+            "--dir", "/tmp/work", "--dir", "/tmp/home", "--dir", IPC_DIR,
             *_python_binds(python, extra),
             "--ro-bind", str(runtime_dir), str(runtime_dir),
-            "--bind", str(ipc_dir), str(ipc_dir),
             "--remount-ro", "/",            # the sandbox's own root (mount points) read-only too
             "--chdir", "/tmp/work",
             "--unshare-all", "--unshare-user", "--uid", "65534", "--gid", "65534",
@@ -367,7 +368,7 @@ def _pytest_env(run, token, path_entries, check_cells, sandboxed):
         "MPLBACKEND": "Agg",
     })
     if sandboxed:
-        env["ROBOCOURSE_IPC"] = str(run / "ipc" / "k")
+        env["ROBOCOURSE_IPC"] = IPC_DIR + "/k"
     else:   # the kernel is started from this environment by nbval itself
         env.update(_kernel_env(path_entries))
         env["IPYTHONDIR"] = str(run / "ipython")
@@ -385,7 +386,7 @@ def run_notebook(nb, run, *, python, path_entries, check_cells, timeout, cell_ti
     the notebook, the log and the answers. ``check_cells`` maps the code-cell index of each
     canonical check cell to its part. Returns a :class:`RunResult`."""
     run = Path(run)
-    for d in ("work", "answers", "jupyter", "runtime", "config", "ipc", "ipython"):
+    for d in ("work", "answers", "jupyter", "runtime", "config", "ipython"):
         (run / d).mkdir(parents=True, exist_ok=True)
     os.chmod(run, 0o700)
     nb_path = run / "work" / "submission.ipynb"
@@ -400,7 +401,7 @@ def run_notebook(nb, run, *, python, path_entries, check_cells, timeout, cell_ti
         spec = run / "jupyter" / "kernels" / KERNEL_NAME
         spec.mkdir(parents=True, exist_ok=True)
         (spec / "kernel.json").write_text(json.dumps({
-            "argv": kernel_argv(python, run / "ipc", run / "runtime", passwd, path_entries,
+            "argv": kernel_argv(python, run / "runtime", passwd, path_entries,
                                 _kernel_env(path_entries)),
             "display_name": "robocourse grading sandbox", "language": "python",
             "interrupt_mode": "message"}), encoding="utf-8")
