@@ -32,6 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .inverse import condition_number, manipulability
+
 __all__ = [
     "STATIC_NOTE",
     "ArmExplorer",
@@ -104,6 +106,12 @@ def _kin(arm, **extra):
     for name, point in extra.items():
         out[name] = _codegen.javascript(arm, "jacobian", point=point)
     return out
+
+
+def _sigma_ratio(J):
+    """sigma_min / sigma_max of J (0 where J is zero or loses rank): 1 / cl.condition_number."""
+    cond = condition_number(J)
+    return 0.0 if not np.isfinite(cond) or cond <= 0 else float(1.0 / cond)
 
 
 def _reach(arm, prismatic_max=1.0):
@@ -219,8 +227,7 @@ class ArmExplorer(_Explorer):
             raise ValueError(f"ArmExplorer: q0 must have {n} joint values, got shape {q0.shape}")
         planar = tasks.looks_planar(np.asarray(arm.transforms(q0)))
         if rows is None:
-            rows = ("xy" if n == 2 else "planar" if n == 3 else "full") if planar else (
-                "position" if n == 3 else "full")
+            rows = tasks.default_task(arm)
         self.rows_name = rows if isinstance(rows, str) else "custom"
         self.rows = list(tasks.row_indices(rows))  # ValueError naming the problem
         self.square = len(self.rows) == n
@@ -306,9 +313,8 @@ class ArmExplorer(_Explorer):
         J = np.asarray(self.arm.jacobian(q), dtype=float)
         Jb = J[self.rows, :]
         self.J_full, self.J = J, Jb
-        sv = np.linalg.svd(Jb, compute_uv=False)
-        ratio = float(sv[-1] / sv[0]) if len(sv) and sv[0] > 0 else 0.0
-        self.manipulability = float(np.prod(sv))  # sqrt(det(J J^T)) for a J with rows <= columns
+        ratio = _sigma_ratio(Jb)
+        self.manipulability = float(manipulability(Jb))
         self.det = float(np.linalg.det(Jb)) if self.square else None
         self.near_singular = ratio < self.singular_ratio
         self.sigma_ratio = ratio
@@ -599,9 +605,8 @@ class NullspaceExplorer(_Explorer):
         self.projector = np.eye(3) - self.pinv @ J
         z = self.projector @ np.array([0.0, 0.0, 1.0])
         self.null = z / np.linalg.norm(z)
-        self.manipulability = float(cl.manipulability(J))
-        sv = np.linalg.svd(J, compute_uv=False)
-        self.near_singular = bool(sv[-1] / sv[0] < self.singular_ratio)
+        self.manipulability = float(manipulability(J))
+        self.near_singular = bool(_sigma_ratio(J) < self.singular_ratio)
         Je = np.asarray(self.arm.jacobian(q, point=1), dtype=float)[:2]  # the elbow, joint 2
         self.elbow_velocity = Je @ self.null
         return q
