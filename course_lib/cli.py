@@ -21,6 +21,7 @@ SUBCOMMANDS = {
     "notes": ("course_lib.notes", "build the rendered HTML course notes (offline)"),
     "exercises": ("course_lib.authoring", "regenerate exercises/ from solutions/"),
     "grade": ("course_lib.grading", "grade submitted exercise notebooks with nbval"),
+    "release": ("course_lib.release", "write the course as handed out to students"),
 }
 
 

@@ -1,0 +1,125 @@
+"""``robocourse release --out DIR``: the course as an instructor hands it out.
+
+The release holds
+
+* ``notebooks/``: the chapter notebooks (the notes), as they are;
+* ``exercises/``: the student exercises, generated afresh from ``solutions/`` (solution code
+  replaced by placeholders, hidden check cells and instructor cells dropped);
+* ``course_lib/``: the package, without the instructor's tools (``authoring``, ``grading``, ``release``;
+  the command line does not offer subcommands whose module is absent) and without bytecode;
+* ``pyproject.toml`` and a short ``README.md`` for students (install, open, work, submit).
+
+It never holds ``solutions/``, the answer key (``solutions/answer_key.py``), tests, benchmarks
+or anything else of the repository. The package has no hidden part at all (they are defined in
+the answer key), so nothing in the release can check, or compute, a hidden part's answer.
+"""
+from __future__ import annotations
+
+import argparse
+import re
+import shutil
+import sys
+from pathlib import Path
+
+__all__ = ["make_release", "add_arguments", "run", "INSTRUCTOR_MODULES"]
+
+#: parts of course_lib that only the instructor uses
+INSTRUCTOR_MODULES = ("authoring.py", "grading", "release.py")
+_SKIP = shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints", ".pytest_cache")
+
+STUDENT_README = """\
+# {title}: the course
+
+Notes and exercises on the velocity kinematics of robot manipulators: Jacobians,
+repeatability, Jacobians in other frames, inverse velocity and singularities.
+
+## Install
+
+You need Python 3.10 or newer. In this folder:
+
+    python -m venv .venv
+    .venv/bin/pip install -e .          (Windows: .venv\\Scripts\\pip install -e .)
+
+## Open
+
+    .venv/bin/robocourse lab            (or: .venv/bin/jupyter lab)
+
+`notebooks/` holds the chapter's notes, `exercises/` the exercises.
+
+## Work
+
+Each part of an exercise has an answer cell (replace `None  # YOUR ANSWER HERE` with your
+answer) and a check cell below it. Run the check cell: it says whether your answer is right,
+and if not, what looks wrong. Parts marked "checked at grading" have no check cell here; they
+are checked when your notebook is graded. The last cell shows your progress.
+
+Do not worry about a check cell you deleted or changed by accident: grading puts the original
+back.
+
+## Submit
+
+Save the notebook (File > Save) and hand in the `.ipynb` file itself, e.g.
+`exercises/ex05-rr-singularities.ipynb`. Grading runs the whole notebook from the top, so make
+sure it runs with Kernel > Restart and Run All.
+"""
+
+
+def _course_root(start=None):
+    from .authoring import find_root
+
+    return Path(find_root(start)).resolve()
+
+
+def make_release(out, root=None):
+    """Write the student release of the course at ``root`` (default: this repository) into
+    ``out`` (created; must be empty or not exist). Returns the list of files written."""
+    from .authoring import generate
+
+    root = _course_root(root)
+    out = Path(out).resolve()
+    if out.exists() and any(out.iterdir()):
+        raise ValueError(f"{out} is not empty: give a new or empty folder")
+    if out == root or root in out.parents:
+        if (out / "solutions").exists() or out == root:
+            raise ValueError(f"{out} is inside the course repository's own folders")
+    exercises = generate(root)          # raises ValueError for a solution notebook in error
+    out.mkdir(parents=True, exist_ok=True)
+    pkg = root / "course_lib"
+    shutil.copytree(pkg, out / "course_lib", ignore=_SKIP)
+    for name in INSTRUCTOR_MODULES:
+        p = out / "course_lib" / name
+        if p.is_dir():
+            shutil.rmtree(p)
+        elif p.exists():
+            p.unlink()
+    if (root / "notebooks").is_dir():
+        shutil.copytree(root / "notebooks", out / "notebooks", ignore=_SKIP)
+    (out / "exercises").mkdir()
+    for name, text in sorted(exercises.items()):
+        (out / "exercises" / name).write_text(text, encoding="utf-8")
+    shutil.copy2(root / "pyproject.toml", out / "pyproject.toml")
+    title = "robocourse"
+    m = re.search(r'^description\s*=\s*"([^"]+)"', (root / "pyproject.toml").read_text(
+        encoding="utf-8"), re.M)
+    if m:
+        title = "robocourse: " + m.group(1).split(":")[0]
+    (out / "README.md").write_text(STUDENT_README.format(title=title), encoding="utf-8")
+    return sorted(p for p in out.rglob("*") if p.is_file())
+
+
+def add_arguments(parser: argparse.ArgumentParser):
+    parser.add_argument("--out", required=True, metavar="DIR",
+                        help="folder to write the release into (new or empty)")
+    parser.add_argument("--root", default=None, metavar="DIR",
+                        help="course folder holding solutions/ (default: this course)")
+
+
+def run(args) -> int:
+    try:
+        files = make_release(args.out, args.root)
+    except (ValueError, OSError) as exc:
+        print(f"robocourse release: {exc}", file=sys.stderr)
+        return 2
+    print(f"robocourse release: wrote {len(files)} files to {Path(args.out).resolve()} "
+          "(notes, exercises, the package; no solutions, no answer key)")
+    return 0

@@ -1,0 +1,136 @@
+"""``robocourse release``: what students are given holds no solution code and nothing that can
+check or compute a hidden part's answer."""
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import numpy as np
+import pytest
+
+from course_lib import cli
+from course_lib.authoring import render, student_version
+from course_lib.checks import PARTS
+
+ROOT = Path(__file__).resolve().parents[1]
+SOLUTIONS = sorted((ROOT / "solutions").glob("ex*.ipynb"))
+
+
+@pytest.fixture(scope="module")
+def release(tmp_path_factory):
+    out = tmp_path_factory.mktemp("release") / "course"
+    assert cli.main(["release", "--out", str(out)]) == 0
+    return out
+
+
+def _texts(folder):
+    out = {}
+    for p in folder.rglob("*"):
+        if p.is_file():
+            try:
+                out[p] = p.read_text(encoding="utf-8")
+            except UnicodeDecodeError:
+                out[p] = p.read_bytes().decode("latin-1")
+    return out
+
+
+def _solution_lines():
+    """Every substantial line of solution code (inside BEGIN/END SOLUTION or marked # SOLUTION)."""
+    lines = set()
+    for path in SOLUTIONS:
+        nb = nbformat.read(str(path), as_version=4)
+        for cell in nb.cells:
+            inside = False
+            for ln in cell.source.splitlines():
+                s = ln.strip()
+                if "BEGIN SOLUTION" in s:
+                    inside = True
+                    continue
+                if "END SOLUTION" in s:
+                    inside = False
+                    continue
+                if (inside or s.endswith("# SOLUTION")) and len(s) >= 20 \
+                        and not s.startswith("# PLACEHOLDER"):
+                    lines.add(s.removesuffix("# SOLUTION").strip())
+    return lines
+
+
+def test_release_has_the_student_material_and_nothing_else(release):
+    top = sorted(p.name for p in release.iterdir())
+    assert top == ["README.md", "course_lib", "exercises", "notebooks", "pyproject.toml"]
+    assert not list(release.rglob("answer_key.py")) and not list(release.rglob("solutions"))
+    assert not (release / "course_lib" / "grading").exists()
+    assert not (release / "course_lib" / "authoring.py").exists()
+    assert not list(release.rglob("__pycache__"))
+    readme = (release / "README.md").read_text(encoding="utf-8")
+    for word in ("## Install", "## Open", "## Work", "## Submit", "pip install", ".ipynb"):
+        assert word in readme
+    # the exercises are the student versions of the solutions, nothing more
+    for path in SOLUTIONS:
+        want = render(student_version(nbformat.read(str(path), as_version=4)))
+        assert (release / "exercises" / path.name).read_text(encoding="utf-8") == want
+
+
+def test_no_file_of_the_release_contains_solution_code(release):
+    lines = _solution_lines()
+    assert len(lines) > 30                          # the solutions do have code to look for
+    # a line that is also library code the course teaches with (course_lib computes a bound
+    # the same way an answer does) is not solution code
+    library = "\n".join(p.read_text(encoding="utf-8") for p in (ROOT / "course_lib").rglob("*.py")
+                        if "grading" not in p.parts and p.name not in ("authoring.py",))
+    lines = {ln for ln in lines if ln not in library}
+    assert len(lines) > 30
+    key = (ROOT / "solutions" / "answer_key.py").read_text(encoding="utf-8")
+    key_lines = {ln.strip() for ln in key.splitlines() if len(ln.strip()) >= 30
+                 and not ln.strip().startswith(("from ", "import ", "#", '"""'))}
+    for path, text in _texts(release).items():
+        found = [ln for ln in lines | key_lines if ln in text]
+        assert not found, (path, found[:3])
+        assert "hidden-ex" not in text or path.suffix == ".py", path   # no hidden check cell
+
+
+def _release_python(release, code):
+    """Run ``code`` with the release's course_lib first on the path (not the repository's)."""
+    r = subprocess.run([sys.executable, "-I", "-c",
+                        f"import sys; sys.path.insert(0, {str(release)!r})\n" + code],
+                       capture_output=True, text=True, timeout=300, cwd=str(release))
+    assert r.returncode == 0, r.stderr[-2000:]
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def test_the_released_package_cannot_check_or_compute_a_hidden_part(release):
+    hidden = sorted(p for p, v in PARTS.items() if v.hidden)     # the key is loaded in tests
+    assert len(hidden) == 9
+    from course_lib.checks import score
+
+    got = _release_python(release, f"""
+import json, course_lib, course_lib.checks as C
+assert course_lib.__file__.startswith({str(release)!r}), course_lib.__file__
+out = {{"key": str(C.find_key()), "loaded": C.load_key(),
+       "hidden": [p for p, v in C.PARTS.items() if v.hidden],
+       "scores": {{p: C.score(p, 1.0).mistakes for p in {hidden!r}}}}}
+print(json.dumps(out))
+""")
+    assert got["key"] == "None" and got["loaded"] == [] and got["hidden"] == []
+    assert all(m == ["unknown part"] for m in got["scores"].values())
+    # the numbers a hidden check expects appear nowhere in the release
+    values = []
+    for pid in ("ex05.e", "ex08.e", "ex01.d", "ex04.d"):
+        arr = np.asarray(PARTS[pid].checker().exp_vals, dtype=float)
+        values += sorted({float(v) for v in arr.ravel() if abs(v) > 1e-3})
+        assert score(pid, 0.123456).status == "fail"             # a real check, in the repo
+    texts = "\n".join(_texts(release).values())
+    for v in values:
+        for form in (f"{v:.6f}", repr(v)):
+            assert form not in texts, (v, form)
+
+
+def test_release_refuses_a_folder_that_is_not_empty(tmp_path, capsys):
+    (tmp_path / "x").write_text("keep me")
+    assert cli.main(["release", "--out", str(tmp_path)]) == 2
+    assert "not empty" in capsys.readouterr().err
+    assert (tmp_path / "x").read_text() == "keep me"
