@@ -7,79 +7,24 @@ Search must find "singularity". A full-page screenshot of each page goes to
 ``test-artifacts/notes/``.
 
 The explorers are driven live in a site built from a notebook that shows each of them
-(test_notes.explorer_site): sliders are moved, every number shown is compared with
+(site_helpers.explorer_site): sliders are moved, every number shown is compared with
 course_lib evaluated here at the same joint values (1e-9), the drawing must change, the 3D
 view is dragged, and update times are printed. Explorers on the chapter pages are driven too.
 """
 from __future__ import annotations
 
-import atexit
 import re
-import shutil
 from pathlib import Path
 
 import pytest
 
-from test_notes import EXPLORER_CELLS, NOTEBOOKS, REPO, built_site, explorer_site, page_of
+from site_helpers import EXPLORER_CELLS, NOTEBOOKS, REPO, WIDGET_VIEW, browser_missing, explorer_site, page_of
 
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = ["--no-sandbox", "--headless", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--no-first-run"]
 ARTIFACTS = REPO / "test-artifacts" / "notes"
-WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
-
-try:
-    from playwright.sync_api import sync_playwright
-except ImportError:  # pragma: no cover - CI installs it
-    sync_playwright = None
-
-
-def browser_missing() -> str | None:
-    if sync_playwright is None:
-        return "playwright is not installed (pip install playwright)"
-    if not Path(CHROMIUM).exists() and shutil.which("chromium") is None:
-        return f"{CHROMIUM} is not installed (apt-get install chromium)"
-    return None
-
 
 pytestmark = pytest.mark.skipif(browser_missing() is not None, reason=str(browser_missing()))
 
 PAGES = ["index.html", *[page_of(nb) for nb in NOTEBOOKS], "genindex.html"]
-
-
-@pytest.fixture(scope="session")
-def site(tmp_path_factory):
-    return built_site(tmp_path_factory)
-
-
-_SHARED = {}
-
-
-def shared_browser():
-    """One Playwright and one chromium per test process (the sync API allows only one
-    Playwright per thread, and test_lab_live.py needs a browser too)."""
-    if "browser" not in _SHARED:
-        pw = sync_playwright().start()
-        exe = CHROMIUM if Path(CHROMIUM).exists() else shutil.which("chromium")
-        _SHARED["pw"] = pw
-        _SHARED["browser"] = pw.chromium.launch(executable_path=exe, args=CHROMIUM_ARGS)
-        atexit.register(_close_shared)
-    return _SHARED["browser"]
-
-
-def _close_shared():
-    browser, pw = _SHARED.pop("browser", None), _SHARED.pop("pw", None)
-    try:
-        if browser is not None:
-            browser.close()
-    finally:
-        if pw is not None:
-            pw.stop()
-
-
-@pytest.fixture(scope="session")
-def browser():
-    return shared_browser()
 
 
 class Visit:

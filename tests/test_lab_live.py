@@ -24,8 +24,7 @@ import urllib.request
 
 import pytest
 
-from test_browser import browser_missing, shared_browser
-from test_notes import COURSE, NOTEBOOKS, REPO
+from site_helpers import COURSE, NOTEBOOKS, REPO, browser_missing, shared_browser
 
 ARTIFACTS = REPO / "test-artifacts" / "lab"
 
