@@ -580,3 +580,39 @@ def test_scorer_survives_a_slow_or_crashing_checker(tmp_path):
     assert [got[p].get("status") for p in ("x.a", "x.c", "x.e")] == ["pass"] * 3
     assert "longer than 3 s" in got["x.b"]["error"]
     assert "crashed" in got["x.d"]["error"]
+
+
+# ------------------------------------------------------------------ feedback about repairs, no sandbox
+def test_feedback_says_a_check_cell_was_put_back_only_when_it_was(graded):
+    solved = (graded.feedback / "alice" / "ex05-solved.ipynb.md").read_text(encoding="utf-8")
+    blank = (graded.feedback / "bob" / "ex05-blank.ipynb.md").read_text(encoding="utf-8")
+    for text in (solved, blank):          # neither has a hidden check cell: nothing was put back
+        assert "put back" not in text and "put it back" not in text
+    ken = (graded.feedback / "ken" / "ex05-deleted-emptied.ipynb.md").read_text(encoding="utf-8")
+    assert "The check cell of ex05.a was missing from your notebook" in ken
+    assert "ex05.e" not in ken.split("## Check cells put back", 1)[1].split("|", 1)[0]
+    lena = (graded.feedback / "lena" / "ex05-edited-moved.ipynb.md").read_text(encoding="utf-8")
+    assert "The check cells of ex05.a, ex05.b had been changed" in lena
+
+
+def test_grade_refuses_without_a_sandbox_unless_told(tmp_path, monkeypatch, capsys):
+    from course_lib.grading import sandbox
+
+    sub = tmp_path / "ex05-solved.ipynb"
+    nbformat.write(_solution(), str(sub))
+    monkeypatch.setattr(sandbox, "_PROBE", {})
+    monkeypatch.setenv("PATH", str(tmp_path))                  # no bwrap on the PATH
+    out = tmp_path / "gradebook.csv"
+    assert cli.main(["grade", str(sub), "--out", str(out), "-q"]) == 2
+    err = capsys.readouterr().err
+    assert "refusing to grade" in err and "bubblewrap" in err and "--no-sandbox" in err
+    assert "answer key" in err and "outlive" in err                # says what it risks
+    assert not out.exists()
+    monkeypatch.setenv("PATH", "/usr/bin:/bin")
+    assert cli.main(["grade", str(sub), "--out", str(out), "--no-sandbox", "--no-summary",
+                     "--no-feedback", "--timeout", str(TIMEOUT)]) == 0
+    err = capsys.readouterr().err
+    assert "WARNING: --no-sandbox" in err
+    rows = read_gradebook(out)
+    assert sum(r["points"] for r in rows) == 8.0          # the same marks, without isolation
+    monkeypatch.setattr(sandbox, "_PROBE", {})
