@@ -146,7 +146,7 @@ CORPUS["ex02"] = {
         ok("T03 = cl.robots.rrp_spherical().symbolic().fkine()"),
         ok(T03 + "T03 = np.array(_A1*_A2*_A3)"),
         bad(T03 + "T03 = _A1*_A2*_A3\nT03[2, 0] = -T03[2, 0]", "misprint", must_not=("-S θ2", "correct entry is")),
-        bad(T03 + "T03 = _A3*_A2*_A1"),
+        bad(T03 + "T03 = _A3*_A2*_A1", "row 1"),
         bad(T03 + "T03 = (_A1*_A2*_A3)[:3, :]", "Wrong shape"),
     ],
     "ex02.c": [
@@ -174,7 +174,7 @@ CORPUS["ex03"] = {
         ok("J = arm.jacobian(q)[[0, 1, 5], :]"),
         ok("J = arm.jacobian(q)[[0, 1, 5], :].tolist()"),
         ok("J = np.matrix(arm.jacobian(q)[[0, 1, 5], :])"),
-        bad("J = arm.jacobian(q)[:3, :]"),
+        bad("J = arm.jacobian(q)[:3, :]", "row 3 (ω_z)"),
     ],
     "ex03.b": [
         ok(J3Q + SIGNS + "table = np.array([_J @ (s * e) for s in _S])"),
@@ -199,7 +199,7 @@ CORPUS["ex03"] = {
         ok("_Jn = cl.reduce(arm.jacobian(np.deg2rad(d['q_new_deg'])), 'planar')\nbound_new = np.abs(_Jn) @ np.abs(e)"),
         ok("_Jn = cl.reduce(arm.jacobian(np.deg2rad(d['q_new_deg'])), 'planar')\nbound_new = tuple(np.abs(_Jn) @ np.abs(e))"),
         bad(J3Q + "bound_new = np.abs(_J) @ np.abs(e)", "first configuration"),
-        bad("_Jn = cl.reduce(arm.jacobian(np.deg2rad(d['q_new_deg'])), 'planar')\nbound_new = np.abs(_Jn @ e)"),
+        bad("_Jn = cl.reduce(arm.jacobian(np.deg2rad(d['q_new_deg'])), 'planar')\nbound_new = np.abs(_Jn @ e)", "positive"),
     ],
     "ex03.e": [
         ok("_qp = cl.ik_planar_3r(*d['xy'], np.deg2rad(d['phi_deg']), *lengths, elbow='down')\n"
@@ -318,7 +318,7 @@ CORPUS["ex05"] = {
         bad("det_J = -a1*a2*sp.sin(theta2)", "negative"),
         bad(f"_J = {jrr()}\ndet_J = _J[0, 0]*_J[1, 1]", "j11 j22", must_not=("theta1, but",)),
         bad(f"_J = {jrr()}\ndet_J = _J[0, 0]*_J[1, 1] + _J[0, 1]*_J[1, 0]", "minus"),
-        bad("det_J = a1*a2*sp.cos(theta2)", must_not=("does not depend on theta1",)),
+        bad("det_J = a1*a2*sp.cos(theta2)", "For example at", must_not=("does not depend on theta1",)),
         bad("det_J = a1*a2*sp.sin(theta1)", "theta2"),
     ],
     "ex05.c": [
@@ -444,7 +444,7 @@ CORPUS["ex07"] = {
         ok(J22 + "det_J22 = _J22.det()"),
         ok("_t5 = sp.Symbol('theta_5')\ndet_J22 = -sp.sin(_t5)"),
         bad("det_J22 = sp.sin(q[4])", "negative", must_not=("does not depend on theta1",)),
-        bad("det_J22 = -sp.cos(q[4])", must_not=("does not depend on theta1", "depend on theta2")),
+        bad("det_J22 = -sp.cos(q[4])", "For example at", must_not=("does not depend on theta1", "depend on theta2")),
         bad(J22 + "det_J22 = cl.det_factors(_J22)", "first element", must_not=("different lengths",)),
     ],
     "ex07.c": [
@@ -461,7 +461,7 @@ CORPUS["ex07"] = {
         ok(DETJ + "det_J = np.linalg.det(_arm6.jacobian(_qn))"),
         ok(DETJ + "det_J = np.array([[np.linalg.det(_arm6.jacobian(_qn))]])"),
         bad(DETJ + "det_J = float(np.linalg.det(_arm6.jacobian(_qn, point=_arm6.wrist_centre)[:3, :3]))", "J11"),
-        bad(DETJ + "det_J = -float(np.linalg.det(_arm6.jacobian(_qn)))"),
+        bad(DETJ + "det_J = -float(np.linalg.det(_arm6.jacobian(_qn)))", "negative"),
     ],
     "ex07.e": [
         ok("wrist_null = [1, 0, -1]"),
@@ -500,7 +500,7 @@ CORPUS["ex08"] = {
     "ex08.c": [
         ok(Q1 + "step_error = float(np.linalg.norm(tool_position(_q1) - (tool_position(q0) + v*dt)))"),
         ok(Q1 + "step_error = np.linalg.norm(tool_position(_q1) - tool_position(q0) - v*dt)"),
-        bad(Q1 + "step_error = 0.0"),
+        bad(Q1 + "step_error = 0.0", "tolerance"),
         bad(Q1 + "step_error = tool_position(_q1) - (tool_position(q0) + v*dt)", "Wrong shape"),
     ],
     "ex08.d": [
@@ -534,7 +534,7 @@ CORPUS["ex09"] = {
            + "J_flip = _Jv.col_join(sp.Matrix([[1, -1, -1]]))"),
         bad(JF + "J_flip = _Jv.col_join(sp.Matrix([[1, 1, 1]]))", "into the page", must_not=("t2 = t3 = -1",)),
         bad(JF + "J_flip = _Jv.col_join(sp.Matrix([[1, -1, -1]])).T", "transpose"),
-        bad(JF + "J_flip = _Jv.col_join(sp.Matrix([[0, 0, 0]]))"),
+        bad(JF + "J_flip = _Jv.col_join(sp.Matrix([[0, 0, 0]]))", "row 3 (ω_z)"),
     ],
     "ex09.b": [
         ok(JRP + "J_rp = _Jrp"),
@@ -553,7 +553,7 @@ CORPUS["ex09"] = {
         ok("J_pos = np.matrix(rrp.jacobian(q_rrp)[:3, :])"),
         bad("J_pos = rrp.jacobian(q_rrp)[3:, :]", "angular rows"),
         bad("J_pos = rrp.jacobian(q_rrp)[:3, :].T", "transpose"),
-        bad("J_pos = rrp.jacobian(np.array([th1, th2, d3]))[:3, :]"),
+        bad("J_pos = rrp.jacobian(q_rrp + np.array([0.3, 0.0, 0.0]))[:3, :]", "entr"),
     ],
     "ex09.d": [
         ok(JRP + "det_rp = sp.simplify(_Jrp.det())"),

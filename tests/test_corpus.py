@@ -92,7 +92,8 @@ def test_corpus_is_large_and_balanced():
 def _run_kernel_route():
     from jupyter_client.manager import start_new_kernel
 
-    env = dict(os.environ, MPLBACKEND="Agg", PYTHONHASHSEED="0")
+    env = dict(os.environ, MPLBACKEND="Agg", PYTHONHASHSEED="0",
+               PATH=os.pathsep.join([str(Path(sys.executable).parent), os.environ.get("PATH", "")]))
     for k in list(env):
         if k.startswith("ROBOCOURSE_"):
             env.pop(k)
@@ -217,6 +218,10 @@ def test_every_verdict_right_both_ways(routes):
             if "wrong value" in nb["mistakes"] or "wrong value" in gr["mistakes"]:
                 problems.append(f"{where}: 'wrong value' listed as a mistake")
             if not hidden and not e.ok:
+                said = [ln for ln in msg.splitlines() if ln.strip() and not
+                        ln.startswith(("This part expects", "Partial credit", "Note: your answer"))]
+                if not said:
+                    problems.append(f"{where}: the message says nothing about this answer: {msg!r}")
                 for s in e.must:
                     if s not in msg:
                         problems.append(f"{where}: message lacks {s!r}: {msg!r}")
