@@ -485,6 +485,54 @@ def bench_grading(timeout):
             f"{fmt_t(times[1])} vs {fmt_t(times[w])}",
             f"{speedup:.2f}x with {w} workers; load average {load:.1f} on {os.cpu_count()} cores",
             f"~{w}x up to the cores", verdict(speedup >= 0.8 * w, f"{speedup:.1f}x"))
+        bench_grading_class(course, opts, Path(tmp))
+
+
+def bench_grading_class(course, opts, tmp):
+    """A class of 22 mixed ex02/ex05/ex08 submissions (solutions and blank student versions)
+    graded with 2 workers, each kernel in the sandbox; and the same class with --no-sandbox."""
+    import dataclasses
+
+    from course_lib.authoring import render, student_version
+    from course_lib.grading import grade
+    from course_lib.grading.sandbox import sandbox_problem
+
+    import nbformat
+
+    sols = [p for p in sorted((ROOT / "solutions").glob("*.ipynb"))
+            if p.name.startswith(("ex02", "ex05", "ex08"))]
+    if len(sols) != 3:
+        row("grading a class of 22 (ex02/ex05/ex08), 2 workers", "solutions missing: skipped", "",
+            "<= 1.5 s per submission", "skipped")
+        return
+    cls = tmp / "class22"
+    cls.mkdir()
+    for i in range(22):
+        s = sols[i % 3]
+        text = s.read_text(encoding="utf-8") if i % 2 == 0 else \
+            render(student_version(nbformat.read(str(s), as_version=4)))
+        (cls / f"student{i:02d}-{s.name}").write_text(text, encoding="utf-8")
+    for sandboxed in (True, False):
+        if sandboxed and sandbox_problem():
+            row("grading a class of 22 (ex02/ex05/ex08), 2 workers, sandboxed",
+                f"no sandbox here ({sandbox_problem()}): skipped", "", "<= 1.5 s per submission",
+                "skipped")
+            continue
+        o = dataclasses.replace(opts, sandbox=sandboxed)
+        t, c = time.perf_counter(), cpu_all()
+        res = grade([str(cls)], course=course, options=o, workers=2)
+        per = (time.perf_counter() - t) / len(res)
+        cpu = (cpu_all() - c) / len(res)
+        load = os.getloadavg()[0]
+        right = sum(r.points == r.max_points for r in res) == 11 and \
+            sum(r.points == 0 for r in res) == 11
+        what = "sandboxed (bubblewrap)" if sandboxed else "--no-sandbox, for comparison"
+        row(f"grading a class of 22 (ex02/ex05/ex08), 2 workers, {what}",
+            f"{per:.2f} s wall per submission ({cpu:.2f} s CPU each, all processes)",
+            f"11 full marks, 11 zero: {'yes' if right else 'NO'}; load average {load:.1f} on "
+            f"{os.cpu_count()} cores",
+            "<= 1.5 s per submission" if sandboxed else "",
+            verdict(per <= 1.5 and right, f"{per:.2f} s") if sandboxed else f"{per:.2f} s")
 
 
 # ------------------------------------------------------------------------------------ output
