@@ -1,3 +1,4 @@
+# ruff: noqa: E501  (answers are lines of student code, kept whole)
 """A corpus of student answers, correct and wrong, in the forms students write.
 
 ``CORPUS[exercise][part]`` is a list of :class:`A` entries: ``code`` is what a student would type
@@ -75,8 +76,8 @@ CORPUS["ex01"] = {
     ],
     "ex01.b": [
         ok(j3()),
-        ok(f"_t = sp.symbols('t1:4')\n" + j3(t1="_t[0]", t2="_t[1]", t3="_t[2]")),
-        ok(f"_t = sp.symbols('q1:4')\n" + j3(t1="_t[0]", t2="_t[1]", t3="_t[2]")),
+        ok("_t = sp.symbols('t1:4')\n" + j3(t1="_t[0]", t2="_t[1]", t3="_t[2]")),
+        ok("_t = sp.symbols('q1:4')\n" + j3(t1="_t[0]", t2="_t[1]", t3="_t[2]")),
         ok(j3() + "\nJ = sp.Array(J.tolist())"),
         ok(j3() + "\nJ = J.tolist()"),
         ok(j3() + "\nJ = sp.simplify(J)"),

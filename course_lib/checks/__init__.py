@@ -5,20 +5,23 @@ In an exercise notebook, each part ends with a check cell::
     from course_lib.checks import check
     check("ex01.b", lambda: J)
 
-The lambda defers evaluation, so an answer that was never defined gets a message naming it
-(its cell was not run, or stopped with an error) instead of a traceback; the untouched
-placeholder (``None``) reads as "not attempted yet". The check cell scores the answer as the
-grader will read it back from its answer file, so both always agree. Checks compare *by property*: symbolic answers are evaluated at several random
-configurations that vary every joint and every link length (so any equivalent form passes,
-trig identities included, and a J that is wrong only at some q1 fails); numbers are compared
-within a tolerance; sets of angles modulo 2π; tables in any row order. Common mistakes are
-recognised by building the mistaken answer from the correct one (z_i for z_{i-1}, degrees for
-radians, transposed, one entry with the wrong sign, wrong frame, a missing row, a forgotten
-link length, ...), and the feedback says where an answer is wrong.
+The lambda defers evaluation, so an answer that was never defined gets a message naming it (its
+cell was not run, or stopped with an error) instead of a traceback; the untouched placeholder
+(``None``) reads as "not attempted yet". The check cell scores the answer as the grader will
+read it back from its answer file, so both always agree. Checks compare *by property*: symbolic
+answers are evaluated at several random configurations that vary every joint and every link
+length (so any equivalent form passes, trig identities included, and a J that is wrong only at
+some q1 fails); numbers are compared within a tolerance; sets of angles on the
+circle, each in the range the task states; tables in
+any row order. Common mistakes are recognised by building the mistaken answer from the correct
+one (z_i for z_{i-1}, degrees for radians, transposed, one entry with the wrong sign, wrong
+frame, a missing row, a forgotten link length, ...), and the feedback says where an answer is
+wrong.
 
 Answers may be sympy Matrices or expressions, numpy arrays, nested lists or plain numbers;
-sympy symbols are matched by name (with or without assumptions; ``theta_1``, ``θ1`` and
-``q1`` all mean joint 1's variable).
+sympy symbols are matched by name (with or without assumptions; ``theta_1``, ``\\theta_{1}``,
+``θ1``, ``th1``, ``t1`` and ``q1`` all mean joint 1's variable, ``l2`` and ``L2`` the length
+``a2``); a name a part does not know gets a message listing the names to use.
 
 Grading API (used by :mod:`course_lib.grading`):
 

@@ -273,7 +273,7 @@ def score(part_id, answer, earlier=None):
                 lines.append(f"This part expects {part.answer}.")
             message = "\n".join(lines + notes)
         return CheckResult(points=points, status=status, message=message, mistakes=tags, **base)
-    except Exception as exc:  # noqa: BLE001 - a check never shows a traceback
+    except Exception:  # noqa: BLE001 - a check never shows a traceback
         return CheckResult(points=0.0, status="fail", message=(
             "This answer could not be read as what this part asks for.\nThis part expects "
             f"{part.answer or 'a number, list, numpy array or sympy object'}."),
