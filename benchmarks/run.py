@@ -519,16 +519,17 @@ def bench_grading_class(course, opts, tmp):
                 "skipped")
             continue
         o = dataclasses.replace(opts, sandbox=sandboxed)
-        t, c = time.perf_counter(), cpu_all()
+        # wall time only: a sandbox's processes are reaped inside it, so the grader's CPU
+        # accounting would miss the kernels
+        t = time.perf_counter()
         res = grade([str(cls)], course=course, options=o, workers=2)
         per = (time.perf_counter() - t) / len(res)
-        cpu = (cpu_all() - c) / len(res)
         load = os.getloadavg()[0]
         right = sum(r.points == r.max_points for r in res) == 11 and \
             sum(r.points == 0 for r in res) == 11
         what = "sandboxed (bubblewrap)" if sandboxed else "--no-sandbox, for comparison"
         row(f"grading a class of 22 (ex02/ex05/ex08), 2 workers, {what}",
-            f"{per:.2f} s wall per submission ({cpu:.2f} s CPU each, all processes)",
+            f"{per:.2f} s wall per submission",
             f"11 full marks, 11 zero: {'yes' if right else 'NO'}; load average {load:.1f} on "
             f"{os.cpu_count()} cores",
             "<= 1.5 s per submission" if sandboxed else "",
