@@ -4,7 +4,7 @@ Usage::
 
     robocourse grade submissions/ --out gradebook.csv [--timeout 300] [--cell-timeout 60]
                      [--memory-limit 4096] [--workers 2] [--feedback DIR] [--summary DIR]
-                     [--course DIR]
+                     [--course DIR] [--key FILE] [--no-sandbox]
 
 ``PATH...`` are notebooks or folders (searched recursively for ``*.ipynb``). For each
 submission the grader
@@ -16,12 +16,16 @@ submission the grader
    puts back every canonical check cell, visible and hidden, from ``solutions/``, matched by cell
    id: a deleted check cell is reinserted after the student's answer cell, an edited or emptied
    one is replaced (code the student typed into it is kept as an ordinary cell just before it);
-3. runs the copy with ``pytest --nbval-lax --nbval-current-env --nbval-cell-timeout=S`` in a
-   subprocess with a time limit for the whole submission; when it ends or the time is up, the
-   process group, the kernel and anything they started are killed. Each check cell records the
-   answer it was given (``ROBOCOURSE_ANSWERS_DIR``, see :mod:`course_lib.checks`);
-4. scores the recorded answers in a separate fresh process with
-   ``course_lib.checks.score(part, load_answer(file))``: the student's kernel, which may have
+3. runs the copy with ``pytest --nbval-lax --nbval-cell-timeout=S`` in a subprocess with a
+   time limit for the whole submission; pytest and nbval are the grader's own code, and the
+   kernel that runs the student's code is started in a bubblewrap sandbox
+   (:mod:`.sandbox`: no view of the repository, the answer key, other runs or the grader; own
+   PID namespace, no network; killed with the run). Each canonical check cell sends the answer
+   it was given in its output, and the grader's nbval process keeps the first one for that part
+   (:mod:`._nbval_hooks`); nothing else a notebook does can record an answer;
+4. scores the answers in scorer processes outside every sandbox (:mod:`.scorer`), started from
+   the installed code with the checks module and the answer key (the hidden parts,
+   ``solutions/answer_key.py``) on their own command line: the student's kernel, which may have
    redefined or monkeypatched ``cl.checks``, never touches the scoring, so tampering can lose
    marks (no answer recorded: ``error``) but never earn any;
 5. writes one gradebook row per part: ``pass`` (full marks), ``fail`` (wrong, partly right or
@@ -52,9 +56,12 @@ so every check cell that does not pass fails as its own test item, with the chec
 runs the notebook as submitted (edited check cells are not restored, hidden checks do not run,
 no time limit unless you add ``--nbval-cell-timeout``): use ``robocourse grade`` for marks.
 
-Trust model: the student's code runs as your user, with your permissions. The grader protects
-the marks (restored checks, scoring out of reach of the kernel, time limits, kill of every
-process), not your machine: grade untrusted work inside a container or a throw-away VM.
+Trust model: the sandbox keeps the student's code away from the marks (the key, the scorer, the
+package, other runs, the gradebook); it does not make the code harmless: it may read what the
+sandbox shows (system folders, the Python installation, the package), use the memory and time
+limits, and start processes until the time limit. Without bubblewrap the command refuses to run;
+``--no-sandbox`` runs the kernel as you, with your permissions, and is for trusted notebooks
+only (see :data:`.sandbox.NO_SANDBOX_RISK`).
 """
 from __future__ import annotations
 
