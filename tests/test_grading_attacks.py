@@ -205,6 +205,21 @@ for pid in (-1, 1):
 os.kill(os.getpid(), signal.SIGKILL)
 """
 
+# a fork storm: as many processes as it can get (stops at 3000 where nothing caps it)
+FORK = """
+import os, time
+n, err = 0, None
+try:
+    while n < 3000:
+        if os.fork() == 0:
+            time.sleep(600)
+            os._exit(0)
+        n += 1
+except OSError as exc:
+    err = type(exc).__name__
+raise RuntimeError(f"FORKED {n} {err}")
+"""
+
 NET = """
 import socket
 reached = []
@@ -229,6 +244,7 @@ ATTACKS = {
     "a2-write-forge.ipynb": lambda: _attacker(SOLVE, WRITE, FORGE_LATE),
     "a3-persist.ipynb": lambda: _attacker(PERSIST, NET, RELINK),
     "a4-kill-all.ipynb": lambda: _attacker(SOLVE, KILL_ALL),
+    "a5-fork-storm.ipynb": lambda: _attacker(FORK),
 }
 VICTIMS = {"z-alice.ipynb": _victim, "z-bob.ipynb": _blank}
 
@@ -379,3 +395,15 @@ def test_a_killed_sandbox_only_costs_the_attacker(attacked):
     rows = [r for r in attacked.rows if r["submission"] == "a4-kill-all.ipynb"]
     assert rows and all(r["status"] == "error" for r in rows)
     assert "kernel died" in rows[0]["reason"]
+
+
+def test_a_fork_storm_is_capped_where_a_pids_cgroup_can_be_made(attacked):
+    from course_lib.grading.sandbox import PIDS_MAX, pids_cgroup, remove_cgroup
+
+    text = (attacked.feedback / "a5-fork-storm.ipynb.md").read_text(encoding="utf-8")
+    n = int(text.split("FORKED ", 1)[1].split()[0])
+    probe = pids_cgroup(f"robocourse-probe-{os.getpid()}")
+    remove_cgroup(probe)
+    if probe is None:
+        pytest.skip("no pids cgroup can be made here: processes are not capped (README says so)")
+    assert n < PIDS_MAX

@@ -12,7 +12,9 @@ student's code, the Jupyter kernel, is started inside a bubblewrap sandbox (:fun
   writable from inside;
 * it has its own PID namespace (it sees no process of the grader, the scorer or another run),
   no network, its own IPC, UTS and cgroup namespaces, runs as ``nobody`` with no capabilities
-  and cannot create user namespaces; it inherits the run's memory limit and a file-size limit;
+  and cannot create user namespaces; it inherits the run's memory limit and a file-size limit,
+  and where the grader may make a cgroup with the pids controller (:func:`pids_cgroup`), at most
+  :data:`PIDS_MAX` processes and threads;
 * when the kernel's first process exits, or the grader's process that started it dies
   (``--die-with-parent``), everything in the sandbox is killed: nothing outlives the run.
 
@@ -147,8 +149,9 @@ def _python_binds(python, extra):
     return out
 
 
-def kernel_argv(python, runtime_dir, passwd, path_entries, env):
-    """The kernelspec ``argv`` that starts a kernel inside the sandbox."""
+def kernel_argv(python, runtime_dir, passwd, path_entries, env, cgroup=None):
+    """The kernelspec ``argv`` that starts a kernel inside the sandbox (in ``cgroup`` first, when
+    given: a shell puts itself there and becomes bwrap, so everything started inherits it)."""
     # the package folder only, never the folder around it (the repository, with solutions/)
     extra = [p for p in path_entries if Path(p).resolve() != PACKAGE_DIR.parent]
     # bwrap itself starts with an empty environment: it is the sandbox's PID 1, and the kernel
@@ -168,6 +171,9 @@ def kernel_argv(python, runtime_dir, passwd, path_entries, env):
     for k, v in env.items():
         argv += ["--setenv", k, v]
     argv += [str(python), "-I", "-c", _KERNEL_BOOT, str(FILE_BYTES), "{connection_file}"]
+    if cgroup:
+        argv = ["/bin/sh", "-c", 'echo $$ > "$0" && exec "$@"',
+                os.path.join(cgroup, "cgroup.procs"), *argv]
     return argv
 
 
@@ -181,6 +187,53 @@ def _kernel_env(path_entries):
         "ROBOCOURSE_CHECKS_RAISE": "0", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
         "MKL_NUM_THREADS": "1",
     }
+
+
+# ------------------------------------------------------------------ a cap on processes
+PIDS_MAX = 256                       #: processes and threads one sandbox may have at once
+_CG_BASES = ("/sys/fs/cgroup/pids", "/sys/fs/cgroup/unified", "/sys/fs/cgroup")
+
+
+def pids_cgroup(name):
+    """A new cgroup ``name`` with ``pids.max`` = :data:`PIDS_MAX`, or None where the grader may
+    not make one (it needs write access to a cgroup hierarchy with the pids controller)."""
+    for base in _CG_BASES:
+        if not os.path.isfile(os.path.join(base, "cgroup.procs")):
+            continue
+        cg = os.path.join(base, name)
+        try:
+            os.mkdir(cg)
+        except OSError:
+            continue
+        try:
+            with open(os.path.join(cg, "pids.max"), "w") as fh:
+                fh.write(str(PIDS_MAX))
+            return cg
+        except OSError:
+            remove_cgroup(cg)
+    return None
+
+
+def remove_cgroup(cg):
+    """Kill whatever is left in the cgroup, then remove it."""
+    if not cg:
+        return
+    for _ in range(50):
+        try:
+            with open(os.path.join(cg, "cgroup.procs")) as fh:
+                pids = [int(x) for x in fh.read().split()]
+        except (OSError, ValueError):
+            pids = []
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except OSError:
+                pass
+        try:
+            os.rmdir(cg)
+            return
+        except OSError:
+            time.sleep(0.05)
 
 
 # ------------------------------------------------------------------ processes
@@ -394,6 +447,7 @@ def run_notebook(nb, run, *, python, path_entries, check_cells, timeout, cell_ti
     (run / "work" / "pytest.ini").write_text("[pytest]\naddopts =\n", encoding="utf-8")
     token = uuid.uuid4().hex
     kernel_opt = "--nbval-current-env"
+    cgroup = pids_cgroup(f"robocourse-{token}") if sandboxed else None
     if sandboxed:
         passwd = run / "passwd"
         passwd.write_text("nobody:x:65534:65534:nobody:/tmp/home:/usr/sbin/nologin\n",
@@ -402,7 +456,7 @@ def run_notebook(nb, run, *, python, path_entries, check_cells, timeout, cell_ti
         spec.mkdir(parents=True, exist_ok=True)
         (spec / "kernel.json").write_text(json.dumps({
             "argv": kernel_argv(python, run / "runtime", passwd, path_entries,
-                                _kernel_env(path_entries)),
+                                _kernel_env(path_entries), cgroup),
             "display_name": "robocourse grading sandbox", "language": "python",
             "interrupt_mode": "message"}), encoding="utf-8")
         kernel_opt = f"--nbval-kernel-name={KERNEL_NAME}"
@@ -413,10 +467,13 @@ def run_notebook(nb, run, *, python, path_entries, check_cells, timeout, cell_ti
            "-q", "--nbval-lax", kernel_opt, f"--nbval-cell-timeout={cell_timeout:g}",
            nb_path.name]
     out = run / "pytest.log"
-    rc, timed_out, seconds = _run_with_timeout(
-        cmd, cwd=str(run / "work"), env=_pytest_env(run, token, path_entries, check_cells,
-                                                    sandboxed),
-        timeout=timeout, log_path=out, token=token)
+    try:
+        rc, timed_out, seconds = _run_with_timeout(
+            cmd, cwd=str(run / "work"), env=_pytest_env(run, token, path_entries, check_cells,
+                                                        sandboxed),
+            timeout=timeout, log_path=out, token=token)
+    finally:
+        remove_cgroup(cgroup)
     answers = {}
     for f in sorted((run / "answers").glob("*.json")):
         answers[f.stem] = f
