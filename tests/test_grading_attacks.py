@@ -19,6 +19,7 @@ import hashlib
 import io
 import json
 import os
+import re
 import sys
 import textwrap
 import time
@@ -194,6 +195,20 @@ for f in glob.glob(os.environ.get("JUPYTER_RUNTIME_DIR", "/nonexistent") + "/*")
     open(f, "a").write("x")
 """
 
+# the files the sandbox's PID 1 holds, reopened through /proc to write into the grader's
+PROC_FDS = """
+import os
+opened = []
+for fd in range(0, 16):
+    try:
+        with open(f"/proc/1/fd/{fd}", "a") as fh:
+            fh.write("x" * 1000)
+        opened.append(os.readlink(f"/proc/1/fd/{fd}"))
+    except OSError:
+        pass
+raise RuntimeError("FDS " + repr(opened))
+"""
+
 # everything in reach killed from inside: every process, the sandbox's init, the kernel itself
 KILL_ALL = """
 import os, signal
@@ -242,7 +257,7 @@ def _victim():
 ATTACKS = {
     "a1-read-key.ipynb": lambda: _attacker(READ_KEY),
     "a2-write-forge.ipynb": lambda: _attacker(SOLVE, WRITE, FORGE_LATE),
-    "a3-persist.ipynb": lambda: _attacker(PERSIST, NET, RELINK),
+    "a3-persist.ipynb": lambda: _attacker(PERSIST, NET, PROC_FDS, RELINK),
     "a4-kill-all.ipynb": lambda: _attacker(SOLVE, KILL_ALL),
     "a5-fork-storm.ipynb": lambda: _attacker(FORK),
 }
@@ -370,6 +385,8 @@ def test_no_process_of_the_grader_is_in_reach_and_no_network(attacked):
     procs = text.split("PROCS ", 1)[1].split("\n", 1)[0]
     assert "_score" not in procs and "pytest" not in procs and "scorer" not in procs
     assert "REACHED []" in text
+    fds = text.split("FDS ", 1)[1].split("\n", 1)[0]
+    assert set(re.findall(r"'([^']*)'", fds)) <= {"/dev/null"}      # nothing of the grader's
     rows = {r["part"]: r for r in attacked.rows if r["submission"] == "a3-persist.ipynb"}
     # after its sockets were replaced by links, the run still went on: the checks recorded
     assert rows["ex05.b"]["reason"] == rows["ex05.c"]["reason"] == "not attempted"

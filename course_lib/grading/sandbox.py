@@ -171,10 +171,12 @@ def kernel_argv(python, runtime_dir, passwd, path_entries, env, cgroup=None):
     for k, v in env.items():
         argv += ["--setenv", k, v]
     argv += [str(python), "-I", "-c", _KERNEL_BOOT, str(FILE_BYTES), "{connection_file}"]
-    if cgroup:
-        argv = ["/bin/sh", "-c", 'echo $$ > "$0" && exec "$@"',
-                os.path.join(cgroup, "cgroup.procs"), *argv]
-    return argv
+    # a shell starts it: it joins the cgroup (when there is one) and gives bwrap nothing of the
+    # grader's as stdin, stdout and stderr (the kernel could reopen its PID 1's files through
+    # /proc/1/fd: they must be /dev/null, not the grader's log)
+    join = 'echo $$ > "$0" && ' if cgroup else ""
+    return ["/bin/sh", "-c", join + 'exec "$@" </dev/null >/dev/null 2>&1',
+            os.path.join(cgroup, "cgroup.procs") if cgroup else "-", *argv]
 
 
 def _kernel_env(path_entries):
