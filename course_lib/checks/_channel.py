@@ -8,8 +8,11 @@ that sandbox, takes the item only from the output of the canonical check cell of
 while that cell runs, and only the first one; an item sent by any other cell, sent for another
 part, or sent after the check cell finished is ignored.
 
-Outside a grading run nothing is sent and :func:`check` is exactly
-:func:`course_lib.checks._core.check`.
+Outside a grading run nothing is sent and :func:`check` is
+:func:`course_lib.checks._core.check`; for a part it does not know it first loads the answer key
+beside the package, if there is one (in an instructor's repository, so the hidden checks of the
+solution notebooks show their result there; a student's installation and the grader's sandbox
+have no key to find).
 """
 from __future__ import annotations
 
@@ -38,10 +41,23 @@ def emit(part_id, answer):
     return True
 
 
+def _load_key_quietly():
+    """Load the answer key beside this package, if there is one (an instructor's repository;
+    never a student's installation, nor the grader's sandbox, which cannot see it)."""
+    from ._key import load_key
+
+    try:
+        load_key()
+    except Exception:  # noqa: BLE001 - a broken key must not break a student's check
+        pass
+
+
 def check(part_id, answer_or_thunk):
     """Check a part in a notebook: score it and show the feedback (see
     :func:`course_lib.checks._core.check`); in a grading run, also send the answer to the
     grader."""
+    if isinstance(part_id, str) and part_id not in _core.PARTS:
+        _load_key_quietly()             # the instructor's own copy: hidden parts check too
     if os.environ.get("ROBOCOURSE_GRADING") != "1":
         return _core.check(part_id, answer_or_thunk)
     answer = _core._evaluate(answer_or_thunk)

@@ -20,6 +20,7 @@ __all__ = ["load_key", "find_key", "KEY_NAME"]
 KEY_NAME = "answer_key.py"
 _MODULE = "robocourse_answer_key"
 _LOADED: dict = {}
+_COUNT = [0]
 
 
 def find_key(course_root=None):
@@ -33,8 +34,10 @@ def find_key(course_root=None):
 def load_key(path=None):
     """Register the hidden parts defined in the key file ``path`` (default :func:`find_key`).
 
-    Loading the same file again does nothing. Returns the ids of the parts the key registered
-    (empty if there is no key). Raises FileNotFoundError for a path that is not a file.
+    Loading the same file again does nothing; loading another key first removes the parts the
+    previous one registered (one course's key at a time). Returns the ids of the parts the key
+    registered (empty if there is no key). Raises FileNotFoundError for a path that is not a
+    file.
     """
     if path is None:
         path = find_key()
@@ -46,8 +49,13 @@ def load_key(path=None):
     key = os.fspath(path)
     if key in _LOADED:
         return list(_LOADED[key])
+    for other, ids in list(_LOADED.items()):   # one key at a time: another course's key goes
+        for pid in ids:
+            PARTS.pop(pid, None)
+        del _LOADED[other]
     before = set(PARTS)
-    name = f"{_MODULE}_{len(_LOADED)}"
+    _COUNT[0] += 1
+    name = f"{_MODULE}_{_COUNT[0]}"
     spec = importlib.util.spec_from_file_location(name, key)
     mod = importlib.util.module_from_spec(spec)
     sys.modules[name] = mod
