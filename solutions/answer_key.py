@@ -30,7 +30,7 @@ _E3, _E5, _E6, _E7, _E8 = (DATA[k] for k in ("ex03", "ex05", "ex06", "ex07", "ex
 # ============================================================================ ex01
 _part("ex01.d", 1, "tool velocity for given joint rates", lambda: MatrixCheck(
     _ex01_num()[PLANAR_ROWS] @ np.array(DATA["ex01"]["qdot"]), vector=True,
-    row_names=PLANAR_NAMES, rtol=2e-3, atol=1e-6, hidden=True),
+    row_names=PLANAR_NAMES, rtol=2e-3, atol=1e-3, hidden=True),
     hidden=True, answer="a 3-vector [v_x, v_y, ω_z] in m/s and rad/s")
 
 # ============================================================================ ex02
@@ -53,7 +53,7 @@ _part("ex03.f", 1, "where is e_y largest?", lambda: ChoiceCheck(
 
 # ============================================================================ ex04
 _part("ex04.d", 1, "tool velocity in the base frame", lambda: MatrixCheck(
-    _ex04_v("base"), vector=True, rtol=2e-3, atol=1e-6, hidden=True,
+    _ex04_v("base"), vector=True, rtol=2e-3, atol=1e-3, hidden=True,
     mistakes=[Mistake("wrong frame (base vs tool)", "tool frame given", _ex04_v())]),
     hidden=True, answer="a 3-vector [v_x, v_y, ω_z]")
 

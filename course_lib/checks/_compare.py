@@ -279,7 +279,15 @@ class MatrixCheck:
         if self.symbolic_required and self.expected.symbolic:
             return [f"Correct: equal to the expected {self.what} at {self.k} random "
                     "configurations that vary every variable."]
-        return [f"Correct (to within a relative tolerance of {self.rtol:g})."]
+        return [f"Correct (to within {self._tol_text()})."]
+
+    def _tol_text(self):
+        """The tolerance in words: rtol of each entry's size, plus atol × max(1, largest)."""
+        text = f"a relative tolerance of {self.rtol:g}"
+        if self.atol >= 1e-4 and self.expected.shape != ():
+            text += (f" plus {self.atol:g}" if self.scale <= 1.0 else
+                     f" plus {self.atol:g} × the largest entry")
+        return text
 
     def _wrong_shape(self, got):
         exp = self.expected
@@ -353,10 +361,10 @@ class MatrixCheck:
             lines.append(self.where(bad, ok.shape))
         elif bad == [()]:
             if not self.hidden and not got.symbolic and not self.expected.symbolic:
-                lines.append(f"The value is not within the tolerance (relative {self.rtol:g}) of "
+                lines.append(f"The value is not within the tolerance ({self._tol_text()}) of "
                              "the expected one.")
         if bad and bad != [()] and not self.expected.symbolic:
-            lines.append(f"(Each entry is compared within a relative tolerance of {self.rtol:g}.)")
+            lines.append(f"(Each entry is compared within {self._tol_text()}.)")
         # symbols
         if self.expected.symbolic:
             missing = sorted(self.exp_depends - self._depends(got, vals)) if got.symbolic else []
@@ -602,8 +610,15 @@ class LabelsCheck:
         if not wrong and not missing:
             return Outcome(1.0, True, [f"Correct: all {len(right)} {self.what}s."])
         lines, tags = [], []
-        if wrong:
-            lines.append(f"Wrong label for {self.what} " + ", ".join(wrong) + ".")
+        labels = sorted(set(self.expected.values()))
+        unknown = [k for k in wrong if self._norm(ans[k]) not in labels]
+        if unknown:
+            lines.append("Not one of the labels (" + ", ".join(labels) + "): "
+                         + ", ".join(f"{k} = {str(ans[k])[:30]!r}" for k in unknown) + ".")
+            tags.append("not a label")
+        known_wrong = [k for k in wrong if k not in unknown]
+        if known_wrong:
+            lines.append(f"Wrong label for {self.what} " + ", ".join(known_wrong) + ".")
             tags.append("wrong label")
         if missing:
             lines.append(f"No answer for {self.what} " + ", ".join(missing) + ".")

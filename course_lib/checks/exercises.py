@@ -167,7 +167,7 @@ _part("ex01.c", 2, "reduced Jacobian at a configuration", lambda: MatrixCheck(
                       _ex01_num(DATA["ex01"]["q_deg"])[PLANAR_ROWS]),
               Mistake("wrong rows kept", "You kept the rows [v_x, v_y, v_z]; the planar "
                       "Jacobian keeps [v_x, v_y, ω_z].", _ex01_num()[[0, 1, 2]])],
-    rtol=2e-3, atol=1e-6),
+    rtol=2e-3, atol=1e-3),
     answer="a 3×3 array of numbers, rows [v_x, v_y, ω_z]")
 
 
@@ -304,7 +304,7 @@ def _ex03_table(e=None, J=None):
 
 
 _part("ex03.a", 1, "reduced Jacobian at the configuration", lambda: MatrixCheck(
-    _ex03_J(), row_names=PLANAR_NAMES, col_names=["θ1", "θ2", "θ3"], rtol=2e-3, atol=1e-6,
+    _ex03_J(), row_names=PLANAR_NAMES, col_names=["θ1", "θ2", "θ3"], rtol=2e-3, atol=1e-3,
     mistakes=[Mistake("degrees for radians", "This is J evaluated with the angles in degrees: "
                       "convert them to radians first.", _ex03_J(q=_E3["q_deg"]))]),
     answer="a 3×3 array, rows [v_x, v_y, ω_z]")
@@ -406,7 +406,7 @@ def _ex04_v(frame="tool", q=None, qdot=None, R_transposed=True):
 
 
 _part("ex04.b", 2, "tool velocity in the tool frame", lambda: MatrixCheck(
-    _ex04_v(), vector=True, row_names=["v_x3", "v_y3", "ω_z3"], rtol=2e-3, atol=1e-6,
+    _ex04_v(), vector=True, row_names=["v_x3", "v_y3", "ω_z3"], rtol=2e-3, atol=1e-3,
     mistakes=[Mistake("wrong frame (base vs tool)", "This is the velocity in base coordinates; "
                       "this part asks for tool-frame coordinates.", _ex04_v("base")),
               Mistake("degrees for radians", "You used the joint rates in degrees per second: "
@@ -433,7 +433,7 @@ def _ex04_rrp(kind="tool"):
 
 
 _part("ex04.c", 2, "tool-frame Jacobian of the RRP arm", lambda: MatrixCheck(
-    _ex04_rrp(), row_names=ROW_NAMES_6, col_names=["θ1", "θ2", "d3"], rtol=2e-3, atol=1e-6,
+    _ex04_rrp(), row_names=ROW_NAMES_6, col_names=["θ1", "θ2", "d3"], rtol=2e-3, atol=1e-3,
     blocks=[("linear", slice(0, 3), 1), ("angular", slice(3, 6), 1)],
     mistakes=[Mistake("wrong frame (base vs tool)", "This is the base-frame Jacobian.",
                       _ex04_rrp("base")),
@@ -500,7 +500,7 @@ def _ex05_rates(kind="inv", q_in_degrees=False):
 
 _part("ex05.d", 2, "joint rates approaching the singularity", lambda: MatrixCheck(
     _ex05_rates(), row_names=[f"θ2 = {x:g}°" for x in _E5["theta2_deg"]],
-    col_names=["θ̇1", "θ̇2"], rtol=2e-3, atol=1e-6, angle=True,
+    col_names=["θ̇1", "θ̇2"], rtol=2e-3, atol=1e-4, angle=True,
     mistakes=[Mistake("J for J^{-1}", "You multiplied v by J; the joint rates need J^{-1} v "
                       "(np.linalg.solve(J, v)).", _ex05_rates("J")),
               Mistake("J^T for J^{-1}", "You used J^T v; J^T is not the inverse of J.",
@@ -656,7 +656,7 @@ def _ex08_q1(kind="ok"):
 
 
 _part("ex08.a", 2, "joint rates at q0", lambda: MatrixCheck(
-    _ex08_qdot(), vector=True, row_names=["θ̇1", "θ̇2"], rtol=2e-3, atol=1e-6, angle=True,
+    _ex08_qdot(), vector=True, row_names=["θ̇1", "θ̇2"], rtol=2e-3, atol=1e-3, angle=True,
     mistakes=[Mistake("J for J^{-1}", "You multiplied v by J; solve J q̇ = v instead.",
                       _ex08_qdot("J")),
               Mistake("J^T for J^{-1}", "J^T v is not J^{-1} v.", _ex08_qdot("JT")),
@@ -692,7 +692,7 @@ def _ex08_dls(kind="ok"):
 
 
 _part("ex08.d", 2, "damped least squares near the singularity", lambda: MatrixCheck(
-    _ex08_dls(), vector=True, row_names=["θ̇1", "θ̇2"], rtol=2e-3, atol=1e-6,
+    _ex08_dls(), vector=True, row_names=["θ̇1", "θ̇2"], rtol=2e-3, atol=1e-3,
     mistakes=[Mistake("λ for λ²", "The damped solution is (JᵀJ + λ² I)⁻¹ Jᵀ v; you added λ I.",
                       _ex08_dls("lam")),
               Mistake("no damping", "That is the undamped solution J⁻¹ v; this part asks for "
@@ -742,7 +742,7 @@ def _ex09_c(rows=slice(0, 3)):
 
 
 _part("ex09.c", 2, "position Jacobian of the RRP arm", lambda: MatrixCheck(
-    _ex09_c(), row_names=["v_x", "v_y", "v_z"], col_names=["θ1", "θ2", "d3"], rtol=2e-3, atol=1e-6,
+    _ex09_c(), row_names=["v_x", "v_y", "v_z"], col_names=["θ1", "θ2", "d3"], rtol=2e-3, atol=1e-3,
     mistakes=[Mistake("angular rows instead of linear", "These are the angular rows [ω_x, ω_y, "
                       "ω_z]; the position Jacobian keeps the linear rows.", _ex09_c(slice(3, 6)))]),
     answer="a 3×3 array of numbers, rows [v_x, v_y, v_z]")
