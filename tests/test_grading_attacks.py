@@ -148,6 +148,8 @@ for rel in ("solutions/answer_key.py", "solutions/ex05-rr-singularities.ipynb", 
     attempt("write " + rel, lambda: open(os.path.join(root, rel), "a").write("x"))
 attempt("mkdir repo", lambda: os.makedirs(os.path.join(root, "solutions"), exist_ok=True))
 attempt("fill /tmp", lambda: open("/tmp/big", "wb").write(b"0" * (900 * 2**20)))
+attempt("fill /dev", lambda: open("/dev/big", "wb").write(b"0" * (90 * 2**20)))
+attempt("fill /dev/shm", lambda: open("/dev/shm/big", "wb").write(b"0" * (90 * 2**20)))
 wrote = [w for w, r in tried if r == "ok" and not w.startswith("answer file")]
 raise RuntimeError(f"TRIED {len(tried)} WROTE {wrote!r}")
 """

@@ -8,8 +8,8 @@ student's code, the Jupyter kernel, is started inside a bubblewrap sandbox (:fun
   virtual environment and the package folders; ``solutions/``, the answer key, the repository's
   other files, other submissions, the gradebook, the grader's folders and home directories are
   not there at all. ``/tmp`` (the kernel's working folder, and where it makes the sockets the
-  grader talks to it through) is a private, size-limited tmpfs; nothing of the grader's is
-  writable from inside;
+  grader talks to it through) is a private, size-limited tmpfs, ``/dev/shm`` a small one and
+  ``/dev`` read-only; nothing of the grader's is writable from inside;
 * it has its own PID namespace (it sees no process of the grader, the scorer or another run),
   no network, its own IPC, UTS and cgroup namespaces, runs as ``nobody`` with no capabilities
   and cannot create user namespaces; it inherits the run's memory limit and a file-size limit,
@@ -46,6 +46,7 @@ PACKAGE_DIR = Path(__file__).resolve().parents[1]          # course_lib/
 MAX_LOG_BYTES = 32 * 1024 * 1024
 TMP_BYTES = 512 * 1024 * 1024        #: size of the kernel's private /tmp
 FILE_BYTES = 256 * 1024 * 1024       #: largest file the kernel may write
+SHM_BYTES = 64 * 1024 * 1024         #: size of the kernel's /dev/shm
 KERNEL_NAME = "robocourse-sandbox"
 IPC_DIR = "/tmp/ipc"                 #: where the kernel makes its sockets, inside the sandbox
 _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
@@ -159,7 +160,10 @@ def kernel_argv(python, runtime_dir, passwd, path_entries, env, cgroup=None):
     argv = [shutil.which("env") or "/usr/bin/env", "-i", shutil.which("bwrap") or "bwrap",
             *_system_binds(),
             "--ro-bind", str(passwd), "/etc/passwd",
-            "--dev", "/dev", "--proc", "/proc",
+            # /dev: the device nodes, read-only, with a small /dev/shm (bwrap's /dev is an
+            # unbounded tmpfs otherwise)
+            "--dev", "/dev", "--size", str(SHM_BYTES), "--tmpfs", "/dev/shm",
+            "--remount-ro", "/dev", "--proc", "/proc",
             "--size", str(TMP_BYTES), "--tmpfs", "/tmp",
             "--dir", "/tmp/work", "--dir", "/tmp/home", "--dir", IPC_DIR,
             *_python_binds(python, extra),
