@@ -616,3 +616,18 @@ def test_grade_refuses_without_a_sandbox_unless_told(tmp_path, monkeypatch, caps
     rows = read_gradebook(out)
     assert sum(r["points"] for r in rows) == 8.0          # the same marks, without isolation
     monkeypatch.setattr(sandbox, "_PROBE", {})
+
+
+def test_the_sandbox_never_binds_a_folder_with_solutions(tmp_path):
+    from course_lib.grading import sandbox
+
+    (tmp_path / "course" / "solutions").mkdir(parents=True)
+    (tmp_path / "mychecks").mkdir()
+    argv = sandbox.kernel_argv(sys.executable, tmp_path / "rt", tmp_path / "passwd",
+                               [str(ROOT), str(tmp_path / "course"), str(tmp_path / "mychecks")],
+                               {"A": "1"})
+    binds = {argv[i + 1] for i, a in enumerate(argv) if a in ("--ro-bind", "--bind")}
+    assert str(ROOT / "course_lib") in binds and str(tmp_path / "mychecks") in binds
+    assert str(ROOT) not in binds and str(tmp_path / "course") not in binds
+    assert not any(b.startswith(str(ROOT / "solutions")) for b in binds)
+    assert "--bind" not in argv                     # nothing of the grader's is writable inside

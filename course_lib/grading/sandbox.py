@@ -153,8 +153,10 @@ def _python_binds(python, extra):
 def kernel_argv(python, runtime_dir, passwd, path_entries, env, cgroup=None):
     """The kernelspec ``argv`` that starts a kernel inside the sandbox (in ``cgroup`` first, when
     given: a shell puts itself there and becomes bwrap, so everything started inherits it)."""
-    # the package folder only, never the folder around it (the repository, with solutions/)
-    extra = [p for p in path_entries if Path(p).resolve() != PACKAGE_DIR.parent]
+    # the package folder only, never the folder around it (the repository, with solutions/),
+    # nor any other folder on the path that holds a course's solutions/
+    extra = [p for p in path_entries if Path(p).resolve() != PACKAGE_DIR.parent
+             and not (Path(p) / "solutions").exists()]
     # bwrap itself starts with an empty environment: it is the sandbox's PID 1, and the kernel
     # can read /proc/1/environ (the grader's variables, tokens included, must not be there)
     argv = [shutil.which("env") or "/usr/bin/env", "-i", shutil.which("bwrap") or "bwrap",
