@@ -4,8 +4,10 @@
 run once per arm (and per kind of result) on *tracing* scalars: every ``+``, ``*``, unary ``-``,
 ``sin`` and ``cos`` the generic code performs is recorded as one line of Python source, while
 the exact constants (``0``, ``1``, ``cos 90deg`` ...) short-circuit exactly as they do for
-floats and arrays. The recorded straight-line code is compiled and cached on the arm, so later
-calls cost only the arithmetic itself, with none of the Python-level helper calls.
+floats and arrays. The recorded straight-line code is compiled once and kept by the arm's
+:class:`Compiled` (``arm.compiled``), so later calls cost only the arithmetic itself, with none
+of the Python-level helper calls. The arm hands over what the generator needs as a
+:class:`Chain` (``arm.chain``); nothing here reaches into the arm.
 
 Two variants are generated from the same trace:
 
@@ -29,7 +31,7 @@ error messages.
 >>> arm = cl.robots.planar_rr(1.0, 1.0)
 >>> print(source(arm, "jacobian", 2, 0, "single").splitlines()[0])
 def _f(q0, q1):
->>> jacobian(arm, [0.0, 0.5 * np.pi], 2, 0)
+>>> arm.compiled.jacobian([0.0, 0.5 * np.pi], 2, 0)
 array([[-1., -1.],
        [ 1.,  0.],
        [ 0.,  0.],
@@ -40,13 +42,15 @@ array([[-1., -1.],
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
 from . import kinematics as kin
 from ._validate import DEGREES_LIMIT, joint_values
 
-__all__ = ["CHUNK", "jacobian", "transforms", "source", "javascript"]
+__all__ = ["CHUNK", "Chain", "Compiled", "source", "javascript"]
 
 _NUMBERS = (float, int, np.floating, np.integer)
 
@@ -143,13 +147,32 @@ def _trace_backend(rec):
     return kin.Backend("trace", sin, cos)
 
 
-def _trace(arm, kind, point, frame):
+@dataclass(frozen=True)
+class Chain:
+    """What the code generator needs of an arm, handed over by the arm itself
+    (:attr:`course_lib.SerialArm.chain`): its name, joint count and types, whether its lengths
+    are numbers, and ``rows(q)``, the DH rows of :func:`course_lib.kinematics.chain` for joint
+    values ``q`` (numbers, arrays or tracers)."""
+
+    name: str
+    n: int
+    joint_types: str
+    is_numeric: bool
+    rows: Callable[[Sequence], list]
+
+
+def _chain(arm_or_chain) -> Chain:
+    return arm_or_chain if isinstance(arm_or_chain, Chain) else arm_or_chain.chain
+
+
+def _trace(chain, kind, point, frame):
     """Run the generic chain on tracers; returns (recorder, flat list of outputs)."""
+    chain = _chain(chain)
     rec = _Recorder()
-    q = [_Trace(f"q{j}", rec) for j in range(arm.n)]
-    frames = kin.chain(arm._chain_rows(q), _trace_backend(rec), frames=kind != "fkine")
+    q = [_Trace(f"q{j}", rec) for j in range(chain.n)]
+    frames = kin.chain(chain.rows(q), _trace_backend(rec), frames=kind != "fkine")
     if kind == "jacobian":
-        columns = kin.geometric_columns(frames, arm.joint_types, point)
+        columns = kin.geometric_columns(frames, chain.joint_types, point)
         if frame:
             columns = [kin.express_in(frames[frame][0], col) for col in columns]
         outputs = [col[r] for r in range(6) for col in columns]
@@ -183,7 +206,9 @@ def _snap_lines(name):
 
 
 def source(arm, kind, point, frame, mode):
-    """The generated Python source for ``arm`` (kind "jacobian", "transforms" or "fkine")."""
+    """The generated Python source for ``arm`` (an arm or its :class:`Chain`; kind "jacobian",
+    "transforms" or "fkine")."""
+    arm = _chain(arm)
     rec, outputs = _trace(arm, kind, point, frame)
     args = ", ".join(f"q{j}" for j in range(arm.n))
     if mode == "single":
@@ -221,6 +246,7 @@ def javascript(arm, kind="jacobian", point=None, frame=0):
     >>> body.splitlines()[0]
     'const _sin = Math.sin, _cos = Math.cos;'
     """
+    arm = _chain(arm)
     if not arm.is_numeric:
         raise ValueError("javascript: the arm needs numeric lengths (got symbolic ones)")
     if kind not in ("jacobian", "transforms"):
@@ -272,39 +298,6 @@ def _batch_body(rec, outputs):
     return body
 
 
-def _compile(arm, kind, point, frame, mode):
-    """The generated function, cached on the arm (False for an arm with symbolic lengths)."""
-    if not arm.is_numeric:
-        return False
-    src = source(arm, kind, point, frame, mode)
-    if mode == "single":
-        env = {"_sin": math.sin, "_cos": math.cos, "_snap": kin._snap, "_inf": math.inf}
-    else:
-        env = {"_sin": np.sin, "_cos": np.cos}
-    code = compile(src, f"<course_lib._codegen {arm.name} {kind} {mode}>", "exec")
-    exec(code, env)
-    fn = env["_f"]
-    fn.__source__ = src
-    if mode == "batch":
-        _, outputs = _trace(arm, kind, point, frame)
-        fn.constants = [(i, float(o)) for i, o in enumerate(outputs) if not isinstance(o, _Trace)]
-        fn.size = len(outputs)
-    return fn
-
-
-def _function(arm, kind, point, frame, mode):
-    try:
-        cache = arm._codegen_cache
-    except AttributeError:
-        cache = arm._codegen_cache = {}
-    key = (kind, point, frame, mode)
-    try:
-        return cache[key]
-    except KeyError:
-        fn = cache[key] = _compile(arm, kind, point, frame, mode)
-        return fn
-
-
 def _single_values(q, n):
     """q as a list of n Python floats if it plainly is one configuration, else None."""
     t = type(q)
@@ -320,11 +313,63 @@ def _single_values(q, n):
     return None
 
 
-def _run(arm, q, kind, point, frame, shape):
+def _compile(chain, kind, point, frame, mode):
+    """The generated function (False for an arm with symbolic lengths)."""
+    if not chain.is_numeric:
+        return False
+    src = source(chain, kind, point, frame, mode)
+    if mode == "single":
+        env = {"_sin": math.sin, "_cos": math.cos, "_snap": kin._snap, "_inf": math.inf}
+    else:
+        env = {"_sin": np.sin, "_cos": np.cos}
+    code = compile(src, f"<course_lib._codegen {chain.name} {kind} {mode}>", "exec")
+    exec(code, env)
+    fn = env["_f"]
+    fn.__source__ = src
+    if mode == "batch":
+        _, outputs = _trace(chain, kind, point, frame)
+        fn.constants = [(i, float(o)) for i, o in enumerate(outputs) if not isinstance(o, _Trace)]
+        fn.size = len(outputs)
+    return fn
+
+
+class Compiled:
+    """An arm's kinematics as generated code, compiled on first use and kept here (the arm
+    owns one: :attr:`course_lib.SerialArm.compiled`)."""
+
+    def __init__(self, chain: Chain):
+        self.chain = chain
+        self._cache: dict = {}
+
+    def function(self, kind, point, frame, mode):
+        key = (kind, point, frame, mode)
+        try:
+            return self._cache[key]
+        except KeyError:
+            fn = self._cache[key] = _compile(self.chain, kind, point, frame, mode)
+            return fn
+
+    def jacobian(self, q, point, frame):
+        """J (6, n) or (N, 6, n) by the generated code, or None if q needs the generic path."""
+        return _run(self, q, "jacobian", point, frame, (6, self.chain.n))
+
+    def transforms(self, q, last_only=False):
+        """0T_0..0T_n (n+1, 4, 4) (or 0T_n (4, 4) when ``last_only``), batched likewise, or None."""
+        if last_only:
+            return _run(self, q, "fkine", None, None, (4, 4))
+        return _run(self, q, "transforms", None, None, (self.chain.n + 1, 4, 4))
+
+    def javascript(self, kind="jacobian", point=None, frame=0):
+        """See :func:`javascript`."""
+        return javascript(self.chain, kind, point, frame)
+
+
+def _run(compiled, q, kind, point, frame, shape):
     """Shared driver: single fast path, batch fast path, or None (use the generic path)."""
-    vals = _single_values(q, arm.n)
+    chain = compiled.chain
+    vals = _single_values(q, chain.n)
     if vals is not None:
-        fn = _function(arm, kind, point, frame, "single")
+        fn = compiled.function(kind, point, frame, "single")
         if fn is False:
             return None
         res = fn(*vals)
@@ -336,10 +381,10 @@ def _run(arm, q, kind, point, frame, shape):
         return out
     if type(q) is not np.ndarray or q.ndim != 2:
         return None
-    fn = _function(arm, kind, point, frame, "batch")
+    fn = compiled.function(kind, point, frame, "batch")
     if fn is False:
         return None
-    arr, batched = joint_values(q, arm)  # the generic checks, with their messages
+    arr, batched = joint_values(q, chain)  # the generic checks, with their messages
     N = arr.shape[0]
     flat = np.empty((N, fn.size))
     buf = np.empty((fn.size, min(CHUNK, N)))
@@ -352,15 +397,3 @@ def _run(arm, q, kind, point, frame, shape):
         fn(*cols, b)
         flat[start:stop] = b.T
     return flat.reshape((N,) + shape)
-
-
-def jacobian(arm, q, point, frame):
-    """J (6, n) or (N, 6, n) by the generated code, or None if q needs the generic path."""
-    return _run(arm, q, "jacobian", point, frame, (6, arm.n))
-
-
-def transforms(arm, q, last_only=False):
-    """0T_0..0T_n (n+1, 4, 4) (or 0T_n (4, 4) when ``last_only``), batched likewise, or None."""
-    if last_only:
-        return _run(arm, q, "fkine", None, None, (4, 4))
-    return _run(arm, q, "transforms", None, None, (arm.n + 1, 4, 4))

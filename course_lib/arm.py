@@ -275,6 +275,17 @@ class SerialArm:
             ))
         return tuple(out)
 
+    @cached_property
+    def chain(self) -> _codegen.Chain:
+        """What the code generator needs: name, joints, and the DH rows for given joint values."""
+        return _codegen.Chain(name=self.name, n=self.n, joint_types=self.joint_types,
+                              is_numeric=self.is_numeric, rows=self._chain_rows)
+
+    @cached_property
+    def compiled(self) -> _codegen.Compiled:
+        """This arm's kinematics as generated straight-line code (compiled on first use)."""
+        return _codegen.Compiled(self.chain)
+
     def _chain_rows(self, qcols):
         rows = []
         for (theta, d, a, alpha_cs, offset), qj, row in zip(self._numeric_rows, qcols, self.rows):
@@ -301,7 +312,7 @@ class SerialArm:
 
         ``q`` of shape (n,) gives a (4, 4) ndarray; a batch of shape (N, n) gives (N, 4, 4).
         """
-        fast = _codegen.transforms(self, q, last_only=True)
+        fast = self.compiled.transforms(q, last_only=True)
         if fast is not None:
             return fast
         frames, batched, N, _ = self._frames(q, all_frames=False)
@@ -309,7 +320,7 @@ class SerialArm:
 
     def transforms(self, q: ArrayLike) -> np.ndarray:
         """All frames 0T_0 (identity), 0T_1, ..., 0T_n: shape (n+1, 4, 4), or (N, n+1, 4, 4)."""
-        fast = _codegen.transforms(self, q)
+        fast = self.compiled.transforms(q)
         if fast is not None:
             return fast
         frames, batched, N, _ = self._frames(q)
@@ -361,7 +372,7 @@ class SerialArm:
         """
         k = self._point(point)
         f = self._frame(frame)
-        fast = _codegen.jacobian(self, q, k, f)  # the same chain, traced once into straight code
+        fast = self.compiled.jacobian(q, k, f)  # the same chain, traced once into straight code
         if fast is not None:
             return fast
         frames, batched, N, _ = self._frames(q)

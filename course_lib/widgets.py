@@ -99,12 +99,11 @@ def _signed(v, digits=3):
 
 def _kin(arm, **extra):
     """The arm's generated JavaScript: J (base frame, tool point) and all frame origins."""
-    from . import _codegen
 
-    out = {"jacobian": _codegen.javascript(arm, "jacobian"),
-           "transforms": _codegen.javascript(arm, "transforms")}
+    out = {"jacobian": arm.compiled.javascript("jacobian"),
+           "transforms": arm.compiled.javascript("transforms")}
     for name, point in extra.items():
-        out[name] = _codegen.javascript(arm, "jacobian", point=point)
+        out[name] = arm.compiled.javascript("jacobian", point=point)
     return out
 
 
@@ -117,8 +116,9 @@ def _sigma_ratio(J):
 def _reach(arm, prismatic_max=1.0):
     """An upper bound on how far the arm's frame origins get from the base (metres)."""
     total = 0.0
-    for theta, d, a, _, offset in arm._numeric_rows:
-        total += abs(a) + (prismatic_max + abs(offset) if d is None else abs(d))
+    for row in arm.rows:
+        a, d, offset = (abs(float(x or 0.0)) for x in (row.a, row.d, row.offset))
+        total += a + (prismatic_max + offset if row.joint == "P" else d)
     return max(total, 1e-3)
 
 

@@ -95,7 +95,7 @@ def test_every_core_module_is_placed_in_a_layer():
     maths = {m for m in graph if m.count(".") == 1 and m not in CORE_LAYERS}
     tooling = {"course_lib.plotting", "course_lib.widgets", "course_lib.authoring",
                "course_lib.cli", "course_lib.lab", "course_lib.pytest_plugin", "course_lib._render",
-               "course_lib.checks", "course_lib.grading", "course_lib.notes"}
+               "course_lib.checks", "course_lib.grading", "course_lib.notes", "course_lib.release"}
     assert maths - tooling == set(), "place the new module in CORE_LAYERS (or the tooling above it)"
 
 
