@@ -19,7 +19,8 @@ from __future__ import annotations
 import os
 import tempfile
 
-from . import _core
+from ._core import PARTS, _evaluate
+from ._core import check as _core_check
 from ._serial import dump_answer
 
 __all__ = ["MIME", "check", "emit"]
@@ -56,18 +57,18 @@ def check(part_id, answer_or_thunk):
     """Check a part in a notebook: score it and show the feedback (see
     :func:`course_lib.checks._core.check`); in a grading run, also send the answer to the
     grader."""
-    if isinstance(part_id, str) and part_id not in _core.PARTS:
+    if isinstance(part_id, str) and part_id not in PARTS:
         _load_key_quietly()             # the instructor's own copy: hidden parts check too
     if os.environ.get("ROBOCOURSE_GRADING") != "1":
-        return _core.check(part_id, answer_or_thunk)
-    answer = _core._evaluate(answer_or_thunk)
+        return _core_check(part_id, answer_or_thunk)
+    answer = _evaluate(answer_or_thunk)
     try:
         emit(part_id, answer)
     except Exception as exc:  # noqa: BLE001 - the check itself still runs and shows feedback
         print(f"(could not record the answer for grading: {type(exc).__name__})")
-    return _core.check(part_id, lambda: answer)
+    return _core_check(part_id, lambda: answer)
 
 
-check.__doc__ = _core.check.__doc__ + """
+check.__doc__ = _core_check.__doc__ + """
     In a grading run the answer is also sent to the grader (:mod:`course_lib.checks._channel`).
     """
