@@ -631,3 +631,22 @@ def test_the_sandbox_never_binds_a_folder_with_solutions(tmp_path):
     assert str(ROOT) not in binds and str(tmp_path / "course") not in binds
     assert not any(b.startswith(str(ROOT / "solutions")) for b in binds)
     assert "--bind" not in argv                     # nothing of the grader's is writable inside
+
+
+def test_scorer_budget_and_part_name_are_enforced(tmp_path):
+    import sympy as sp
+
+    import course_lib.checks as checks
+    from course_lib.checks import dump_answer
+
+    x = sp.Symbol("x")
+    for huge in ([[0.0] * 1000] * 300, [x + k for k in range(70_000)]):
+        fake = types.SimpleNamespace(load_answer=lambda path, h=huge: h,
+                                     score=lambda part, answer: 1 / 0)
+        r = _score.score_one(fake, "ex05.c", str(tmp_path / "unused"))
+        assert "too large to check" in r["error"]            # never handed to the checker
+    other = dump_answer("ex05.a", [0.0, 3.141592653589793], tmp_path / "other")
+    r = _score.score_one(checks, "ex05.c", str(other))        # right answer, file of another part
+    assert "for part ex05.a, not ex05.c" in r["error"]
+    ok = dump_answer("ex05.c", [0.0, 3.141592653589793], tmp_path / "ok")
+    assert _score.score_one(checks, "ex05.c", str(ok))["status"] == "pass"

@@ -78,6 +78,7 @@ PYTEST_BOOT = (
 # stdout/stderr (not its messages) go nowhere
 _KERNEL_BOOT = (
     "import os, resource, sys\n"
+    "sys.path[0:0] = [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p]\n"
     "resource.setrlimit(resource.RLIMIT_FSIZE, (int(sys.argv[1]), int(sys.argv[1])))\n"
     "fd = os.open('/dev/null', os.O_WRONLY); os.dup2(fd, 1); os.dup2(fd, 2)\n"
     "sys.argv = ['ipykernel_launcher', '-f', sys.argv[2]]\n"
