@@ -672,8 +672,26 @@ def test_sets_from_sympy_solvers():
     sol = sp.solveset(sp.sin(th), th, sp.Interval.Lopen(-sp.pi, sp.pi))
     assert score("ex05.c", sol).status == "pass"
     assert score("ex05.c", sp.solve(sp.sin(th), th)).status == "pass"        # [0, pi]
-    r = score("ex05.c", sp.solveset(sp.sin(th), th, sp.S.Reals))
+    # the whole solution set {2 n pi} U {2 n pi + pi}: its members in the stated range count
+    assert score("ex05.c", sp.solveset(sp.sin(th), th, sp.S.Reals)).status == "pass"
+    assert score("ex05.c", sp.solveset(sp.sin(sp.Symbol("theta2")), sp.Symbol("theta2"))).status == "pass"
+    r = score("ex05.c", sp.solveset(sp.cos(th), th, sp.S.Reals))            # the wrong family
+    assert r.status == "fail" and "missing" in r.message
+    # a set sympy can't list (a condition) is refused with a message, not a crash
+    r = score("ex05.c", sp.ConditionSet(th, sp.Eq(sp.sin(th) + th**3, 0), sp.S.Reals))
     assert r.status == "fail" and "infinite set" in r.message
+
+
+def test_infinite_solution_sets_survive_the_trip_to_the_grader():
+    """What the notebook check scores is what the grader reads back from the answer file."""
+    from course_lib.checks._serial import decode, encode
+
+    th = sp.Symbol("theta2")
+    for ans in (sp.solveset(sp.sin(th), th), sp.solveset(sp.sin(th), th, sp.S.Reals),
+                sp.solveset(sp.cos(th), th, sp.S.Reals)):
+        back = decode(encode(ans))
+        assert (score("ex05.c", back).status, score("ex05.c", back).points) == \
+            (score("ex05.c", ans).status, score("ex05.c", ans).points)
 
 
 def test_any_single_wrong_entry_is_located():

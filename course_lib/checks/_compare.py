@@ -25,6 +25,7 @@ import numpy as np
 import sympy as sp
 
 from ._convert import AnswerProblem, to_value
+from ._serial import PeriodicSet, _set_window
 
 __all__ = ["Outcome", "Mistake", "Sampler", "MatrixCheck", "SetCheck", "LabelsCheck",
            "TableCheck", "NullVectorCheck", "ChoiceCheck", "ROW_NAMES_6"]
@@ -491,6 +492,20 @@ class SetCheck:
         return lo + self.tol < v <= hi + self.tol
 
     def _read(self, answer):
+        if isinstance(answer, sp.Set) and not isinstance(answer, sp.FiniteSet):
+            window = _set_window(answer)
+            if window is not None:
+                answer = PeriodicSet(window.args)
+        if isinstance(answer, PeriodicSet):
+            # an infinite set (solveset): its members in the range the task states
+            vals = [float(v) for v in answer.values]
+            if self.lopen:
+                vals = [v for v in vals if self._in_range(v)]
+            elif self.periodic:
+                vals = sorted({round(self._fold(v), 12) for v in vals})
+            if not vals:
+                raise AnswerProblem(f"your set has no value in {self.range_text}", "wrong type")
+            return vals
         if isinstance(answer, sp.Set):
             if not isinstance(answer, sp.FiniteSet):
                 kind = "the empty set" if answer is sp.S.EmptySet else f"the infinite set {str(answer)[:80]}"

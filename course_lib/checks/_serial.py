@@ -108,6 +108,42 @@ def _float(x):
     return {"t": "float", "v": "nan" if math.isnan(x) else ("inf" if x > 0 else "-inf")}
 
 
+#: an infinite set is read as its members in [-WINDOW, WINDOW]
+WINDOW = 4 * sp.pi
+
+
+class PeriodicSet:
+    """An infinite solution set (sp.solveset over the reals or complexes) as read by a check:
+    its members in [-4 pi, 4 pi] (``values``), sorted. A check of angles keeps those in the
+    range its task states; every other check says that a set is not what it asks for."""
+
+    def __init__(self, values):
+        self.values = tuple(values)
+
+    def __repr__(self):
+        return f"PeriodicSet({list(self.values)})"
+
+    def __eq__(self, other):
+        return isinstance(other, PeriodicSet) and self.values == other.values
+
+    def __hash__(self):
+        return hash(self.values)
+
+
+def _set_window(e):
+    """The members of the infinite sympy set ``e`` in [-WINDOW, WINDOW] as a FiniteSet of real
+    numbers, or None when sympy can't list them (a set that is not a union of lattices)."""
+    try:
+        r = e.intersect(sp.Interval(-WINDOW, WINDOW))
+    except Exception:  # noqa: BLE001 - sympy raises many kinds; then the set is refused
+        return None
+    if not isinstance(r, sp.FiniteSet) or not 0 < len(r.args) <= 200:
+        return None
+    if not all(a.is_real and a.is_number for a in r.args):
+        return None
+    return r
+
+
 class _Refuse(Exception):
     """Raised inside the encoder: the answer holds something that cannot be scored."""
 
@@ -261,6 +297,15 @@ def _encode_sympy(e, d):
         items = [_encode_sympy(a, d + 1) for a in e.args]
         items.sort(key=lambda x: json.dumps(x, sort_keys=True))
         return {"t": "fset", "v": items}
+    if isinstance(e, sp.Set) and e is not sp.S.EmptySet:
+        # an infinite solution set such as solveset's {2 n pi} U {2 n pi + pi}: kept as its
+        # members in a window of two turns each way, so a check of angles can take the ones
+        # in the range its task states (the reported values), as a careful reader would
+        window = _set_window(e)
+        if window is not None:
+            items = [_encode_sympy(a, d + 1) for a in window.args]
+            items.sort(key=lambda x: json.dumps(x, sort_keys=True))
+            return {"t": "pset", "v": items}
     if isinstance(e, sp.Set):
         kind = "an empty set" if e is sp.S.EmptySet else f"the infinite set {str(e)[:80]}"
         raise _Refuse(f"sympy {type(e).__name__}", f"{kind}; give the values in the range the "
@@ -450,6 +495,8 @@ def decode(tree, _depth=0, _budget=None):
     if t == "fset":
         items = [_as_sympy(decode(x, d, budget)) for x in _list(tree)]
         return sp.FiniteSet(*items, evaluate=False)    # no comparisons of hostile items
+    if t == "pset":
+        return PeriodicSet(tuple(_as_sympy(decode(x, d, budget)) for x in _list(tree)))
     if t in ("sym", "num", "const", "op", "ufunc"):
         return _decode_sympy(tree, d, budget)
     if t == "unsupported":

@@ -18,8 +18,8 @@ from types import MappingProxyType
 import numpy as np
 import sympy as sp
 
-from ._compare import (ROW_NAMES_6, ChoiceCheck, LabelsCheck, MatrixCheck, Mistake,
-                       NullVectorCheck, SetCheck, TableCheck)
+from ..tasks import TASK_ROWS
+from ._compare import ROW_NAMES_6, LabelsCheck, MatrixCheck, Mistake, SetCheck, TableCheck
 from ._core import USES as _core_uses
 from ._core import Part, register
 from ._ref import S, chain, numeric, rotz, schilling
@@ -107,7 +107,7 @@ def planar3r_rows(l1=a1, l2=a2, l3=a3):
 RRP_ROWS = [(t1, 0, 0, -pi / 2), (t2, 0, 0, pi / 2), (0, d3, 0, 0)]
 ELBOW_ROWS = [(t1, 0, 0, pi / 2), (t2, 0, a2, 0), (t3, 0, a3, 0)]
 WRIST_ROWS = [(t4, 0, 0, -pi / 2), (t5, 0, 0, pi / 2), (t6, d6, 0, 0)]
-PLANAR_ROWS = [0, 1, 5]
+PLANAR_ROWS = list(TASK_ROWS["planar"])  # [vx, vy, wz]
 PLANAR_NAMES = ["v_x", "v_y", "ω_z"]
 
 
@@ -380,11 +380,11 @@ _part("ex03.e", 2, "read e_x off the repeatability map", lambda: MatrixCheck(
 _E4 = DATA["ex04"]
 
 
-def _J3_tool(R_transposed=True, l=(a1, a2, a3)):
+def _J3_tool(R_transposed=True, lengths=(a1, a2, a3)):
     R = rotz(t1 + t2 + t3)[:2, :2]
     R = R.T if R_transposed else R
     B = sp.diag(R, sp.Matrix([[1]]))
-    return B * J3r_planar(*l)
+    return B * J3r_planar(*lengths)
 
 
 _part("ex04.a", 3, "the tool-frame Jacobian 3J", lambda: MatrixCheck(
