@@ -355,6 +355,25 @@ def test_tick_multipliers_and_damping_limit(nbs):
     assert abs(multipliers(1.05 * lam_min)[0]) < 1 < abs(multipliers(0.95 * lam_min)[0])
 
 
+def test_marginal_damping_fades_slowly_and_smaller_damping_chatters_for_ever(nbs):
+    """lambda = 0.01 m is on the limit: its flipping decays, slowly; 0.008 m holds a limit cycle."""
+    text = stdout(cell_with(nbs["05"], "long_run = cl.resolved_rate("))
+    printed = {}
+    for lam in (0.01, 0.008):
+        line = lines_after(text, f"lambda = {lam:g} m, at t")[0]
+        amp, speed = (np.array(m.split(), dtype=float) for m in re.findall(r"\[([^\]]+)\]", line))
+        printed[lam] = amp
+        traj = cl.resolved_rate(RR, Q0_RR, [1.0, 0.0], dt=0.001, steps=3000, damping=lam, rows="xy")
+        for j, a, sp_ in zip((400, 1000, 3000), amp, speed):
+            assert np.degrees(np.abs(traj.q[j - 9:j + 1, 1]).max()) == pytest.approx(a, abs=6e-4)
+            assert np.abs(traj.qdot[j - 10:j]).max() == pytest.approx(sp_, abs=6e-3)
+        tail = traj.q[-20:, 1]
+        assert np.all(np.sign(tail[1:]) != np.sign(tail[:-1])), "still flipping on every tick at 3 s"
+    assert printed[0.01][0] > 3 * printed[0.01][2] > 0          # fades, but is not gone at 3 s
+    assert printed[0.008][0] == pytest.approx(printed[0.008][2], rel=1e-3)   # sustained ...
+    assert printed[0.008][2] > 1.0                                             # ... and large
+
+
 def test_scheduled_damping_beats_both_constants(nbs):
     text = stdout(cell_with(nbs["05"], "def scheduled_lambda("))
     rows = {ln.split()[0] + ln.split()[3]: ln.split() for ln in text.splitlines()

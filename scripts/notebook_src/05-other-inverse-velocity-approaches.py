@@ -336,9 +336,10 @@ print(f"at the stop theta2 = {np.degrees(stop.q[1]):.3f} deg, det J = {np.linalg
 # %% [markdown]
 # Read the message: at the stop $J$ is **invertible** (both singular values are non-zero). The
 # stop is the library's own rule: $\det J$ changed sign between two ticks. Over one 1 ms step
-# the joint speeds were so large that $\theta_2$ jumped from the elbow-down side of the
-# singularity ($\theta_2 < 0$) to the elbow-up side: the arm would have flipped its elbow
-# between two samples, something no real arm can do and no controller should command. Without
+# the joint speeds were so large that $\theta_2$ jumped across the singularity, from
+# $\theta_2 < 0$ to $\theta_2 > 0$, i.e. from one elbow branch to the other: the arm would have
+# flipped its elbow between two samples, something no real arm can do and no controller should
+# command. Without
 # the rule (`damping=0.0` turns it off) the simulated arm does exactly that, and on the next
 # tick the inverse of a nearly singular $J$ throws it back by even more:
 
@@ -410,10 +411,12 @@ plt.show()
 # **Figure N5.2.** The last 0.12 s of the two damped runs, one dot per tick (dotted line: the
 # desired point reaches full stretch; top panel zoomed to $\pm1^\circ$). With $\lambda = 0.05$ m
 # the arm creeps onto the stretched pose and stays. With
-# $\lambda = 0.01$ m it never settles: $\theta_2$ flips sign on every 1 ms tick and the joint
-# speeds alternate between large positive and negative values, a **limit cycle** of the
-# discrete controller. The motors would buzz; the tool shakes about the stretched pose. The
-# continuous-time equation $\dot q = J^T(JJ^T+\lambda^2I)^{-1}\dot{\mathbf x}_d$ has no such
+# $\lambda = 0.01$ m it does not settle in this window: $\theta_2$ flips sign on every 1 ms tick
+# and the joint speeds alternate between positive and negative values, an oscillation with a
+# period of two ticks made by the discrete controller (N5.2 shows that for this $\lambda$ it
+# fades only very slowly, and that a little less damping makes it permanent). The motors
+# would buzz; the tool shakes about the stretched pose. The continuous-time equation
+# $\dot q = J^T(JJ^T+\lambda^2I)^{-1}\dot{\mathbf x}_d$ has no such
 # behaviour: the chatter is made by the sampling.
 #
 # ## N5.2 Damping in discrete time: choose $\lambda$ with $\Delta t$, schedule it on $\sigma_{\min}$
@@ -427,7 +430,8 @@ plt.show()
 # $x_{j+1} = (1 - k\Delta t)\,x_j$, which settles only while $|1 - k\Delta t| < 1$, i.e.
 # $k\Delta t < 2$. Past that, each tick overshoots by more than it corrects, the sign flips
 # every tick, and only the nonlinearity (once $\sigma$ is comparable to $\lambda$) stops the
-# growth: the limit cycle above. The condition on the damping is
+# growth, at a fixed amplitude: a **limit cycle** with a period of two ticks. The condition on
+# the damping is
 #
 # $$
 # \lambda^2 > \frac{c\,\Delta t}{2}.
@@ -447,7 +451,7 @@ def tick_multipliers(lam, q_star=np.zeros(2), h=1e-7):
     return np.sort(np.linalg.eigvals(F).real)
 
 
-for lam in (0.01, 0.05):
+for lam in (0.008, 0.01, 0.05):
     print(f"lambda = {lam:g} m: multipliers of one tick {tidy(tick_multipliers(lam), 4)}")
 mu = tick_multipliers(0.05)[0]
 c = (1 - mu) * 0.05**2 / dt_rr
@@ -455,9 +459,26 @@ lam_min = np.sqrt(c * dt_rr / 2)
 print(f"c = {c:.4f} m^2/s, so for dt = {dt_rr * 1000:g} ms the damping must exceed lambda_min = {lam_min:.4f} m")
 
 # %% [markdown]
-# $\lambda = 0.01$ m sits right at (just below) the limit for $\Delta t = 1$ ms: one
-# multiplier is $-1$, the marginal case that becomes the sustained chatter. $\lambda_{\min}$
-# grows like $\sqrt{\Delta t}$: halve the control period and smaller damping becomes safe.
+# $\lambda = 0.01$ m is, to the digits printed, exactly $\lambda_{\min}$ for $\Delta t = 1$ ms:
+# its multiplier is $-1$, the marginal case. That is why the flipping of Figure N5.2 neither
+# grows nor dies out quickly. Run for longer, it does fade, but slowly; with a fifth less
+# damping (the first line above, multiplier well below $-1$), it grows until the nonlinearity
+# holds it at a fixed amplitude and never dies: the limit cycle. Both runs over 3 s, the
+# largest $|\theta_2|$ and joint speed over the ten ticks before each time:
+
+# %%
+for lam in (0.01, 0.008):
+    long_run = cl.resolved_rate(rr, q0_rr, v_rr, dt=dt_rr, steps=3000, damping=lam, rows="xy")
+    ends = [int(round(T / dt_rr)) for T in (0.4, 1.0, 3.0)]
+    amp = [np.degrees(np.abs(long_run.q[j - 9:j + 1, 1]).max()) for j in ends]
+    speed = [np.abs(long_run.qdot[j - 10:j]).max() for j in ends]
+    print(f"lambda = {lam:g} m, at t = 0.4, 1, 3 s: |theta2| <= {tidy(amp, 3)} deg, "
+          f"joint speeds up to {tidy(speed, 2)} rad/s")
+
+# %% [markdown]
+# Either way a damping constant at or below $\lambda_{\min}$ is unusable: the marginal one
+# shakes the arm for seconds, the smaller one for ever. $\lambda_{\min}$ grows like
+# $\sqrt{\Delta t}$: halve the control period and smaller damping becomes safe.
 #
 # A constant $\lambda$ large enough to be safe at the singularity lags the target everywhere
 # else. The usual cure is to **schedule** the damping on the smallest singular value: none
