@@ -584,7 +584,7 @@ q_fig37 = np.array([np.radians(35.0), np.radians(70.0), on_axis_theta3(np.radian
 for name, q in [("Figure 3.5 (regular)", q_regular), ("Figure 3.7 (on z0)", q_fig37)]:
     pc = elbow_num.fkine(q)[:3, 3]
     print(f"{name:22s} q = {tidy(np.degrees(q), 2)} deg, wrist centre {tidy(pc, 4)} m, "
-          f"r = {np.hypot(pc[0], pc[1]):.4f} m, class: {cl.classify_singularity(elbow_num, q)}")
+          f"r = {np.hypot(pc[0], pc[1]):.4f} m, class: {cl.classify_singularity(elbow_num, q) or 'not singular'}")
 
 # %%
 fig = plt.figure(figsize=(15, 5.2))
@@ -712,8 +712,9 @@ plt.show()
 # and the arrows $\sigma_1 u_1$, $\sigma_2 u_2$ (equal scale; the first and last pose turned
 # about the base by $\pm50^\circ$ so that they do not overlap, which turns $u_i$ with them and
 # leaves every $\sigma_i$ unchanged). As $\theta_2 \to 0$
-# the short axis, along the arm, shrinks to nothing while the long one, across the arm,
-# stays: $u_{\min}$ is the direction along the arm (the last column above), and
+# the short axis shrinks to nothing while the long one, across the arm, stays, and $u_{\min}$
+# turns onto the direction along the arm (the last column above: the angle between them goes
+# to zero); and
 # $\prod\sigma_i = |\det J|$ at every pose.
 #
 # The same reading finds the lost direction of the elbow manipulator at the Figure 3.7 pose
@@ -887,13 +888,15 @@ U, s, _ = np.linalg.svd(J_n)
 tip = rr.fkine(q_near)[:2, 3]
 circle = np.vstack([np.cos(tt), np.sin(tt)])
 vel = tip[:, None] + 0.3 * U @ np.diag(s) @ circle           # drawn x0.3 s
-force = tip[:, None] + 0.05 * U @ np.diag(1 / s) @ circle    # drawn 0.05 m per N m of torque budget
+force = tip[:, None] + 0.05 * U @ np.diag(1 / s) @ circle    # drawn 0.05 m per N of force
 fig, ax = plt.subplots(figsize=(7.0, 4.2))
 plotting.draw_arm(rr, q_near, ax=ax, color=plotting.OKABE_ITO["black"], linewidth=2.2, joint_size=5)
-ax.plot(*vel, "-", color=plotting.OKABE_ITO["blue"], lw=1.8, label=r"velocity ellipse $\|\dot q\| \leq 1$ (x0.3)")
-ax.plot(*force, "--", color=plotting.OKABE_ITO["vermillion"], lw=1.8, label=r"force ellipse $\|\tau\| \leq 1$ (x0.05)")
+ax.plot(*vel, "-", color=plotting.OKABE_ITO["blue"], lw=1.8,
+        label=r"velocity ellipse $\|\dot q\| \leq 1$ rad/s (drawn x0.3 s)")
+ax.plot(*force, "--", color=plotting.OKABE_ITO["vermillion"], lw=1.8,
+        label=r"force ellipse $\|\tau\| \leq 1$ N m (drawn 0.05 m per N)")
 ax.set_aspect("equal")
-ax.set_xlim(-0.1, 1.6)
+ax.set_xlim(-0.1, 1.7)
 ax.set_ylim(-0.45, 0.45)
 ax.set_xlabel("$x_0$ (m)")
 ax.set_ylabel("$y_0$ (m)")
