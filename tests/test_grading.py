@@ -590,6 +590,7 @@ def test_feedback_says_a_check_cell_was_put_back_only_when_it_was(graded):
         assert "put back" not in text and "put it back" not in text
     ken = (graded.feedback / "ken" / "ex05-deleted-emptied.ipynb.md").read_text(encoding="utf-8")
     assert "The check cell of ex05.a was missing from your notebook" in ken
+    assert "The check cells of ex05.b, ex05.d were empty" in ken
     assert "ex05.e" not in ken.split("## Check cells put back", 1)[1].split("|", 1)[0]
     lena = (graded.feedback / "lena" / "ex05-edited-moved.ipynb.md").read_text(encoding="utf-8")
     assert "The check cells of ex05.a, ex05.b had been changed" in lena

@@ -208,7 +208,8 @@ def restore_checks(nb, solution):
     """The notebook to run: the student's cells with the canonical check cells put back.
 
     Returns ``(notebook, report)``; ``report`` lists what was repaired, e.g.
-    ``{"deleted": [...], "edited": [...], "extra": [...]}`` (cell ids), for the feedback.
+    ``{"deleted": [...], "edited": [...], "emptied": [...], "extra": [...]}`` (cell ids), for
+    the feedback.
 
     * Every cell of the submission that is a check cell (by a canonical id, or by its
       ``robocourse.check`` metadata) is taken out. If the student had written code into it
@@ -229,7 +230,7 @@ def restore_checks(nb, solution):
     canon_by_part = {}
     for c in solution.checks:
         canon_by_part.setdefault(check_part_of(c), []).append(c["id"])
-    report = {"deleted": [], "edited": [], "extra": []}
+    report = {"deleted": [], "edited": [], "emptied": [], "extra": []}
 
     # 1. the student's cells, check cells taken out (edited content kept as a plain cell)
     entries = []   # (kind, cell, origin_id) kind in {"student", "kept", "slot"}
@@ -254,6 +255,8 @@ def restore_checks(nb, solution):
                 kept = nbformat.v4.new_code_cell(cell.get("source", ""))
                 kept["id"] = "student-" + uuid.uuid4().hex[:12]
                 entries.append(("kept", kept, origin))
+            elif cell.get("cell_type") == "code" and not src and origin is not None:
+                report["emptied"].append(origin)
             elif cell.get("cell_type") != "code" and src:
                 kept = copy.deepcopy(cell)
                 kept["id"] = "student-" + uuid.uuid4().hex[:12]

@@ -136,6 +136,11 @@ def _repair_lines(repairs):
         out.append(f"- The check cell{'s' if many else ''} of {_cells_named(deleted)} "
                    f"{'were' if many else 'was'} missing from your notebook; the grader put "
                    f"{'them' if many else 'it'} back after your answer.")
+    emptied = [i for i in repairs.get("emptied", []) if not str(i).startswith("hidden-")]
+    if emptied:
+        many = len(emptied) > 1
+        out.append(f"- The check cell{'s' if many else ''} of {_cells_named(emptied)} "
+                   f"{'were' if many else 'was'} empty; the grader put the original back.")
     if edited:
         many = len(edited) > 1
         out.append(f"- The check cell{'s' if many else ''} of {_cells_named(edited)} had been "
