@@ -77,7 +77,7 @@ def _ex06_e():
 
 
 _part("ex06.e", 1, "all interior-singular θ2 for θ3 = 60°", lambda: SetCheck(
-    _ex06_e(), periodic=2 * math.pi, what="values of θ2"), hidden=True,
+    _ex06_e(), periodic=2 * math.pi, what="values of θ2", variable="theta2"), hidden=True,
     answer="a list of θ2 values in (-π, π], radians, each to within 0.002 rad")
 
 # ============================================================================ ex07

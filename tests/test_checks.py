@@ -818,3 +818,26 @@ def test_knock_on_note_in_the_notebook_and_from_the_grader_files(tmp_path):
     gr = score("ex05.b", load_answer(dump_answer("ex05.b", wrong_det, tmp_path)))
     assert "part (a)" not in gr.message
     assert "part (a)" not in score("ex05.b", wrong_det).message      # no context, no note
+
+
+def test_solutions_that_name_the_variable():
+    """sp.solve(..., dict=True) and a list of sp.Eq name the angle: its values count."""
+    from course_lib.checks._serial import decode, encode
+
+    th1, th2 = sp.symbols("theta1 theta2")
+    cases = {
+        "dicts": (sp.solve(sp.sin(th2), th2, dict=True), "pass"),
+        "dicts, two unknowns": (sp.solve(sp.sin(th2) * sp.cos(th1), [th1, th2], dict=True), "pass"),
+        "equations": ([sp.Eq(th2, 0), sp.Eq(th2, sp.pi)], "pass"),
+        "other spelling": ([{sp.Symbol("th2"): 0}, {sp.Symbol("th2"): sp.pi}], "pass"),
+        "the wrong angle": ([{th1: 0}, {th1: sp.pi}], "fail"),
+        "equations of the wrong angle": ([sp.Eq(th1, 0), sp.Eq(th1, sp.pi)], "fail"),
+    }
+    for name, (ans, want) in cases.items():
+        for a in (ans, decode(encode(ans))):
+            r = score("ex05.c", a)
+            assert r.status == want, (name, r.message)
+    assert "not of theta2" in score("ex05.c", [{th1: 0}]).message
+    # an equation where an expression is asked for is refused with a message that says so
+    r = score("ex05.b", sp.Eq(sp.Symbol("detJ"), th2))
+    assert r.status == "fail" and "sp.Eq" in r.message

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import sympy as sp
 
-from ._convert import AnswerProblem, to_value
+from ._convert import AnswerProblem, canonical_name, to_value
 from ._serial import PeriodicSet, _set_window
 
 __all__ = ["Outcome", "Mistake", "Sampler", "MatrixCheck", "SetCheck", "LabelsCheck",
@@ -465,7 +465,8 @@ class SetCheck:
     """
 
     def __init__(self, expected, periodic=None, angle=True, tol=2e-3, what="values",
-                 lopen=(-math.pi, math.pi), range_text="(-π, π]"):
+                 lopen=(-math.pi, math.pi), range_text="(-π, π]", variable=None):
+        self.variable = variable  # e.g. "theta2": solutions given as {theta2: pi} or Eq(theta2, pi)
         self.periodic = periodic
         self.tol = tol
         self.angle = angle
@@ -515,6 +516,7 @@ class SetCheck:
             answer = list(answer)
         if isinstance(answer, sp.NDimArray):
             answer = list(sp.flatten(answer.tolist())) if answer.rank() else [answer[()]]
+        answer = self._unbind(answer)
         if isinstance(answer, dict):
             raise AnswerProblem("your answer is a dict: give the values as a list", "wrong type")
         if isinstance(answer, (set, frozenset, list, tuple, sp.MatrixBase)):
@@ -532,6 +534,44 @@ class SetCheck:
             if v.entries.size != 1:
                 raise AnswerProblem("give a flat list of numbers", "wrong shape")
             vals.append(float(v.entries.reshape(-1)[0]))
+        return vals
+
+    def _is_variable(self, key):
+        name = getattr(key, "name", key)
+        return self.variable is not None and isinstance(name, str) and \
+            canonical_name(name) == self.variable
+
+    def _unbind(self, answer):
+        """The values of the asked variable when the answer names it: sp.solve(..., dict=True)
+        gives [{theta2: 0}, {theta2: pi}], and an equation list [Eq(theta2, 0), ...] says the
+        same. Solutions that do not involve the variable say nothing about it and are left
+        out; anything else is returned as it is."""
+        if self.variable is None:
+            return answer
+        single = isinstance(answer, (dict, sp.Equality))
+        items = [answer] if single else answer
+        if not isinstance(items, (list, tuple)) or not items or not all(
+                isinstance(x, (dict, sp.Equality)) for x in items):
+            return answer
+        vals = []
+        for x in items:
+            if isinstance(x, dict):
+                keys = [k for k in x if self._is_variable(k)]
+                if len(keys) > 1:
+                    return answer
+                if keys:
+                    vals.append(x[keys[0]])
+            else:
+                if self._is_variable(x.lhs):
+                    vals.append(x.rhs)
+                elif self._is_variable(x.rhs):
+                    vals.append(x.lhs)
+                else:
+                    return answer
+        if not vals:
+            names = sorted({str(getattr(k, "name", k)) for x in items if isinstance(x, dict) for k in x})
+            raise AnswerProblem(f"your solutions give values of {', '.join(names) or 'nothing'}, not "
+                                f"of {self.variable}", "wrong variable")
         return vals
 
     def _dedupe(self, vals):

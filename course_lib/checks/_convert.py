@@ -197,6 +197,9 @@ def to_value(answer, joint_vars=(), known=None):
     """
     if isinstance(answer, Value):
         return answer
+    if isinstance(answer, sp.Equality):
+        raise AnswerProblem("your answer is an equation or inequality (such as sp.Eq): give the "
+                            "expression itself", "wrong type")
     if isinstance(answer, (set, frozenset, dict)):
         raise AnswerProblem(f"a {type(answer).__name__} has no order: give a list, array or "
                             "Matrix", "wrong type")

@@ -314,6 +314,8 @@ def _encode_sympy(e, d):
         return _encode_sympy(e.as_expr(), d)
     if isinstance(e, sp.Subs):
         return _encode_sympy(e.doit(), d)
+    if isinstance(e, sp.Equality):   # theta2 = pi, as sympy's solvers can say it
+        return {"t": "eq", "v": [_encode_sympy(e.lhs, d + 1), _encode_sympy(e.rhs, d + 1)]}
     if isinstance(e, sp.core.relational.Relational):
         raise _Refuse(f"sympy {type(e).__name__}", "an equation or inequality (such as sp.Eq): "
                       "give the expression itself")
@@ -495,6 +497,12 @@ def decode(tree, _depth=0, _budget=None):
     if t == "fset":
         items = [_as_sympy(decode(x, d, budget)) for x in _list(tree)]
         return sp.FiniteSet(*items, evaluate=False)    # no comparisons of hostile items
+    if t == "eq":
+        sides = _list(tree)
+        if len(sides) != 2:
+            _bad("an equation has two sides")
+        lhs, rhs = (_as_sympy(decode(x, d, budget)) for x in sides)
+        return sp.Eq(lhs, rhs, evaluate=False)
     if t == "pset":
         return PeriodicSet(tuple(_as_sympy(decode(x, d, budget)) for x in _list(tree)))
     if t in ("sym", "num", "const", "op", "ufunc"):

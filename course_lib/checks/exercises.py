@@ -482,7 +482,7 @@ _part("ex05.b", 2, "det J", lambda: MatrixCheck(
     answer="a sympy expression in theta1, theta2, a1, a2")
 
 _part("ex05.c", 1, "singular values of θ2", lambda: SetCheck(
-    [0.0, math.pi], periodic=2 * math.pi, what="singular values of θ2"),
+    [0.0, math.pi], periodic=2 * math.pi, what="singular values of θ2", variable="theta2"),
     answer="a list of the values of θ2 in (-π, π], in radians, each to within 0.002 rad")
 
 
@@ -601,7 +601,7 @@ _part("ex07.b", 2, "det J22", lambda: MatrixCheck(
     answer="a sympy expression")
 
 _part("ex07.c", 1, "wrist-singular values of θ5", lambda: SetCheck(
-    [0.0, math.pi], periodic=2 * math.pi, what="singular values of θ5"),
+    [0.0, math.pi], periodic=2 * math.pi, what="singular values of θ5", variable="theta5"),
     answer="a list of θ5 values in (-π, π], radians, each to within 0.002 rad")
 
 
