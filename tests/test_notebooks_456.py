@@ -360,7 +360,7 @@ def test_marginal_damping_fades_slowly_and_smaller_damping_chatters_for_ever(nbs
     text = stdout(cell_with(nbs["05"], "long_run = cl.resolved_rate("))
     printed = {}
     for lam in (0.01, 0.008):
-        line = lines_after(text, f"lambda = {lam:g} m, at t")[0]
+        line = lines_after(text, f"lambda = {lam:g} m: |theta2|")[0]
         amp, speed = (np.array(m.split(), dtype=float) for m in re.findall(r"\[([^\]]+)\]", line))
         printed[lam] = amp
         traj = cl.resolved_rate(RR, Q0_RR, [1.0, 0.0], dt=0.001, steps=3000, damping=lam, rows="xy")

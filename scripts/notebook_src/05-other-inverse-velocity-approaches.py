@@ -467,13 +467,13 @@ print(f"c = {c:.4f} m^2/s, so for dt = {dt_rr * 1000:g} ms the damping must exce
 # largest $|\theta_2|$ and joint speed over the ten ticks before each time:
 
 # %%
+ends = [int(round(T / dt_rr)) for T in (0.4, 1.0, 3.0)]
+print("over the ten ticks before t = 0.4 s, 1 s and 3 s:")
 for lam in (0.01, 0.008):
     long_run = cl.resolved_rate(rr, q0_rr, v_rr, dt=dt_rr, steps=3000, damping=lam, rows="xy")
-    ends = [int(round(T / dt_rr)) for T in (0.4, 1.0, 3.0)]
     amp = [np.degrees(np.abs(long_run.q[j - 9:j + 1, 1]).max()) for j in ends]
     speed = [np.abs(long_run.qdot[j - 10:j]).max() for j in ends]
-    print(f"lambda = {lam:g} m, at t = 0.4, 1, 3 s: |theta2| <= {tidy(amp, 3)} deg, "
-          f"joint speeds up to {tidy(speed, 2)} rad/s")
+    print(f"lambda = {lam:g} m: |theta2| <= {tidy(amp, 3)} deg, joint speeds <= {tidy(speed, 2)} rad/s")
 
 # %% [markdown]
 # Either way a damping constant at or below $\lambda_{\min}$ is unusable: the marginal one
