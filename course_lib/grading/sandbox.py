@@ -146,7 +146,9 @@ def _python_binds(python, extra):
     keep = sorted(r for r in roots if not any(o != r and o in r.parents for o in roots))
     out = []
     for r in keep:
-        if r.exists():
+        # never a folder that holds a course (its solutions/ and answer key) or the repository
+        # around the package: then the kernel cannot start, and the part rows say so
+        if r.exists() and not (r / "solutions").exists() and r != PACKAGE_DIR.parent:
             out += ["--ro-bind", str(r), str(r)]
     return out
 
