@@ -11,11 +11,9 @@ pays the cell limit once and a separate run checks the whole-submission limit.
 from __future__ import annotations
 
 import contextlib
-import copy
 import csv
 import hashlib
 import io
-import json
 import re
 import sys
 import tempfile

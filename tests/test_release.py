@@ -3,7 +3,6 @@ check or compute a hidden part's answer."""
 from __future__ import annotations
 
 import json
-import re
 import subprocess
 import sys
 from pathlib import Path

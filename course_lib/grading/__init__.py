@@ -65,7 +65,6 @@ only (see :data:`.sandbox.NO_SANDBOX_RISK`).
 """
 from __future__ import annotations
 
-import os
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
