@@ -234,6 +234,13 @@ def test_wrist_decoupling_outputs(nbs):
     tex = latex_outputs(cell_with(nb, "blocks = cl.wrist_decoupling(s6)"))
     assert any(cl.tex(blocks["det_J22"]) in t for t in tex)
     assert sp.simplify(blocks["det_J22"] + sp.sin(sp.Symbol("theta5"))) == 0
+    # moved out of the notes: the angular blocks are the joint axes, J21 = [z0 z1 z2], J22 = [z3 z4 z5]
+    s6 = cl.robots.elbow_spherical_wrist().symbolic()
+    T = s6.transforms()
+    z = [T[i][:3, 2] for i in range(6)]
+    assert sp.simplify(blocks["J21"] - sp.Matrix.hstack(*z[:3])) == sp.zeros(3, 3)
+    assert sp.simplify(blocks["J22"] - sp.Matrix.hstack(*z[3:])) == sp.zeros(3, 3)
+    assert "J12 is the zero matrix: True" in stdout(cell_with(nb, "blocks = cl.wrist_decoupling(s6)"))
     table = stdout(cell_with(nb, "def refer_to(arm, q, k):"))
     rows = [ln.split() for ln in table.splitlines()[1:]]
     assert len(rows) == 5
@@ -476,11 +483,35 @@ def test_rrp_and_scara_determinants(nbs):
     assert any(cl.tex(det_sc) in t for t in tex)
 
 
-def test_reductions_checked_against_finite_differences(nbs):
-    text = stdout(cell_with(nbs["06"], "scara_num = cl.robots.scara("))
-    lines = lines_after(text, "")
-    assert len([ln for ln in lines if ln.strip()]) == 6
-    assert all(ln.endswith("matches finite differences: True") for ln in lines if ln.strip())
+def _task_coordinates(arm, q, rows):
+    T = arm.fkine(q)
+    return np.array([T[0, 3], T[1, 3], T[2, 3], np.arctan2(T[1, 0], T[0, 0])])[list(rows)]
+
+
+@pytest.mark.parametrize("name", ["planar RR", "planar 3R", "flipped 3R", "elbow", "RRP", "SCARA"])
+def test_reductions_used_in_06_match_finite_differences(name):
+    """Moved out of notebook 06: every reduction it uses against central differences of the FK."""
+    flipped = cl.SerialArm.from_dh([
+        {"joint": "R", "d": 0.0, "a": 0.5, "alpha": cl.pi},
+        {"joint": "R", "d": 0.0, "a": 0.4, "alpha": cl.pi},
+        {"joint": "R", "d": 0.0, "a": 0.2, "alpha": 0.0},
+    ])
+    arm, rows, fd_rows = {
+        "planar RR": (cl.robots.planar_rr(0.5, 0.5), "xy", (0, 1)),
+        "planar 3R": (cl.robots.planar_3r(0.5, 0.5, 0.1), "planar", (0, 1, 3)),
+        "flipped 3R": (flipped, "planar", (0, 1, 3)),
+        "elbow": (cl.robots.elbow(0.4, 0.3), "position", (0, 1, 2)),
+        "RRP": (cl.robots.rrp_spherical(), "position", (0, 1, 2)),
+        "SCARA": (cl.robots.scara(0.4, 0.3, d1=0.3, d4=0.05), ["vx", "vy", "vz", "wz"], (0, 1, 2, 3)),
+    }[name]
+    rng = np.random.default_rng(6)
+    h = 1e-6
+    for _ in range(3):
+        q = rng.uniform(-np.pi, np.pi, size=arm.n)
+        q[[i for i, jt in enumerate(arm.joint_types) if jt == "P"]] = rng.uniform(0.1, 0.5)
+        fd = np.column_stack([(_task_coordinates(arm, q + h * e, fd_rows)
+                               - _task_coordinates(arm, q - h * e, fd_rows)) / (2 * h) for e in np.eye(arm.n)])
+        np.testing.assert_allclose(cl.reduce(arm.jacobian(q), rows), fd, atol=1e-6)
 
 
 # --------------------------------------------------------------------------------------------

@@ -287,25 +287,7 @@ print("t_i from the z axes:", [int(s_sc.z(i)[2]) * (1 if jt == "R" else 0)
 # $\alpha_2 = 180^\circ$ makes $z_2$ and $z_3$ point down, so the roll joint's axis points
 # *into* the page when the arm is viewed from above ($t_4 = -1$), and the slide has
 # $t_3 = 0$.
-#
-# A last numeric check of all the reductions used in this notebook, at random
-# configurations, against finite differences of the forward kinematics:
 
-# %%
-scara_num = cl.robots.scara(0.4, 0.3, d1=0.3, d4=0.05)
-cases = [("planar RR", cl.robots.planar_rr(0.5, 0.5), "xy", (0, 1)),
-         ("planar 3R", cl.robots.planar_3r(0.5, 0.5, 0.1), "planar", (0, 1, 3)),
-         ("flipped 3R", flipped_num, "planar", (0, 1, 3)),
-         ("elbow", elbow, "position", (0, 1, 2)),
-         ("RRP", rrp, "position", (0, 1, 2)),
-         ("SCARA", scara_num, ["vx", "vy", "vz", "wz"], (0, 1, 2, 3))]
-for name, arm, rows, fd_rows in cases:
-    ok = True
-    for _ in range(3):
-        q = rng.uniform(-np.pi, np.pi, size=arm.n)
-        q[[i for i, jt in enumerate(arm.joint_types) if jt == "P"]] = rng.uniform(0.1, 0.5)
-        ok &= np.allclose(cl.reduce(arm.jacobian(q), rows), numeric_jacobian(arm, q, fd_rows), atol=1e-6)
-    print(f"{name:11s} reduce(J, {rows!s:24s}) matches finite differences: {ok}")
 
 # %% [markdown]
 # ## Summary
