@@ -161,8 +161,8 @@ display(cl.show(expanded, lhs=r"j_{11}j_{22} - j_{12}j_{21}"))
 #
 # With non-zero link lengths the arm is singular exactly when $S_2 = 0$:
 # $\theta_2 = 0$ (stretched out) or $\theta_2 = \pm 180^\circ$ (folded back), whatever
-# $\theta_1$ is. Away from those, the inverse of a $2\times 2$ matrix is the swapped and
-# negated matrix divided by the determinant:
+# $\theta_1$ is. Away from those, the inverse of a $2\times 2$ matrix is the adjugate (diagonal
+# entries swapped, off-diagonal entries negated) divided by the determinant:
 
 # %%
 adj_rr = J_rr.adjugate()                  # [[j22, -j12], [-j21, j11]]
@@ -858,7 +858,8 @@ print("produced  tool velocity (along, across the arm):", tidy([v_got @ u_along,
 # ## N4.3 Statics: what a singular arm can hold for free
 #
 # The Jacobian also maps forces, the other way round. For the tool to push on its
-# surroundings with a force $F$ (the arm at rest), the joints must supply torques $\tau$. The
+# surroundings with a force $F$ (the arm at rest, gravity and friction aside), the joints must
+# supply torques $\tau$. The
 # work done in any small joint motion must agree, $\tau^T\delta q = F^T\delta x = F^T J\,\delta q$
 # for every $\delta q$, so the torques are
 #
