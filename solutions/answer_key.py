@@ -37,7 +37,11 @@ _part("ex01.d", 1, "tool velocity for given joint rates", lambda: MatrixCheck(
 _part("ex02.d", 2, "determinant of the linear block", lambda: MatrixCheck(
     _J_rrp()[:3, :].det(), RRP_RANGES, joint_vars=("theta1", "theta2", "d3"), hidden=True,
     what="determinant"),
-    hidden=True, answer="a sympy expression in theta1, theta2, d3")
+    hidden=True, answer="a sympy expression in theta1, theta2, d3",
+    forbidden=("det_factors", "wrist_decoupling", "jacobian", "geometric_columns", "reduce",
+               "rrp_spherical", "stanford"),
+    policy="expand the determinant of your own linear block: course_lib's det_factors, "
+           "jacobian and ready-made arms are not allowed here.")
 
 
 # ============================================================================ ex03
@@ -66,7 +70,9 @@ def _ex05_manip():
 
 
 _part("ex05.e", 1, "manipulability", lambda: MatrixCheck(
-    _ex05_manip(), rtol=2e-3, atol=1e-9, hidden=True), hidden=True, answer="one number (m²)")
+    _ex05_manip(), rtol=2e-3, atol=1e-9, hidden=True), hidden=True, answer="one number (m²)",
+    forbidden=("manipulability",),
+    policy="compute sqrt(det(J Jᵀ)) yourself: course_lib's manipulability is not allowed here.")
 
 
 # ============================================================================ ex06
@@ -78,7 +84,10 @@ def _ex06_e():
 
 _part("ex06.e", 1, "all interior-singular θ2 for θ3 = 60°", lambda: SetCheck(
     _ex06_e(), periodic=2 * math.pi, what="values of θ2", variable="theta2"), hidden=True,
-    answer="a list of θ2 values in (-π, π], radians, each to within 0.002 rad")
+    answer="a list of θ2 values in (-π, π], radians, each to within 0.002 rad",
+    forbidden=("det_factors", "wrist_decoupling", "classify_singularity", "joint_values"),
+    policy="solve a2 C2 + a3 C23 = 0 yourself: course_lib's det_factors and joint_values are "
+           "not allowed here.")
 
 # ============================================================================ ex07
 _part("ex07.e", 1, "a wrist motion that does nothing", lambda: NullVectorCheck(
@@ -100,9 +109,15 @@ _part("ex08.e", 1, "joint angles after two steps", lambda: MatrixCheck(
     _ex08_two(), vector=True, rtol=1e-6, atol=1e-8, hidden=True,
     mistakes=[Mistake("Jacobian not updated", "J must be re-evaluated at each step.",
                       _ex08_two(False))]),
-    hidden=True, answer="a 2-vector [θ1, θ2] in radians")
+    hidden=True, answer="a 2-vector [θ1, θ2] in radians",
+    forbidden=("joint_velocities", "resolved_rate", "ikine", "integrate_then_ik"),
+    policy="take the two steps yourself: course_lib's joint_velocities and resolved_rate are "
+           "not allowed here.")
 
 # ============================================================================ ex09
 _part("ex09.d", 1, "det of the RP Jacobian", lambda: MatrixCheck(
     _J_rp().det(), RP_RANGES, joint_vars=("theta1", "d2"), hidden=True,
-    what="determinant"), hidden=True, answer="a sympy expression in theta1, d2")
+    what="determinant"), hidden=True, answer="a sympy expression in theta1, d2",
+    forbidden=("det_factors", "wrist_decoupling"),
+    policy="expand the determinant of your J from part (b): course_lib's det_factors is not "
+           "allowed here.")

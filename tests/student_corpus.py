@@ -65,7 +65,8 @@ CORPUS["ex01"] = {
         ok(f"p = sp.Array(list({p3()}))"),
         ok(f"p = np.array(list({p3()}), dtype=object)"),
         ok(f"p = {p3()}.T"),
-        ok("p = cl.robots.planar_3r().symbolic().fkine()[:3, 3]"),
+        ok("_A = lambda th, aa: sp.Matrix([[sp.cos(th), -sp.sin(th), 0, aa*sp.cos(th)], [sp.sin(th), sp.cos(th), 0, aa*sp.sin(th)], [0, 0, 1, 0], [0, 0, 0, 1]])\n"
+           "p = (_A(theta1, a1)*_A(theta2, a2)*_A(theta3, a3))[:3, 3]"),
         ok(f"p = sp.simplify(sp.expand_trig({p3()}))"),
         bad(f"p = {p3(a3='0')}", "a3", must_not=("a3*cos",)),
         bad("p = sp.Matrix([a1*sp.cos(theta1) + a2*sp.cos(theta2) + a3*sp.cos(theta3), "
@@ -81,7 +82,9 @@ CORPUS["ex01"] = {
         ok(j3() + "\nJ = sp.Array(J.tolist())"),
         ok(j3() + "\nJ = J.tolist()"),
         ok(j3() + "\nJ = sp.simplify(J)"),
-        ok("J = cl.robots.planar_3r().symbolic().jacobian()"),
+        ok("_A = lambda th, aa: sp.Matrix([[sp.cos(th), -sp.sin(th), 0, aa*sp.cos(th)], [sp.sin(th), sp.cos(th), 0, aa*sp.sin(th)], [0, 0, 1, 0], [0, 0, 0, 1]])\n"
+           "_T = [_A(theta1, a1), _A(theta1, a1)*_A(theta2, a2), _A(theta1, a1)*_A(theta2, a2)*_A(theta3, a3)]\n"
+           "J = _T[2][:3, 3].jacobian([theta1, theta2, theta3]).col_join(sp.Matrix.hstack(*[sp.Matrix([0, 0, 1])]*3))"),
         bad(j3() + "\nJ = J.T", "transpose"),
         bad(j3() + "\nJ = J[[0, 1, 5], :]", "Wrong shape"),
         bad(j3() + "\nJ = J[[3, 4, 5, 0, 1, 2], :]", "[ω; v]"),
@@ -145,7 +148,7 @@ CORPUS["ex02"] = {
         ok(T03 + "T03 = _A1*_A2*_A3"),
         ok(T03 + "T03 = sp.simplify(_A1*_A2*_A3)"),
         ok(T03 + "T03 = (_A1*_A2*_A3).tolist()"),
-        ok("T03 = cl.robots.rrp_spherical().symbolic().fkine()"),
+        ok(T03 + "T03 = sp.expand(_A1*_A2*_A3)"),
         ok(T03 + "T03 = np.array(_A1*_A2*_A3)"),
         bad(T03 + "T03 = _A1*_A2*_A3\nT03[2, 0] = -T03[2, 0]", "misprint", must_not=("-S θ2", "correct entry is")),
         bad(T03 + "T03 = _A3*_A2*_A1", "row 1"),
@@ -154,7 +157,8 @@ CORPUS["ex02"] = {
     "ex02.c": [
         ok(JRRP),
         ok(JRRP + "J = sp.simplify(J)"),
-        ok("J = cl.robots.rrp_spherical().symbolic().jacobian()"),
+        ok(T03 + "_pp = (_A1*_A2*_A3)[:3, 3]\n"
+           "J = sp.Matrix.hstack(*[sp.diff(_pp, _v).col_join(_z) for _v, _z in [(theta1, sp.Matrix([0, 0, 1])), (theta2, _A1[:3, 2]), (d3, sp.zeros(3, 1))]])"),
         ok(JRRP + "J = np.array(J)"),
         bad(JRRP + "J[3:, 0] = _T1[:3, 2]\nJ[3:, 1] = _T2[:3, 2]", "z_i"),
         bad(JRRP + "J[3:, 2] = _T2[:3, 2]", "prismatic"),
@@ -183,7 +187,7 @@ CORPUS["ex03"] = {
         ok(J3Q + SIGNS + "table = (_J @ (_S * e).T).T"),
         ok(J3Q + SIGNS + "table = [list(_J @ (s * e)) for s in _S[::-1]]"),
         ok(J3Q + SIGNS + "table = (_J @ (_S * e).T)"),
-        ok(J3Q + "table = cl.repeatability(_J, e).table"),
+        ok(J3Q + "table = [_J @ np.array([s1, s2, s3]) * 1 for s1 in (e[0], -e[0]) for s2 in (e[1], -e[1]) for s3 in (e[2], -e[2])]"),
         bad(J3Q + SIGNS + "table = np.array([_J @ (s * np.array(d['e_deg'])) for s in _S])", "degrees"),
         bad(J3Q + SIGNS + "_t = np.array([_J @ (s * e) for s in _S])\n_t[4] = _t[1]\ntable = _t", "row 5 repeats row 2"),
         bad(J3Q + SIGNS + "table = np.array([_J @ (s * e) for s in _S])[:6]", "missing"),
@@ -192,7 +196,7 @@ CORPUS["ex03"] = {
     "ex03.c": [
         ok(J3Q + "bound = np.abs(_J) @ np.abs(e)"),
         ok(J3Q + SIGNS + "bound = np.abs(np.array([_J @ (s * e) for s in _S])).max(axis=0)"),
-        ok(J3Q + "bound = cl.repeatability(_J, e).bound.tolist()"),
+        ok(J3Q + SIGNS + "bound = np.max(np.abs((_S * e) @ _J.T), axis=0).tolist()"),
         ok(J3Q + "bound = np.abs(_J) @ np.abs(e)\nbound = bound.reshape(3, 1)"),
         bad(J3Q + "bound = np.abs(_J @ e)", "all-positive"),
         bad(J3Q + "bound = np.abs(_J) @ np.array(d['e_deg'])", "degrees"),
@@ -236,7 +240,7 @@ CORPUS["ex04"] = {
         ok(JB4 + "J_tool = sp.simplify(sp.diag(_R.T, 1) * _Jb)"),
         ok(JB4 + "J_tool = (sp.diag(_R.T, 1) * _Jb).tolist()"),
         ok("_a = cl.robots.planar_3r().symbolic()\n"
-           "J_tool = cl.reduce(_a.jacobian(frame='tool'), 'planar')"),
+           "_R = _a.fkine()[:2, :2]\nJ_tool = sp.diag(_R.T, 1) * cl.reduce(_a.jacobian(), 'planar')"),
         ok("_t = sp.symbols('th1:4')\n" + JB4.replace("t1", "_t[0]").replace("t2", "_t[1]").replace("t3", "_t[2]")
            + "J_tool = sp.diag(_R.T, 1) * _Jb"),
         ok(JB4 + "J_tool = sp.Array((sp.diag(_R.T, 1) * _Jb).tolist())"),
@@ -257,7 +261,7 @@ CORPUS["ex04"] = {
     ],
     "ex04.c": [
         ok(RRP4 + "J3_rrp = np.block([[_R3.T, _Z], [_Z, _R3.T]]) @ _J0"),
-        ok(RRP4 + "J3_rrp = _r.jacobian(_qr, frame='tool')"),
+        ok(RRP4 + "J3_rrp = np.kron(np.eye(2), _R3.T) @ _J0"),
         ok(RRP4 + "J3_rrp = np.vstack([_R3.T @ _J0[:3], _R3.T @ _J0[3:]]).tolist()"),
         ok(RRP4 + "J3_rrp = np.matrix(np.block([[_R3.T, _Z], [_Z, _R3.T]]) @ _J0)"),
         bad(RRP4 + "J3_rrp = _J0", "base-frame"),
@@ -310,7 +314,7 @@ CORPUS["ex05"] = {
         ok(f"det_J = {jrr()}.det()"),
         ok(f"det_J = sp.expand({jrr()}.det())"),
         ok(f"det_J = sp.Poly(sp.expand({jrr()}.det()), a1)"),
-        ok(f"det_J = cl.det_factors({jrr()})[0]"),
+        ok(f"_M = {jrr()}\ndet_J = sp.trigsimp(_M[0, 0]*_M[1, 1] - _M[0, 1]*_M[1, 0])"),
         ok("_t = sp.symbols('t1 t2')\ndet_J = a1*a2*sp.sin(_t[1])"),
         ok("det_J = sp.Matrix([[a1*a2*sp.sin(theta2)]])"),
         bad(f"det_J = cl.det_factors({jrr()})", "cl.det_factors", "first element",
@@ -370,7 +374,8 @@ CORPUS["ex06"] = {
     "ex06.a": [
         ok(PC + "p_c = _pc"),
         ok(PC + "p_c = list(_pc)"),
-        ok("p_c = cl.robots.elbow().symbolic().fkine()[:3, 3]"),
+        ok("_A = lambda th, aa, al: sp.Matrix([[sp.cos(th), -sp.sin(th)*sp.cos(al), sp.sin(th)*sp.sin(al), aa*sp.cos(th)], [sp.sin(th), sp.cos(th)*sp.cos(al), -sp.cos(th)*sp.sin(al), aa*sp.sin(th)], [0, sp.sin(al), sp.cos(al), 0], [0, 0, 0, 1]])\n"
+           "p_c = (_A(theta1, 0, sp.pi/2)*_A(theta2, a2, 0)*_A(theta3, a3, 0))[:3, 3]"),
         ok("_l = sp.symbols('l2 l3')\n" + PC.replace("a2*", "_l[0]*").replace("a3*", "_l[1]*") + "p_c = _pc"),
         bad(PC + "p_c = _pc.subs(a3, 0)", "a3"),
         bad(PC + "p_c = _pc[:2, :]", "Wrong shape"),
@@ -378,7 +383,7 @@ CORPUS["ex06"] = {
     "ex06.b": [
         ok(J11 + "J11 = _J11"),
         ok(J11 + "J11 = sp.simplify(_J11)"),
-        ok("J11 = cl.robots.elbow().symbolic().jacobian()[:3, :]"),
+        ok(PC + "J11 = sp.Matrix.hstack(*[sp.diff(_pc, _v) for _v in (theta1, theta2, theta3)])"),
         ok(J11 + "J11 = sp.Array(_J11.tolist())"),
         bad(J11 + "J11 = _J11.T", "transpose"),
         bad(J11 + "J11 = _J11.subs(a2, 0)", "a2"),
@@ -388,7 +393,7 @@ CORPUS["ex06"] = {
         ok(J11 + "det_J11 = sp.factor(sp.simplify(_J11.det()))"),
         ok(J11 + "det_J11 = _J11.det()"),
         ok("det_J11 = -a2*a3*sp.sin(theta3)*(a2*sp.cos(theta2) + a3*sp.cos(theta2 + theta3))"),
-        ok(J11 + "det_J11 = cl.det_factors(_J11)[0]"),
+        ok(J11 + "det_J11 = _J11.det(method='berkowitz')"),
         bad("det_J11 = a2*a3*sp.sin(theta3)*(a2*sp.cos(theta2) + a3*sp.cos(theta2 + theta3))", "errata",
             must_not=("-a2 a3", "S3 (a2 C2", "does not depend on theta1")),
         bad("det_J11 = -a2*a3*sp.sin(theta3)", "theta2", must_not=("does not depend on theta1",)),
@@ -428,6 +433,9 @@ J22 = ("_A = lambda th, dd, aa, al: sp.Matrix([[sp.cos(th), -sp.sin(th)*sp.cos(a
        "_J22 = sp.Matrix.hstack(_T[3][:3, 2], _T[4][:3, 2], _T[5][:3, 2])\n")
 DETJ = ("_arm6 = cl.robots.elbow_spherical_wrist(d['a2'], d['a3'], d['d6'])\n"
         "_qn = np.deg2rad(d['q_deg'])\n")
+DEC = (J22 + "_J11 = _T[3][:3, 3].jacobian(q[:3])\n"
+       "_vals = {a2: d['a2'], a3: d['a3'], d6: d['d6']} | dict(zip(q, np.deg2rad(d['q_deg'])))\n"
+       "_n = lambda M: np.array(M.subs(_vals), dtype=float)\n")
 CORPUS["ex07"] = {
     "ex07.a": [
         ok(J22 + "J22 = _J22"),
@@ -441,7 +449,7 @@ CORPUS["ex07"] = {
     ],
     "ex07.b": [
         ok(J22 + "det_J22 = sp.simplify(_J22.det())"),
-        ok(J22 + "det_J22, _ = cl.det_factors(_J22)"),
+        ok(J22 + "det_J22 = sp.trigsimp(sp.expand(_J22.det()))"),
         ok("det_J22 = -sp.sin(q[4])"),
         ok(J22 + "det_J22 = _J22.det()"),
         ok("_t5 = sp.Symbol('theta_5')\ndet_J22 = -sp.sin(_t5)"),
@@ -459,9 +467,10 @@ CORPUS["ex07"] = {
         bad("theta5_singular = [0, 180]", "degrees"),
     ],
     "ex07.d": [
-        ok(DETJ + "det_J = float(np.linalg.det(_arm6.jacobian(_qn)))"),
-        ok(DETJ + "det_J = np.linalg.det(_arm6.jacobian(_qn))"),
-        ok(DETJ + "det_J = np.array([[np.linalg.det(_arm6.jacobian(_qn))]])"),
+        ok(DEC + "det_J = float(np.linalg.det(_n(_J11)) * np.linalg.det(_n(_J22)))"),
+        ok(DEC + "det_J = np.linalg.det(_n(_J11)) * np.linalg.det(_n(_J22))"),
+        ok(DEC + "det_J = float(_J11.det().subs(_vals) * _J22.det().subs(_vals))"),
+        ok(DEC + "det_J = np.array([[np.linalg.det(_n(_J11)) * np.linalg.det(_n(_J22))]])"),
         bad(DETJ + "det_J = float(np.linalg.det(_arm6.jacobian(_qn, point=_arm6.wrist_centre)[:3, :3]))", "J11"),
         bad(DETJ + "det_J = -float(np.linalg.det(_arm6.jacobian(_qn)))", "negative"),
     ],
@@ -484,7 +493,7 @@ CORPUS["ex08"] = {
         ok(JRRN + "qdot0 = list(np.linalg.pinv(_J(q0)) @ v)"),
         ok(JRRN + "qdot0 = np.matrix(np.linalg.solve(_J(q0), v)).T"),
         ok(JRRN + "qdot0 = np.linalg.solve(_J(q0), v).reshape(1, 2)"),
-        ok("qdot0 = cl.joint_velocities(cl.robots.planar_rr(l1, l2).jacobian(q0)[:2], v)"),
+        ok("_Jq = cl.robots.planar_rr(l1, l2).jacobian(q0)[:2]\nqdot0 = np.linalg.lstsq(_Jq, v, rcond=None)[0]"),
         bad(JRRN + "qdot0 = _J(q0) @ v", "solve J q̇ = v", must_not=("Error",)),
         bad(JRRN + "qdot0 = _J(q0).T @ v", "J^T"),
         bad(JRRN + "qdot0 = np.linalg.solve(_J(np.array(d['q0_deg'])), v)", "degrees"),
@@ -509,7 +518,7 @@ CORPUS["ex08"] = {
         ok(JRRN + "_Jn = _J(np.deg2rad(d['q_near_deg']))\nqdot_damped = np.linalg.solve(_Jn.T @ _Jn + d['damping']**2 * np.eye(2), _Jn.T @ v)"),
         ok(JRRN + "_Jn = _J(np.deg2rad(d['q_near_deg']))\nqdot_damped = _Jn.T @ np.linalg.solve(_Jn @ _Jn.T + d['damping']**2 * np.eye(2), v)"),
         ok("_Jn = cl.robots.planar_rr(l1, l2).jacobian(np.deg2rad(d['q_near_deg']))[:2]\n"
-           "qdot_damped = cl.joint_velocities(_Jn, v, damping=d['damping'])"),
+           "qdot_damped = np.linalg.lstsq(np.vstack([_Jn, d['damping'] * np.eye(2)]), np.concatenate([v, [0, 0]]), rcond=None)[0]"),
         bad(JRRN + "_Jn = _J(np.deg2rad(d['q_near_deg']))\nqdot_damped = np.linalg.solve(_Jn.T @ _Jn + d['damping'] * np.eye(2), _Jn.T @ v)", "λ I"),
         bad(JRRN + "_Jn = _J(np.deg2rad(d['q_near_deg']))\nqdot_damped = np.linalg.solve(_Jn, v)", "undamped",
             must_not=("blows up",)),

@@ -13,7 +13,8 @@ import sympy as sp
 from ._serial import AnswerError, Unsupported, dump_answer, load_answer, loaded_folder, recorded
 
 __all__ = ["Part", "CheckResult", "PARTS", "register", "parts_for", "score", "check",
-           "NOT_ATTEMPTED", "is_blank", "progress", "Progress", "LAST_RESULTS"]
+           "NOT_ATTEMPTED", "is_blank", "progress", "Progress", "LAST_RESULTS",
+           "policy_violations", "notebook_policy_violations", "policy_message", "FRAME_CALL"]
 
 NOT_ATTEMPTED = "Not attempted yet: replace the placeholder with your answer and run the cell again."
 PLACEHOLDER = "YOUR ANSWER HERE"
@@ -36,6 +37,10 @@ class Part:
     hidden: bool = False
     answer: str = ""          #: what to give, e.g. "sympy Matrix 6×3 in theta1..3, a1..a3"
     uses: tuple = ()          #: earlier parts whose answer this part builds on (knock-on notes)
+    #: course_lib functions and methods this part does not allow (it asks for a derivation);
+    #: the grader reads the submission's code for them (:func:`policy_violations`)
+    forbidden: tuple = ()
+    policy: str = ""          #: one sentence for the student: what is not allowed, and why
     _checker: object = field(repr=False, default=None)
 
     @property
@@ -280,6 +285,186 @@ def score(part_id, answer, earlier=None):
             mistakes=[], **base)
 
 
+#: a pseudo-name in :attr:`Part.forbidden`: course_lib's ``jacobian`` asked for another frame
+#: (``frame="tool"``, a frame as the second positional argument); ``jacobian()`` in the base
+#: frame stays allowed
+FRAME_CALL = "jacobian(frame=)"
+
+
+def _frame_calls(sources, record):
+    """Violations of :data:`FRAME_CALL`: a call with ``frame=`` other than ``"base"``, a call of
+    something named ``jacobian`` with a second positional argument that is not ``"base"``, or
+    with ``**`` keywords that can't be read."""
+    import ast
+
+    from ._policy import Violation, strip_magics
+
+    def name(f):
+        return f.attr if isinstance(f, ast.Attribute) else f.id if isinstance(f, ast.Name) else ""
+
+    def not_base(node):
+        return not (isinstance(node, ast.Constant) and node.value == "base")
+
+    out = []
+    for i, src in enumerate(sources):
+        if record is not None and i not in record:
+            continue
+        try:
+            tree = ast.parse(strip_magics(src or ""))
+        except SyntaxError:
+            continue
+        for node in ast.walk(tree):
+            if not isinstance(node, ast.Call):
+                continue
+            bad = None
+            for kw in node.keywords:
+                if kw.arg == "frame" and not_base(kw.value):
+                    bad = "a Jacobian in another frame (frame=...)"
+                elif kw.arg is None:
+                    if isinstance(kw.value, ast.Dict):
+                        if any(isinstance(k, ast.Constant) and k.value == "frame" for k in kw.value.keys):
+                            bad = "a Jacobian in another frame (frame=...)"
+                    elif name(node.func) == "jacobian":
+                        bad = "keywords passed with ** to jacobian"
+            if name(node.func) == "jacobian" and len(node.args) >= 2 and not_base(node.args[1]):
+                bad = "a Jacobian in another frame (frame as an argument)"
+            if bad:
+                out.append(Violation(i, getattr(node, "lineno", 1), bad, "call"))
+    return out
+
+
+def policy_violations(part_id, sources, record=None):
+    """The places in the code cells ``sources`` (strings, in notebook order) that break the tools
+    policy of part ``part_id`` (a list of :class:`~course_lib.checks._policy.Violation`; empty
+    for a part without a policy or an unknown part). ``record``: the indices of the cells to
+    report on (default: all; every cell is read so that names carry from cell to cell).
+
+    The grader calls this with a submission's code cells *above the part's check cell* (the
+    answer can come only from those: see :func:`notebook_policy_violations`), and gives 0 points
+    to a part with a violation; the check cell calls it with the code run so far in the kernel.
+
+    >>> policy_violations("ex05.b", ["import course_lib as cl", "d = cl.det_factors(J)"])[0].what
+    'det_factors'
+    >>> policy_violations("ex05.d", ["import course_lib as cl", "d = cl.det_factors(J)"])
+    []
+    """
+    from ._policy import find_violations
+
+    part = PARTS.get(part_id) if isinstance(part_id, str) else None
+    if part is None or not part.forbidden:
+        return []
+    sources = [s if isinstance(s, str) else "" for s in sources]
+    names = [f for f in part.forbidden if f != FRAME_CALL]
+    found = find_violations(sources, names, record=record) if names else []
+    if FRAME_CALL in part.forbidden:
+        found = found + _frame_calls(sources, None if record is None else set(record))
+    return sorted(set(found), key=lambda v: (v.cell, v.line, v.what))
+
+
+def notebook_policy_violations(nb):
+    """{part id: [Violation, ...]} for the parts of a notebook (nbformat or plain dict) whose
+    tools policy its code breaks. Each part is judged on the code cells above its check cell
+    (``check-exNN-x`` / ``hidden-exNN-x``, found by the ``robocourse.check`` metadata); a
+    violation's ``cell`` is the index of that cell in ``nb["cells"]``."""
+    cells = nb["cells"] if isinstance(nb, dict) else nb.cells
+    code = []          # (notebook index, source) of the code cells that are not check cells
+    out = {}
+    for idx, cell in enumerate(cells):
+        if cell.get("cell_type") != "code":
+            continue
+        src = cell.get("source", "")
+        src = "".join(src) if isinstance(src, list) else str(src)
+        rc = (cell.get("metadata", {}) or {}).get("robocourse", {}) or {}
+        pid = rc.get("check") if isinstance(rc, dict) else None
+        if pid:
+            found = policy_violations(pid, [s for _, s in code])
+            if found:
+                import dataclasses
+                out[pid] = [dataclasses.replace(v, cell=code[v.cell][0]) for v in found]
+            continue
+        code.append((idx, src))
+    return out
+
+
+def policy_message(part_id, violations, cell_label=None, at_grading=False):
+    """The warning for a broken tools policy (several lines; the first says what it costs)."""
+    from ._policy import describe
+
+    part = PARTS.get(part_id)
+    head = (f"Tools policy of part {part_id}: " + (part.policy if part and part.policy else
+            "this part asks you to derive the answer yourself.")).strip()
+    cost = ("The grader gave 0 points for this part: its code uses a call the part does not allow."
+            if at_grading else
+            "Warning: as written, the grader will give 0 points for this part (the check below "
+            "still says whether the answer is right).")
+    found = [describe(v, cell_label(v) if callable(cell_label) else None) for v in violations[:5]]
+    if len(violations) > 5:
+        found.append(f"... and {len(violations) - 5} more")
+    return "\n".join([cost, head] + ["Found: " + x for x in found])
+
+
+def _kernel_sources():
+    """The code this kernel has run, cell by cell (IPython's ``In`` history), without the check
+    cells themselves; None outside IPython."""
+    try:
+        from IPython import get_ipython
+    except ImportError:
+        return None
+    ip = get_ipython()
+    if ip is None:
+        return None
+    hist = ip.user_ns.get("In") if hasattr(ip, "user_ns") else None
+    if not isinstance(hist, list):
+        return None
+    out = []
+    for k, src in enumerate(hist[1:], start=1):
+        if not isinstance(src, str):
+            continue
+        if "from course_lib.checks import" in src and ("check(" in src or "progress(" in src) \
+                and len(src.strip().splitlines()) <= 3:
+            continue            # a check or progress cell
+        out.append((k, src))
+    return out
+
+
+def _policy_warning(part_id):
+    """A warning when the code run so far breaks the part's tools policy (None otherwise)."""
+    part = PARTS.get(part_id) if isinstance(part_id, str) else None
+    if part is None or not part.forbidden:
+        return None
+    try:
+        sources = _kernel_sources()
+        if not sources:
+            return None
+        found = policy_violations(part_id, [src for _, src in sources])
+    except Exception:  # noqa: BLE001 - a policy problem must never break the check
+        return None
+    if not found:
+        return None
+    return policy_message(part_id, found,
+                          cell_label=lambda v: f"the cell run as In [{sources[v.cell][0]}]")
+
+
+class PolicyWarning:
+    """Shown above a check's result when the part's tools policy is broken."""
+
+    def __init__(self, text):
+        self.text = text
+
+    def __str__(self):
+        return "⚠ " + self.text.replace("\n", "\n  ")
+
+    __repr__ = __str__
+
+    def _repr_html_(self):
+        lines = [html.escape(x) for x in self.text.splitlines() if x.strip()]
+        return ("<div class='robocourse-policy' role='alert' style='border-left:6px solid #E69F00;"
+                "background:#fdf3e1;color:#1a1a1a;padding:6px 12px;margin:4px 0;"
+                "font-family:sans-serif;font-size:14px'><div style='font-weight:bold'>"
+                "<span aria-hidden='true'>⚠</span> " + lines[0] + "</div><ul style='margin:4px 0 0 "
+                "0;padding-left:20px'>" + "".join(f"<li>{x}</li>" for x in lines[1:]) + "</ul></div>")
+
+
 def _evaluate(answer_or_thunk):
     """Call a zero-argument thunk (``lambda: J``); an exception becomes an :class:`AnswerError`."""
     f = answer_or_thunk
@@ -316,6 +501,10 @@ def check(part_id, answer_or_thunk):
     the grader will read it back from its answer file (:func:`recorded`), so the notebook and
     the gradebook give the same verdict and the same message.
 
+    If the part has a tools policy (:attr:`Part.forbidden`) and the code this kernel has run
+    (excluding check cells) reaches a call it does not allow, a warning is shown above the
+    result: the grader will give the part 0 points.
+
     If ``ROBOCOURSE_ANSWERS_DIR`` is set, the answer is also written there (see
     :func:`dump_answer`); if ``ROBOCOURSE_CHECKS_RAISE=1`` (set by the pytest plugin under
     nbval), a result that is not a pass raises ``AssertionError`` so the cell fails.
@@ -336,10 +525,15 @@ def check(part_id, answer_or_thunk):
     earlier = {q: LAST_RESULTS[q].status for q in _uses(part) if q in LAST_RESULTS} if part else None
     result = score(part_id, answer, earlier=earlier)
     LAST_RESULTS[result.part] = result
+    warning = _policy_warning(part_id)
     if _in_kernel():
         from IPython.display import display
+        if warning:
+            display(PolicyWarning(warning))
         display(result)
     else:
+        if warning:
+            print(str(PolicyWarning(warning)))
         print(str(result))
     if os.environ.get("ROBOCOURSE_CHECKS_RAISE") == "1" and not result.passed:
         raise AssertionError(f"{result.part}: {result.status}, {result.points:g}/{result.max_points:g} "

@@ -340,7 +340,9 @@ class _Analyser(ast.NodeVisitor):
         for n in self.params:
             self.env[n] = UNKNOWN
         self.visit(node.body)
-        self.last_lambda = _Func(returns=UNKNOWN, jac_params=set(self.jac_calls_on_params))
+        body = self.kind(node.body)     # what a call returns: data when built from sympy/numpy
+        self.last_lambda = _Func(returns=body if body in (DATA, ARM) else UNKNOWN,
+                                 jac_params=set(self.jac_calls_on_params))
         self.env, self.params, self.jac_calls_on_params = saved_env, saved_params, saved_jac
 
     def visit_ClassDef(self, node):

@@ -21,10 +21,10 @@ import sympy as sp
 from ..tasks import TASK_ROWS
 from ._compare import ROW_NAMES_6, LabelsCheck, MatrixCheck, Mistake, SetCheck, TableCheck
 from ._core import USES as _core_uses
-from ._core import Part, register
+from ._core import FRAME_CALL, Part, register
 from ._ref import S, chain, numeric, rotz, schilling
 
-__all__ = ["EXERCISES", "DATA"]
+__all__ = ["EXERCISES", "DATA", "POLICIES"]
 
 pi = sp.pi
 DEG = math.pi / 180
@@ -86,9 +86,89 @@ def ex06_theta2_C(a2v, a3v, th3):
     return math.atan2(a2v + a3v * math.cos(th3), a3v * math.sin(th3))
 
 
-def _part(pid, points, title, build, hidden=False, answer=""):
+# ============================================================================ tools policies
+_J_CALLS = ("jacobian", "geometric_columns", "reduce")
+_FK_CALLS = ("fkine", "transforms", "position", "wrist_centre", "chain")
+_DET_CALLS = ("det_factors", "wrist_decoupling", "classify_singularity", "joint_values")
+_REP_CALLS = ("repeatability", "sign_combinations", "repeatability_map")
+_FRAME_CALLS = (FRAME_CALL, "change_frame", "express_in")
+_INV_CALLS = ("joint_velocities", "resolved_rate", "ikine", "integrate_then_ik")
+
+#: part id -> (the course_lib calls it does not allow, the sentence the task and the warning show)
+POLICIES = {
+    "ex01.a": (_FK_CALLS, "multiply the link transforms yourself: course_lib's fkine, "
+               "transforms, position and wrist_centre are not allowed here."),
+    "ex01.b": (_J_CALLS, "build J by Schilling's method yourself: course_lib's jacobian, "
+               "geometric_columns and reduce are not allowed here (sympy's p.jacobian(q) on "
+               "your own position vector is fine)."),
+    "ex01.e": (_J_CALLS, "differentiate the pen's position yourself: course_lib's jacobian, "
+               "geometric_columns and reduce are not allowed here."),
+    "ex02.a": (("dh_table", "rows", "rrp_spherical", "stanford"), "read the DH table off the "
+               "link transforms yourself: course_lib's ready-made arms and their dh_table and "
+               "rows are not allowed here."),
+    "ex02.b": (_FK_CALLS + ("rrp_spherical", "stanford"), "multiply A1 A2 A3 yourself: "
+               "course_lib's ready-made arms, fkine and transforms are not allowed here."),
+    "ex02.c": (_J_CALLS + ("rrp_spherical", "stanford"), "build J by Schilling's method "
+               "yourself: course_lib's ready-made arms, jacobian, geometric_columns and reduce "
+               "are not allowed here."),
+    "ex03.b": (_REP_CALLS, "enumerate the sign combinations yourself: course_lib's "
+               "repeatability, sign_combinations and repeatability_map are not allowed here."),
+    "ex03.c": (_REP_CALLS, "take the worst case over your own table: course_lib's "
+               "repeatability, sign_combinations and repeatability_map are not allowed here."),
+    "ex03.d": (_REP_CALLS, "use the closed form Σ|J_kj||e_j| yourself: course_lib's "
+               "repeatability, sign_combinations and repeatability_map are not allowed here."),
+    "ex04.a": (_FRAME_CALLS, "do the change of frame yourself: course_lib's jacobian in "
+               "another frame (frame=\"tool\") and change_frame are not allowed here (0J in the "
+               "base frame is)."),
+    "ex04.b": (_FRAME_CALLS, "use your 3J from part (a): course_lib's jacobian in another "
+               "frame (frame=\"tool\") and change_frame are not allowed here."),
+    "ex04.c": (_FRAME_CALLS, "rotate 0J into the tool frame yourself: course_lib's jacobian "
+               "in another frame (frame=\"tool\") and change_frame are not allowed here (0J and "
+               "0T3 from the library are)."),
+    "ex05.a": (_J_CALLS, "differentiate p yourself: course_lib's jacobian, geometric_columns "
+               "and reduce are not allowed here."),
+    "ex05.b": (_DET_CALLS + ("jacobian",), "expand the 2×2 determinant yourself: course_lib's "
+               "det_factors and the other singularity helpers are not allowed here."),
+    "ex05.c": (_DET_CALLS, "solve det J = 0 yourself: course_lib's det_factors, "
+               "classify_singularity and joint_values are not allowed here."),
+    "ex06.a": (_FK_CALLS + ("elbow",), "multiply the link transforms yourself: course_lib's "
+               "ready-made elbow arm, fkine, position and wrist_centre are not allowed here."),
+    "ex06.b": (_J_CALLS + ("elbow",), "differentiate p_c yourself: course_lib's jacobian, "
+               "geometric_columns and reduce are not allowed here."),
+    "ex06.c": (_DET_CALLS + ("jacobian", "elbow"), "expand det J11 yourself: course_lib's "
+               "det_factors, wrist_decoupling and jacobian are not allowed here."),
+    "ex06.d": (("classify_singularity", "det_factors", "wrist_decoupling"), "decide from your "
+               "det J11: course_lib's classify_singularity and det_factors are not allowed "
+               "here."),
+    "ex07.a": (("wrist_decoupling",) + _J_CALLS, "read the wrist axes off the transforms "
+               "yourself: course_lib's wrist_decoupling, jacobian and geometric_columns are not "
+               "allowed here (the arm's transforms and z axes are)."),
+    "ex07.b": (_DET_CALLS + ("jacobian",), "expand det J22 yourself: course_lib's "
+               "wrist_decoupling, det_factors and jacobian are not allowed here."),
+    "ex07.c": (_DET_CALLS, "solve det J22 = 0 yourself: course_lib's wrist_decoupling, "
+               "det_factors and joint_values are not allowed here."),
+    "ex07.d": (_DET_CALLS + ("jacobian",), "use det J = det J11 · det J22 with your own "
+               "blocks: course_lib's jacobian, wrist_decoupling and det_factors are not "
+               "allowed here."),
+    "ex08.a": (_INV_CALLS, "solve J q̇ = v yourself (np.linalg.solve): course_lib's "
+               "joint_velocities and resolved_rate are not allowed here."),
+    "ex08.b": (_INV_CALLS, "take the Euler step yourself: course_lib's joint_velocities and "
+               "resolved_rate are not allowed here."),
+    "ex08.d": (_INV_CALLS, "write the damped least-squares solve yourself: course_lib's "
+               "joint_velocities (damping=) and resolved_rate are not allowed here."),
+    "ex09.a": (_J_CALLS, "build J by Schilling's method yourself: course_lib's jacobian, "
+               "geometric_columns and reduce are not allowed here."),
+    "ex09.b": (_J_CALLS, "differentiate p yourself: course_lib's jacobian, geometric_columns "
+               "and reduce are not allowed here."),
+}
+
+
+def _part(pid, points, title, build, hidden=False, answer="", forbidden=None, policy=None):
+    pf, ps = POLICIES.get(pid, ((), ""))
     register(Part(id=pid, exercise=pid.split(".")[0], points=float(points), title=title,
-                  build=build, hidden=hidden, answer=answer))
+                  build=build, hidden=hidden, answer=answer,
+                  forbidden=tuple(pf if forbidden is None else forbidden),
+                  policy=ps if policy is None else policy))
 
 
 def _rad(degs):
