@@ -555,8 +555,9 @@ plt.show()
 # singular poses without disturbing the tool.
 #
 # Start with the tool at $(0.9, 0.2)$ m in a poor pose, the elbow almost straight and the last
-# link folded back, and let the null-space term act for two seconds with $v = 0$ (plus a small
-# position feedback through $J^{+}$ that keeps the Euler drift of the tool away):
+# link folded back, and let the null-space term act for two seconds with $v = 0$, plus a
+# position feedback through $J^{+}$ (it removes half of the tool's position error each tick)
+# that keeps the Euler drift of the tool away:
 
 # %%
 def J_pos(q):
