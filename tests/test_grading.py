@@ -649,3 +649,10 @@ def test_scorer_budget_and_part_name_are_enforced(tmp_path):
     assert "for part ex05.a, not ex05.c" in r["error"]
     ok = dump_answer("ex05.c", [0.0, 3.141592653589793], tmp_path / "ok")
     assert _score.score_one(checks, "ex05.c", str(ok))["status"] == "pass"
+
+
+def test_the_answer_door_and_the_check_agree_on_the_item_type():
+    from course_lib.checks._channel import MIME
+    from course_lib.grading import _nbval_hooks
+
+    assert _nbval_hooks.MIME == MIME          # the hooks never import course_lib: two spellings

@@ -7,10 +7,11 @@ It does four things:
 * **the answer door.** While the canonical check cell of part P runs (the grader names those
   cells in ``$ROBOCOURSE_CHECK_CELLS``), the first display item of type
   :data:`course_lib.checks._channel.MIME` that the kernel sends for P is written to
-  ``$ROBOCOURSE_ANSWERS_OUT/P.json``. Items sent by any other cell, for another part, a second
-  time, or larger than the answer budget are dropped, so a run can neither write another run's
-  answers (each run has its own pytest process and folder) nor change its own answer after the
-  check cell ran;
+  ``$ROBOCOURSE_ANSWERS_OUT/P.json`` (one larger than the answer budget is recorded as "too
+  large"). Items sent by any other cell, a second time, or after the cell ran are dropped, so a
+  run can neither write another run's answers (each run has its own pytest process and folder)
+  nor change its own answer after the check cell ran; an item that names another part is
+  refused by the scorer;
 * **kernel death.** nbval by itself waits for the cell timeout when the kernel dies; here the
   waits for kernel messages are cut into half-second slices, and between slices the kernel
   process is polled, so the cell fails at once with "the kernel died";
