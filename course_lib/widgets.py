@@ -204,8 +204,8 @@ class ArmExplorer(_Explorer):
     sym_arm : a symbolic arm (e.g. ``cl.robots.planar_3r()`` with symbol lengths) for the J shown.
     singular_ratio : the arm is "near a singularity" when sigma_min / sigma_max of the block is
         below this (default 0.05).
-    ellipse_scale : the velocity ellipse (tool velocities for |qdot| = 1 rad/s) is drawn at this
-        scale, in metres per (m/s).
+    ellipse_scale : the velocity ellipse (the tool velocities J qdot for |qdot| <= 1, joint
+        rates in rad/s or m/s) is drawn at this scale, in metres per (m/s).
     dims : 2 or 3, the drawing (default: 2 for a planar arm).
     render : kept for older notebooks; the widget is built only when the explorer is shown.
     """

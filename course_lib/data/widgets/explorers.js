@@ -109,7 +109,7 @@ function singularValues(A) { return svd(A).s; }
 function manipulability(A) { // sqrt(det(A A^T)) as the product of singular values (cl.manipulability)
   return singularValues(A).reduce((acc, x) => acc * x, 1);
 }
-function principalAxes(A, count) { // the semi-axes of {A x : |x| = 1}, padded with zeros to count
+function principalAxes(A, count) { // the semi-axes of the ellipse {A x : |x| <= 1} (its boundary for a square A), padded with zeros to count
   const ax = svd(A).axes;
   while (ax.length < (count || ax.length)) { ax.push(A.map(() => 0)); }
   return ax;
