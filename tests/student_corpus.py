@@ -82,6 +82,7 @@ CORPUS["ex01"] = {
         ok(j3() + "\nJ = sp.Array(J.tolist())"),
         ok(j3() + "\nJ = J.tolist()"),
         ok(j3() + "\nJ = sp.simplify(J)"),
+        ok("_th = sp.IndexedBase('theta')\n_t = [_th[1], _th[2], _th[3]]\n" + j3(t1="_t[0]", t2="_t[1]", t3="_t[2]")),
         ok("_A = lambda th, aa: sp.Matrix([[sp.cos(th), -sp.sin(th), 0, aa*sp.cos(th)], [sp.sin(th), sp.cos(th), 0, aa*sp.sin(th)], [0, 0, 1, 0], [0, 0, 0, 1]])\n"
            "_T = [_A(theta1, a1), _A(theta1, a1)*_A(theta2, a2), _A(theta1, a1)*_A(theta2, a2)*_A(theta3, a3)]\n"
            "J = _T[2][:3, 3].jacobian([theta1, theta2, theta3]).col_join(sp.Matrix.hstack(*[sp.Matrix([0, 0, 1])]*3))"),
@@ -220,6 +221,10 @@ CORPUS["ex03"] = {
     "ex03.f": [
         ok("largest_e_y = 'A'"),
         ok("largest_e_y = ' a '"),
+        ok("largest_e_y = 'candidate A'"),
+        ok("largest_e_y = 'A.'"),
+        ok("largest_e_y = np.array(sorted(d['candidates']))[0]"),
+        bad("largest_e_y = 'candidate B'"),
         bad("largest_e_y = 'C'"),
     ],
 }
@@ -317,6 +322,8 @@ CORPUS["ex05"] = {
         ok(f"_M = {jrr()}\ndet_J = sp.trigsimp(_M[0, 0]*_M[1, 1] - _M[0, 1]*_M[1, 0])"),
         ok("_t = sp.symbols('t1 t2')\ndet_J = a1*a2*sp.sin(_t[1])"),
         ok("det_J = sp.Matrix([[a1*a2*sp.sin(theta2)]])"),
+        ok("det_J = a1*a2*sp.sin(theta2).rewrite(sp.exp)"),
+        bad("det_J = a1*a2*sp.exp(sp.I*theta2)", "real number", must_not=("does not depend",)),
         bad(f"det_J = cl.det_factors({jrr()})", "cl.det_factors", "first element",
             must_not=("different lengths",)),
         bad("det_J = sp.Eq(sp.Symbol('D'), a1*a2*sp.sin(theta2))", "equation"),
@@ -345,7 +352,7 @@ CORPUS["ex05"] = {
         bad("theta2_singular = [0, 180]", "degrees"),
         bad("theta2_singular = [0.0]", "missing"),
         bad("theta2_singular = [0.0, np.pi / 2]", "1.571", must_not=("-3.142",)),
-        bad("theta2_singular = sp.solveset(sp.sin(theta2), theta2, sp.S.Reals)", "infinite set"),
+        ok("theta2_singular = sp.solveset(sp.sin(theta2), theta2, sp.S.Reals)"),
         bad("theta2_singular = []", "empty"),
         bad("theta2_singular = [np.pi]", "missing", must_not=("-3.142",)),
     ],
@@ -575,3 +582,79 @@ CORPUS["ex09"] = {
         bad("det_rp = -d2*sp.sin(theta1)"),
     ],
 }
+
+# ------------------------------------------------------------------ questions about meaning
+CORPUS["ex01"]["ex01.f"] = [
+    ok('fastest_joint = "A"'),
+    ok('fastest_joint = " a "'),
+    ok("fastest_joint = ['A']"),
+    bad('fastest_joint = "C"', "nearest the tool"),
+    bad('fastest_joint = "B"', "distance from axis i"),
+    bad("fastest_joint = 1", "as a string"),
+    bad('fastest_joint = "joint 1"', "not one of the options"),
+]
+CORPUS["ex02"]["ex02.e"] = [
+    ok('direction = "-x0"'),
+    ok('direction = "-X0"'),
+    bad('direction = "+x0"', "wrong sense", "right-hand rule"),
+    bad('direction = "+y0"', "z0 × (p − o0)"),
+    bad('direction = "-z0"', "Not along that axis"),
+    bad('direction = "x"', "not one of the options"),
+]
+CORPUS["ex03"]["ex03.g"] = [
+    ok('main_joint = "A"'),
+    ok('main_joint = "a"'),
+    bad('main_joint = "C"', "largest joint error"),
+    bad('main_joint = "B"', "Compare the three products"),
+    bad("main_joint = None\nmain_joint = 0", "as a string"),
+]
+CORPUS["ex04"]["ex04.e"] = [
+    ok('same_row = "C"'),
+    ok("same_row = 'c'"),
+    bad('same_row = "D"', "One row is the same"),
+    bad('same_row = "A"', "mixes the x and y"),
+    bad('same_row = "B"', "y component"),
+]
+CORPUS["ex05"]["ex05.f"] = [
+    ok('folded = "B"'),
+    ok("folded = ' b'"),
+    bad('folded = "A"', "Example 3.4", "errata"),
+    bad('folded = "C"', "|a1 − a2|"),
+    bad('folded = "D"', "both sides"),
+    bad('folded = "boundary"', "not one of the options"),
+]
+CORPUS["ex06"]["ex06.f"] = [
+    ok('why_B = "C"'),
+    ok("why_B = ['c']"),
+    bad('why_B = "A"', "not on z0"),
+    bad('why_B = "B"', "θ2 alone"),
+    bad('why_B = "D"', "B is singular"),
+]
+CORPUS["ex07"]["ex07.f"] = [
+    ok('aligned = "B"'),
+    ok('aligned = "b"'),
+    bad('aligned = "A"', "parallel"),
+    bad('aligned = "C"', "parallel"),
+    bad('aligned = "D"', "z3, z4, z5"),
+]
+CORPUS["ex08"]["ex08.f"] = [
+    ok('compare = "D"'),
+    ok("compare = 'd'"),
+    bad('compare = "C"', "Multiply your damped rates by J"),
+    bad('compare = "A"', "not the same"),
+    bad('compare = "B"', "penalises large joint rates"),
+]
+CORPUS["ex08"]["ex08.g"] = [
+    ok('forms = "B"'),
+    ok("forms = ' B '"),
+    bad('forms = "A"', "2×3"),
+    bad('forms = "C"', "λ = 1"),
+    bad('forms = "D"', "Compute both"),
+]
+CORPUS["ex09"]["ex09.e"] = [
+    ok('omega_sign = "negative"'),
+    ok('omega_sign = "Negative"'),
+    bad('omega_sign = "positive"', "z1 points"),
+    bad('omega_sign = "zero"', "is not zero"),
+    bad("omega_sign = -1", "as a string"),
+]

@@ -841,3 +841,35 @@ def test_solutions_that_name_the_variable():
     # an equation where an expression is asked for is refused with a message that says so
     r = score("ex05.b", sp.Eq(sp.Symbol("detJ"), th2))
     assert r.status == "fail" and "sp.Eq" in r.message
+
+
+# ------------------------------------------------------------------ held-out forms (issue 10, second set)
+def test_indexed_joint_symbols_are_the_joint_variables(tmp_path):
+    th = sp.IndexedBase("theta")
+    J = rr_J().subs({t1: th[1], t2: th[2]})
+    assert _both("ex05.a", J, tmp_path).status == "pass"
+    assert _both("ex05.b", a1 * a2 * S(th[2]), tmp_path).status == "pass"
+    assert _both("ex05.b", a1 * a2 * S(th[1]), tmp_path).status == "fail"
+
+
+def test_complex_exponential_form_is_its_real_value(tmp_path):
+    assert _both("ex05.b", a1 * a2 * S(t2).rewrite(sp.exp), tmp_path).status == "pass"
+    r = _both("ex05.b", a1 * a2 * sp.exp(sp.I * t2), tmp_path)     # truly complex: wrong
+    assert r.status == "fail" and "real number" in r.message
+    assert "does not depend" not in r.message
+
+
+@pytest.mark.parametrize("answer", ["candidate A", "Candidate A", "A.", "'A'", "point a", "(A)"])
+def test_a_choice_framed_by_words_or_punctuation_is_read(answer):
+    assert score("ex03.f", answer).status == "pass"
+    assert score("ex03.f", answer.replace("A", "B").replace("a", "b")).status == "fail"
+
+
+def test_an_array_of_labels_is_read_as_its_labels(tmp_path):
+    good = np.array(["boundary", "boundary", "interior", "none"])
+    assert _both("ex06.d", good, tmp_path).status == "pass"
+    r = _both("ex06.d", np.array(["boundary", "none", "interior", "none"]), tmp_path)
+    assert r.status == "fail" and "configuration B" in r.message
+    r = _both("ex05.c", np.array(["0", "pi"]), tmp_path)         # text where numbers are asked
+    assert r.status == "fail" and "<U" not in r.message and "dtype" not in r.message
+    assert _both("ex03.f", np.array(["A", "B"])[0], tmp_path).status == "pass"

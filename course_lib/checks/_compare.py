@@ -368,7 +368,12 @@ class MatrixCheck:
             lines.append(f"(Each entry is compared within {self._tol_text()}.)")
         # symbols
         if self.expected.symbolic:
-            missing = sorted(self.exp_depends - self._depends(got, vals)) if got.symbolic else []
+            unreal = got.symbolic and not np.isfinite(vals).any()
+            missing = (sorted(self.exp_depends - self._depends(got, vals))
+                       if got.symbolic and not unreal else [])
+            if unreal:
+                lines.append("Your answer does not evaluate to a real number at any of the sample "
+                             "configurations (does it contain I, or a function of complex values?).")
             if not got.symbolic:
                 lines.append("Your answer is all numbers, but this part asks for an expression in "
                              "the symbols " + ", ".join(sorted(self.exp_depends or self.expected.free)) + ".")
@@ -812,10 +817,12 @@ class ChoiceCheck:
             return Outcome(0.0, False, ["Give one of the options as a string: "
                            + ", ".join(repr(o.upper() if len(o) == 1 else o) for o in self.options)
                            + "."], ["wrong type"])
-        a = " ".join(answer.strip().lower().split())
-        for prefix in ("point ", "config ", "configuration "):
-            if a.startswith(prefix) and a[len(prefix):] in self.options:
-                a = a[len(prefix):]
+        # "A", "A.", "'A'", "candidate A", "Point A": the option, whatever words frame it
+        a = " ".join(answer.strip().lower().split()).strip(" .,;:!'\"()[]")
+        for prefix in ("point ", "config ", "configuration ", "candidate ", "candidate point ",
+                       "option ", "location ", "position ", "answer ", "answer: ", "the "):
+            if a.startswith(prefix) and a[len(prefix):].strip() in self.options:
+                a = a[len(prefix):].strip()
         if a not in self.options:
             return Outcome(0.0, False, [f"{answer[:30]!r} is not one of the options ("
                            + ", ".join(self.options) + ")."], ["not an option"])

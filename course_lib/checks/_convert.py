@@ -243,6 +243,18 @@ def to_value(answer, joint_vars=(), known=None):
         undef |= e.atoms(sp.core.function.AppliedUndef)
     if undef:
         items = [e.xreplace({f: sp.Symbol(f.func.__name__) for f in undef}) for e in items]
+    # indexed symbols (theta = sp.IndexedBase("theta"); theta[1]) stand for theta1
+    indexed = set()
+    for e in items:
+        indexed |= e.atoms(sp.Indexed)
+    if indexed:
+        sub = {}
+        for x in indexed:
+            if len(x.indices) == 1 and x.indices[0].is_Integer:
+                sub[x] = sp.Symbol(f"{x.base.label}{int(x.indices[0])}")
+        items = [e.xreplace(sub) for e in items]
+    # complex exponentials of a real expression (sin(x).rewrite(sp.exp)): back to sin and cos
+    items = [_real_form(e) for e in items]
     # rename symbols to canonical names (match by name, drop assumptions)
     syms = set()
     for e in items:
@@ -281,6 +293,16 @@ def to_value(answer, joint_vars=(), known=None):
         except (TypeError, ValueError):
             raise AnswerProblem("an entry of your answer is not a real number", "not a number") from None
     return Value(arr.reshape(shape), symbolic)
+
+
+def _real_form(e):
+    if not e.has(sp.I) or sp.count_ops(e) > 400:
+        return e
+    try:
+        r = sp.expand(e.rewrite(sp.cos))
+    except Exception:  # noqa: BLE001 - keep the answer as it is
+        return e
+    return e if r.has(sp.I) else r
 
 
 def _sym_float(e):

@@ -216,7 +216,10 @@ def _encode(obj, _depth=0):
         if obj.dtype.kind == "c" or obj.dtype == object:
             return {"t": "ndarray", "shape": list(obj.shape), "kind": "object",
                     "v": [_encode(x, d) for x in obj.reshape(-1).tolist()]}
-        raise _Refuse(f"ndarray[{obj.dtype}]", f"an array of {obj.dtype} values, not numbers")
+        if obj.dtype.kind in "US" and obj.ndim <= 2:
+            # an array of labels (np.array(["boundary", ...])): its entries, as nested lists
+            return _encode(obj.tolist(), d)
+        raise _Refuse(f"ndarray[{obj.dtype}]", "an array of things that are not numbers")
     if isinstance(obj, sp.MatrixBase):
         if obj.rows * obj.cols > MAX_ITEMS:
             raise _Refuse("huge matrix", "a matrix with far too many entries")
@@ -328,6 +331,9 @@ def _encode_sympy(e, d):
             raise _Refuse(f"sympy {type(e).__name__}", "a matrix symbol without entries: give "
                           "a Matrix of entries") from None
         return _encode(sp.Matrix(explicit), d)
+    if isinstance(e, sp.Indexed) and len(e.indices) == 1 and e.indices[0].is_Integer:
+        # theta = sp.IndexedBase("theta"); theta[1]: the symbol theta1
+        return {"t": "sym", "name": f"{e.base.label}{int(e.indices[0])}"}
     func = e.func
     fname = getattr(func, "__name__", "") or type(e).__name__
     if fname in _UNEVALUATED:
