@@ -19,7 +19,8 @@ import numpy as np
 import sympy as sp
 
 from ..tasks import TASK_ROWS
-from ._compare import ROW_NAMES_6, LabelsCheck, MatrixCheck, Mistake, SetCheck, TableCheck
+from ._compare import (ROW_NAMES_6, ChoiceCheck, LabelsCheck, MatrixCheck, Mistake, SetCheck,
+                       TableCheck)
 from ._core import USES as _core_uses
 from ._core import FRAME_CALL, Part, register
 from ._ref import S, chain, numeric, rotz, schilling
@@ -51,6 +52,7 @@ EXERCISES = {
 #: question and the check can never disagree)
 DATA = {
     "ex01": {"a": (0.40, 0.35, 0.15), "q_deg": (20.0, 75.0, -40.0), "qdot": (0.2, -0.4, 0.6)},
+    "ex02": {"q_dir": (90.0, 45.0, 0.5)},
     "ex03": {"a": (0.45, 0.40, 0.12), "q_deg": (15.0, 100.0, -40.0),
              "e_deg": (0.05, 0.05, 0.10), "q_new_deg": (-30.0, 120.0, 120.0),
              "phi_deg": 90.0, "xy": (0.35, 0.45),
@@ -58,7 +60,7 @@ DATA = {
                             "D": (0.30, 0.65)}},
     "ex04": {"a": (0.60, 0.40, 0.15), "q_deg": (60.0, -30.0, 45.0),
              "qdot_deg": (45.0, -90.0, 30.0), "rrp_q": (40.0, 65.0, 0.8)},
-    "ex05": {"a": (0.70, 0.40), "theta1_deg": 40.0, "theta2_deg": (-60.0, -20.0, -5.0, -1.0),
+    "ex05": {"a": (0.70, 0.40), "a_equal": (0.50, 0.50), "theta1_deg": 40.0, "theta2_deg": (-60.0, -20.0, -5.0, -1.0),
              "v": (0.0, 0.3), "manip_q_deg": (40.0, -20.0)},
     "ex06": {"a": (0.50, 0.35), "theta3_C_deg": 60.0,
              "configs_deg": {"A": (30.0, 20.0, 0.0), "B": (-45.0, 60.0, 180.0),
@@ -826,6 +828,229 @@ _part("ex09.c", 2, "position Jacobian of the RRP arm", lambda: MatrixCheck(
     mistakes=[Mistake("angular rows instead of linear", "These are the angular rows [ω_x, ω_y, "
                       "ω_z]; the position Jacobian keeps the linear rows.", _ex09_c(slice(3, 6)))]),
     answer="a 3×3 array of numbers, rows [v_x, v_y, v_z]")
+
+
+# ============================================================================ questions about meaning
+# One or two per exercise: predict a direction or a sign, pick a joint, say boundary or interior
+# and why, estimate before computing. The expected option is computed from the model (never typed
+# in), and each wrong option has a true message that points at the reasoning, not at the answer.
+_JOINT_OPTIONS = ["A", "B", "C"]          # A: joint 1, B: joint 2, C: joint 3
+
+
+def _letter(i):
+    return "ABCDEF"[i]
+
+
+def _ex01_fastest():
+    J = _ex01_num()[PLANAR_ROWS][:2]
+    return _letter(int(np.argmax(np.linalg.norm(J, axis=0))))
+
+
+def _joint_msgs(expected, why):
+    return {o: ("wrong joint", why) for o in _JOINT_OPTIONS if o != expected}
+
+
+_part("ex01.f", 1, "which joint moves the tool fastest?", lambda: ChoiceCheck(
+    _ex01_fastest(), _JOINT_OPTIONS, mistakes=_joint_msgs(_ex01_fastest(), (
+        "Not this joint. Turned alone at 1 rad/s, joint i moves the tool point at a speed equal "
+        "to its distance from axis i (the length of the linear part of column i of J): compare "
+        "those three distances in this configuration.")) | {
+        "C": ("closest joint", "Joint 3 is the one nearest the tool: its axis is only a3 away, so "
+              "turning it alone moves the tool the least of the three, not the most.")}),
+    answer="one of the letters 'A' (joint 1), 'B' (joint 2), 'C' (joint 3)")
+
+_DIRS = ["+x0", "-x0", "+y0", "-y0", "+z0", "-z0"]
+
+
+def _ex02_dir(col=0):
+    t1_, t2_, d3_ = DATA["ex02"]["q_dir"]
+    v = numeric(_J_rrp(), {"theta1": t1_ * DEG, "theta2": t2_ * DEG, "d3": d3_})[:3, col]
+    k = int(np.argmax(np.abs(v)))
+    if np.sum(np.abs(v) > 1e-9) != 1:
+        raise ValueError("ex02.e needs a configuration where the velocity lies along one axis")
+    return ("+" if v[k] > 0 else "-") + "xyz"[k] + "0"
+
+
+def _dir_msgs(expected, rule):
+    out = {}
+    for o in _DIRS:
+        if o == expected:
+            continue
+        if o[1:] == expected[1:]:
+            out[o] = ("wrong sense", "Right line, wrong sense: " + rule)
+        else:
+            out[o] = ("wrong direction", "Not along that axis: the tool's velocity from joint 1 "
+                      "alone is z0 × (p − o0), at right angles to both z0 and the tool's position "
+                      "p: find p at this configuration first.")
+    return out
+
+
+_part("ex02.e", 1, "which way does the tool move?", lambda: ChoiceCheck(
+    _ex02_dir(), _DIRS, mistakes=_dir_msgs(_ex02_dir(), (
+        "a positive θ̇1 turns the arm about +z0 by the right-hand rule (counter-clockwise seen "
+        "from above)."))),
+    answer="one of '+x0', '-x0', '+y0', '-y0', '+z0', '-z0'")
+
+
+def _ex03_main_joint():
+    share = np.abs(_ex03_J()[0]) * np.array(_rad(_E3["e_deg"]))
+    return _letter(int(np.argmax(share)))
+
+
+def _ex03_msgs():
+    exp = _ex03_main_joint()
+    e = np.array(_E3["e_deg"])
+    out = _joint_msgs(exp, "Not this joint. Joint j adds |J_xj| |e_j| to the bound on e_x: a joint "
+                      "error counts in proportion to its size and to the x-component of the tool's "
+                      "velocity per unit rate of that joint. Compare the three products.")
+    big = _letter(int(np.argmax(e)))
+    if big != exp:
+        out[big] = ("largest error is not the largest share", f"Joint {'ABC'.index(big) + 1} "
+                    "has the largest joint error, but its share of e_x is |J_x"
+                    f"{'ABC'.index(big) + 1}| times that error, and that entry of J is small here.")
+    return out
+
+
+_part("ex03.g", 1, "which joint's error matters most for e_x?", lambda: ChoiceCheck(
+    _ex03_main_joint(), _JOINT_OPTIONS, mistakes=_ex03_msgs()),
+    answer="one of the letters 'A' (joint 1), 'B' (joint 2), 'C' (joint 3)")
+
+_ROW_OPTIONS = ["A", "B", "C", "D"]       # A: v_x, B: v_y, C: ω_z, D: none
+
+
+def _ex04_same_row():
+    diff = sp.simplify(_J3_tool() - J3r_planar())
+    same = [i for i in range(3) if all(sp.simplify(x) == 0 for x in diff[i, :])]
+    if len(same) != 1:
+        raise ValueError("ex04.e expects exactly one row unchanged")
+    return _letter(same[0])
+
+
+_part("ex04.e", 1, "which row is the same in both frames?", lambda: ChoiceCheck(
+    _ex04_same_row(), _ROW_OPTIONS, mistakes={
+        "A": ("x row unchanged", "The x component of the tool's velocity is not the same in "
+              "both frames: 3R0 mixes the x and y components (x3 is not x0 unless θ1 + θ2 + θ3 = 0)."),
+        "B": ("y row unchanged", "The y component is not the same in both frames: 3R0 mixes the "
+              "x and y components (y3 is not y0 unless θ1 + θ2 + θ3 = 0)."),
+        "D": ("no row unchanged", "One row is the same: 3R0 is a rotation about z, so look at "
+              "what it does to a component along z.")}),
+    answer="one of the letters 'A' (v_x), 'B' (v_y), 'C' (ω_z), 'D' (none)")
+
+
+def _fold_class(l1, l2):
+    """The folded RR arm (θ2 = π) puts the tool at |a1 - a2| from the base: on the inner circle
+    of the annular workspace when a1 ≠ a2 (a boundary singularity), at the base itself, inside
+    the workspace disk, when a1 = a2 (an interior one)."""
+    return "boundary" if abs(l1 - l2) > 1e-9 else "interior"
+
+
+def _ex05_fold():
+    combo = (_fold_class(*_E5["a"]), _fold_class(*_E5["a_equal"]))
+    return {("boundary", "boundary"): "A", ("boundary", "interior"): "B",
+            ("interior", "interior"): "C", ("interior", "boundary"): "D"}[combo]
+
+
+_part("ex05.f", 1, "folded: boundary or interior?", lambda: ChoiceCheck(
+    _ex05_fold(), ["A", "B", "C", "D"], mistakes={
+        "A": ("chapter's boundary claim for a1 = a2", "With a1 = a2 the folded arm puts the tool "
+              "at the base: is that point on the edge of the reachable region, or inside it? "
+              "(The chapter's Example 3.4 calls it a boundary singularity; see the errata in "
+              "the notes.)"),
+        "C": ("folded always interior", "For a1 ≠ a2 the folded arm puts the tool at |a1 − a2| "
+              "from the base, and no configuration brings it closer: where is that on the "
+              "workspace?"),
+        "D": ("swapped", "Work out where the tool is in each case (its distance from the base "
+              "is |a1 − a2|) and whether the arm can reach points on both sides of it.")}),
+    answer="one of the letters 'A', 'B', 'C', 'D'")
+
+
+def _ex06_why_B():
+    return {"boundary": "C", "interior": "A", "none": "D"}[_classify(ex06_configs()["B"])]
+
+
+_part("ex06.f", 1, "why is configuration B singular?", lambda: ChoiceCheck(
+    _ex06_why_B(), ["A", "B", "C", "D"], mistakes={
+        "C": ("wrong factor", "Check which factor of det J11 is zero at B."),
+        "A": ("boundary and interior swapped", "At B the wrist centre is not on z0 (work out "
+              "a2 C2 + a3 C23 there): check which factor of det J11 is zero."),
+        "B": ("θ2 is not the cause", "det J11 = −a2 a3 S3 (a2 C2 + a3 C23) vanishes for reasons "
+              "that do not involve θ2 alone: check which factor is zero at B."),
+        "D": ("not singular", "B is singular: one factor of det J11 is zero there.")}),
+    answer="one of the letters 'A', 'B', 'C', 'D'")
+
+
+def _ex07_aligned():
+    Jw = numeric(_J22(), _ex07_vals(_E7["q_sing_deg"]))
+    pairs = {(0, 1): "A", (0, 2): "B", (1, 2): "C"}
+    hits = [v for (i, j), v in pairs.items() if np.linalg.norm(np.cross(Jw[:, i], Jw[:, j])) < 1e-9]
+    return hits[0] if len(hits) == 1 else "D"
+
+
+_part("ex07.f", 1, "which joints line up at θ5 = 0?", lambda: ChoiceCheck(
+    _ex07_aligned(), ["A", "B", "C", "D"], mistakes={
+        o: ("wrong pair", "Evaluate the columns of J22 (the axes z3, z4, z5) at θ5 = 0 and look "
+            "for two that are parallel: two joints turning about one line do the same thing.")
+        for o in "ABCD"}),
+    answer="one of the letters 'A', 'B', 'C', 'D'")
+
+
+def _ex08_compare():
+    J = _rr_num(_rad(_E8["q_near_deg"]))
+    v = np.array(_E8["v"])
+    damped, plain = _ex08_dls(), np.linalg.solve(J, v)
+    smaller = np.linalg.norm(damped) < np.linalg.norm(plain)
+    exact = np.allclose(J @ damped, v, rtol=1e-6, atol=1e-9)
+    return {(False, True): "A", (False, False): "B", (True, True): "C", (True, False): "D"}[
+        (bool(smaller), bool(exact))]
+
+
+_part("ex08.f", 1, "damped against undamped", lambda: ChoiceCheck(
+    _ex08_compare(), ["A", "B", "C", "D"], mistakes={
+        "A": ("damping changes nothing", "Compare your part (d) rates with np.linalg.solve(J, v) "
+              "at the same configuration: they are not the same."),
+        "B": ("damping makes it faster", "Compare the sizes of the two rate vectors: the λ² I "
+              "term penalises large joint rates."),
+        "C": ("damped solution exact", "Multiply your damped rates by J and compare with v: "
+              "damping trades some tracking accuracy for smaller rates.")}),
+    answer="one of the letters 'A', 'B', 'C', 'D'")
+
+
+def _dls_forms_equal(trials=20, seed=3):
+    """(JᵀJ + λ²I)⁻¹Jᵀ = Jᵀ(JJᵀ + λ²I)⁻¹ for every J (any shape) and λ > 0: checked here."""
+    rng = np.random.default_rng(seed)
+    for _ in range(trials):
+        m, n = rng.integers(1, 5, size=2)
+        J = rng.normal(size=(m, n))
+        lam = float(rng.uniform(0.01, 2.0))
+        a = np.linalg.solve(J.T @ J + lam ** 2 * np.eye(n), J.T)
+        b = J.T @ np.linalg.inv(J @ J.T + lam ** 2 * np.eye(m))
+        if not np.allclose(a, b, rtol=1e-8, atol=1e-10):
+            return False
+    return True
+
+
+_part("ex08.g", 1, "the two damped least-squares forms", lambda: ChoiceCheck(
+    "B" if _dls_forms_equal() else "D", ["A", "B", "C", "D"], mistakes={
+        "A": ("forms need a square J", "Neither form needs J⁻¹: both matrices JᵀJ + λ²I and "
+              "JJᵀ + λ²I are invertible for λ > 0 whatever the shape of J. Try a 2×3 J."),
+        "C": ("forms equal only as λ → 0", "Multiply (JᵀJ + λ²I) Jᵀ and Jᵀ (JJᵀ + λ²I) out and "
+              "compare: check the claim at λ = 1 with a random J."),
+        "D": ("forms never equal", "Compute both at the configuration of part (d) and compare.")}),
+    answer="one of the letters 'A', 'B', 'C', 'D'")
+
+
+def _ex09_sign():
+    x = _J_flip()[2, 1]
+    return "positive" if x > 0 else "negative" if x < 0 else "zero"
+
+
+_part("ex09.e", 1, "sign of ω_z when joint 2 turns", lambda: ChoiceCheck(
+    _ex09_sign(), ["positive", "negative", "zero"], mistakes={
+        "positive": ("t_i sign (axis into the page)", "Look at where z1 points for this arm: "
+                     "α1 = π turns the axes after joint 1 over. A positive θ̇2 turns the link about z1."),
+        "zero": ("zero", "Joint 2 is revolute: turning it alone does turn the tool, so ω_z "
+                 "is not zero.")}),
+    answer="one of 'positive', 'negative', 'zero'")
 
 
 #: which earlier parts each part builds on (the task says to reuse them): when one of those is
