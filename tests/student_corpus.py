@@ -144,6 +144,7 @@ CORPUS["ex02"] = {
             must_not=("[0, -1, 0, 0]",)),
         bad("dh_table = [[theta1, 0, 0, -sp.pi/2], [theta2, 0, 0, sp.pi/2], [d3, 0, 0, 0]]", "prismatic"),
         bad("dh_table = [[theta1, 0, 0, -sp.pi/2], [theta2, 0, 0, sp.pi/2]]", "Wrong shape"),
+        bad("dh_table = [[0, 0, -sp.pi/2, theta1], [0, 0, sp.pi/2, theta2], [d3, 0, 0, 0]]", "another order", "column 1 (θ)"),
     ],
     "ex02.b": [
         ok(T03 + "T03 = _A1*_A2*_A3"),
@@ -244,8 +245,7 @@ CORPUS["ex04"] = {
         ok(JB4 + "J_tool = sp.diag(_R.T, 1) * _Jb"),
         ok(JB4 + "J_tool = sp.simplify(sp.diag(_R.T, 1) * _Jb)"),
         ok(JB4 + "J_tool = (sp.diag(_R.T, 1) * _Jb).tolist()"),
-        ok("_a = cl.robots.planar_3r().symbolic()\n"
-           "_R = _a.fkine()[:2, :2]\nJ_tool = sp.diag(_R.T, 1) * cl.reduce(_a.jacobian(), 'planar')"),
+        ok(JB4 + "J_tool = sp.Matrix.vstack(_R.T * _Jb[:2, :], _Jb[2:, :])"),
         ok("_t = sp.symbols('th1:4')\n" + JB4.replace("t1", "_t[0]").replace("t2", "_t[1]").replace("t3", "_t[2]")
            + "J_tool = sp.diag(_R.T, 1) * _Jb"),
         ok(JB4 + "J_tool = sp.Array((sp.diag(_R.T, 1) * _Jb).tolist())"),
@@ -306,6 +306,7 @@ CORPUS["ex05"] = {
         ok("_t = sp.symbols('θ₁ θ₂')\n_p = sp.Matrix([a1*sp.cos(_t[0]) + a2*sp.cos(_t[0]+_t[1]), "
            "a1*sp.sin(_t[0]) + a2*sp.sin(_t[0]+_t[1])])\nJ = _p.jacobian(_t)"),
         bad(f"J = {jrr()}.T", "transpose"),
+        bad(f"J = {jrr()}[::-1, :]", "row 1 (v_x) and row 2 (v_y) are swapped"),
         bad("J = sp.Matrix([a1*sp.cos(theta1) + a2*sp.cos(theta2), a1*sp.sin(theta1) + a2*sp.sin(theta2)]).jacobian([theta1, theta2])",
             "absolute"),
         bad(f"J = {jrr(a1='0')}", "a1"),
@@ -571,6 +572,7 @@ CORPUS["ex09"] = {
         ok("J_pos = np.round(rrp.jacobian(q_rrp)[:3, :], 3)"),
         ok("J_pos = np.matrix(rrp.jacobian(q_rrp)[:3, :])"),
         bad("J_pos = rrp.jacobian(q_rrp)[3:, :]", "angular rows"),
+        bad("J_pos = rrp.jacobian(q_rrp)[:3, :] * 1000", "1000 times", "metres"),
         bad("J_pos = rrp.jacobian(q_rrp)[:3, :].T", "transpose"),
         bad("J_pos = rrp.jacobian(q_rrp + np.array([0.3, 0.0, 0.0]))[:3, :]", "entr"),
     ],

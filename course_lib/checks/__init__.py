@@ -28,7 +28,11 @@ Grading API (used by :mod:`course_lib.grading`):
 - :data:`PARTS` (part id -> :class:`Part` with ``exercise``, ``points``, ``hidden``,
   ``title``) and :func:`parts_for`;
 - :func:`score` (never raises; plain-float points) -> :class:`CheckResult`;
-- :func:`dump_answer` / :func:`load_answer`: safe JSON, no pickle, no eval.
+- :func:`dump_answer` / :func:`load_answer`: safe JSON, no pickle, no eval;
+- :func:`policy_violations` (part id, code cells) and :func:`notebook_policy_violations`
+  (notebook -> {part: violations}, each part judged on the code above its check cell), with
+  :func:`policy_message` for the feedback: a part whose ``Part.forbidden`` calls the code
+  reaches scores 0 at grading.
 
 Hidden parts are parts of their own (``hidden=True``, e.g. ``ex01.d``): their check cell
 (id ``hidden-ex01-d``) is only in ``solutions/``, the grader runs it, its points are added to
@@ -45,11 +49,13 @@ from ._core import (NOT_ATTEMPTED, PARTS, CheckResult, Part, Progress, check, is
 from ._serial import AnswerError, Unsupported, dump_answer, load_answer
 from ._key import find_key, load_key
 from ._channel import check  # noqa: F811  (sends the answer to the grader when grading)
+from ._core import notebook_policy_violations, policy_message, policy_violations
 from .exercises import DATA, EXERCISES
 
 __all__ = ["PARTS", "Part", "CheckResult", "parts_for", "score", "check", "dump_answer",
            "load_answer", "is_blank", "NOT_ATTEMPTED", "EXERCISES", "DATA", "AnswerError",
-           "Unsupported", "max_points", "progress", "Progress", "load_key", "find_key"]
+           "Unsupported", "max_points", "progress", "Progress", "load_key", "find_key",
+           "policy_violations", "notebook_policy_violations", "policy_message"]
 
 
 def max_points(exercise_id, include_hidden=True):

@@ -292,9 +292,13 @@ FRAME_CALL = "jacobian(frame=)"
 
 
 def _frame_calls(sources, record):
-    """Violations of :data:`FRAME_CALL`: a call with ``frame=`` other than ``"base"``, a call of
-    something named ``jacobian`` with a second positional argument that is not ``"base"``, or
-    with ``**`` keywords that can't be read."""
+    """Violations of :data:`FRAME_CALL`: a call with ``frame=`` other than ``"base"``; a call of
+    something named ``jacobian`` with a second positional argument that is not ``"base"``, a
+    first one that is a string other than ``"base"`` (or anything but ``"base"`` when it is
+    called straight on ``.symbolic()``, whose first parameter is the frame), or ``**`` keywords
+    that can't be read. (A frame held in a variable and passed first to a symbolic arm kept in
+    another variable is not seen: parts that must not use the library's 0J either forbid
+    ``jacobian`` outright.)"""
     import ast
 
     from ._policy import Violation, strip_magics
@@ -326,8 +330,19 @@ def _frame_calls(sources, record):
                             bad = "a Jacobian in another frame (frame=...)"
                     elif name(node.func) == "jacobian":
                         bad = "keywords passed with ** to jacobian"
-            if name(node.func) == "jacobian" and len(node.args) >= 2 and not_base(node.args[1]):
-                bad = "a Jacobian in another frame (frame as an argument)"
+            if name(node.func) == "jacobian":
+                f = node.func
+                symbolic = (isinstance(f, ast.Attribute) and isinstance(f.value, ast.Call)
+                            and name(f.value.func) == "symbolic")
+                first = node.args[0] if node.args else None
+                if len(node.args) >= 2 and not_base(node.args[1]):
+                    bad = "a Jacobian in another frame (frame as an argument)"
+                elif first is not None and (
+                        (isinstance(first, ast.Constant) and isinstance(first.value, str)
+                         and first.value != "base")
+                        or (symbolic and not_base(first))):
+                    # SymbolicArm.jacobian takes the frame first: arm.symbolic().jacobian("tool")
+                    bad = "a Jacobian in another frame (frame as an argument)"
             if bad:
                 out.append(Violation(i, getattr(node, "lineno", 1), bad, "call"))
     return out

@@ -119,11 +119,11 @@ POLICIES = {
                "repeatability, sign_combinations and repeatability_map are not allowed here."),
     "ex03.d": (_REP_CALLS, "use the closed form Σ|J_kj||e_j| yourself: course_lib's "
                "repeatability, sign_combinations and repeatability_map are not allowed here."),
-    "ex04.a": (_FRAME_CALLS, "do the change of frame yourself: course_lib's jacobian in "
-               "another frame (frame=\"tool\") and change_frame are not allowed here (0J in the "
-               "base frame is)."),
-    "ex04.b": (_FRAME_CALLS, "use your 3J from part (a): course_lib's jacobian in another "
-               "frame (frame=\"tool\") and change_frame are not allowed here."),
+    "ex04.a": (_FRAME_CALLS + _J_CALLS, "derive 3J yourself, from 0J (differentiate p as in "
+               "exercise 1) and 3R0: course_lib's jacobian (in any frame), change_frame and "
+               "reduce are not allowed here."),
+    "ex04.b": (_FRAME_CALLS + _J_CALLS, "use your 3J from part (a): course_lib's jacobian (in "
+               "any frame), change_frame and reduce are not allowed here."),
     "ex04.c": (_FRAME_CALLS, "rotate 0J into the tool frame yourself: course_lib's jacobian "
                "in another frame (frame=\"tool\") and change_frame are not allowed here (0J and "
                "0T3 from the library are)."),
@@ -242,7 +242,7 @@ def _ex01_num(q_deg=None):
     return numeric(J3r(*d["a"]), _vals(["theta1", "theta2", "theta3"], q))
 
 
-_part("ex01.c", 2, "reduced Jacobian at a configuration", lambda: MatrixCheck(
+_part("ex01.c", 1, "reduced Jacobian at a configuration", lambda: MatrixCheck(
     _ex01_num()[PLANAR_ROWS], row_names=PLANAR_NAMES, col_names=["θ1", "θ2", "θ3"],
     mistakes=[Mistake("degrees for radians", "Your matrix is J evaluated with the angles in "
                       "degrees: convert them to radians first (np.deg2rad).",
@@ -823,7 +823,7 @@ def _ex09_c(rows=slice(0, 3)):
     return numeric(_J_rrp(), {"theta1": q[0] * DEG, "theta2": q[1] * DEG, "d3": q[2]})[rows]
 
 
-_part("ex09.c", 2, "position Jacobian of the RRP arm", lambda: MatrixCheck(
+_part("ex09.c", 1, "position Jacobian of the RRP arm", lambda: MatrixCheck(
     _ex09_c(), row_names=["v_x", "v_y", "v_z"], col_names=["θ1", "θ2", "d3"], rtol=2e-3, atol=1e-3,
     mistakes=[Mistake("angular rows instead of linear", "These are the angular rows [ω_x, ω_y, "
                       "ω_z]; the position Jacobian keeps the linear rows.", _ex09_c(slice(3, 6)))]),
@@ -950,7 +950,7 @@ def _ex05_fold():
             ("interior", "interior"): "C", ("interior", "boundary"): "D"}[combo]
 
 
-_part("ex05.f", 1, "folded: boundary or interior?", lambda: ChoiceCheck(
+_part("ex05.f", 2, "folded: boundary or interior?", lambda: ChoiceCheck(
     _ex05_fold(), ["A", "B", "C", "D"], mistakes={
         "A": ("chapter's boundary claim for a1 = a2", "With a1 = a2 the folded arm puts the tool "
               "at the base: is that point on the edge of the reachable region, or inside it? "
@@ -968,7 +968,7 @@ def _ex06_why_B():
     return {"boundary": "C", "interior": "A", "none": "D"}[_classify(ex06_configs()["B"])]
 
 
-_part("ex06.f", 1, "why is configuration B singular?", lambda: ChoiceCheck(
+_part("ex06.f", 2, "why is configuration B singular?", lambda: ChoiceCheck(
     _ex06_why_B(), ["A", "B", "C", "D"], mistakes={
         "C": ("wrong factor", "Check which factor of det J11 is zero at B."),
         "A": ("boundary and interior swapped", "At B the wrist centre is not on z0 (work out "

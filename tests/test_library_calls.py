@@ -1,0 +1,282 @@
+"""At most 15% of the points can be earned with one library call.
+
+For every part, the obvious one-call answers (with the aliases a student would try: an import
+under another name, ``getattr``, the method on a class) are run in the exercise's own setup, as
+the solution notebook has it, and scored. A part counts as *reachable by one call* when such an
+answer passes its check **and** the part's tools policy does not block the code (judged as the
+grader judges it: :func:`course_lib.checks._core.notebook_policy_violations` on the notebook with
+the answer cell replaced). Every part is either listed with its calls or said to have none, so a
+new part can't slip past this test.
+
+The figures (points per part, which are reachable, the share) are printed with ``-s``.
+"""
+from __future__ import annotations
+
+import copy
+import json
+import os
+import re
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from course_lib.checks import PARTS, load_key, score
+from course_lib.checks._core import notebook_policy_violations, policy_violations
+from course_lib.checks._serial import recorded
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from student_corpus import CORPUS  # noqa: E402
+
+load_key()
+MAX_SHARE = 0.15
+
+RR = "cl.robots.planar_rr()"
+CALLS = {
+    "ex01.a": ["p = cl.robots.planar_3r().symbolic().fkine()[:3, 3]",
+               "p = cl.robots.planar_3r().symbolic().position()",
+               "from course_lib.robots import planar_3r as _P\np = _P().symbolic().transforms()[-1][:3, 3]"],
+    "ex01.b": ["J = cl.robots.planar_3r().symbolic().jacobian()",
+               "_arm = cl.robots.planar_3r().symbolic()\nJ = getattr(_arm, 'jacobian')()",
+               "from course_lib import robots as _r\nJ = type(_r.planar_3r().symbolic()).jacobian(_r.planar_3r().symbolic())"],
+    "ex01.c": ["J_planar = cl.reduce(cl.robots.planar_3r(*lengths).jacobian(np.deg2rad(q_deg)), 'planar')"],
+    "ex01.d": ["v_tool = cl.reduce(cl.robots.planar_3r(*lengths).jacobian(np.deg2rad(q_deg)), 'planar') @ qdot"],
+    "ex02.a": ["dh_table = [[r['theta'], r['d'], r['a'], r['alpha']] for r in cl.robots.rrp_spherical().dh_table()]"],
+    "ex02.b": ["T03 = cl.robots.rrp_spherical().symbolic().fkine()",
+               "from course_lib.robots import rrp_spherical as _s\nT03 = _s().symbolic().transforms()[-1]"],
+    "ex02.c": ["J = cl.robots.rrp_spherical().symbolic().jacobian()",
+               "import course_lib.robots as _rb\nJ = _rb.rrp_spherical().symbolic().jacobian()"],
+    "ex02.d": ["det_Jv = cl.det_factors(cl.robots.rrp_spherical().symbolic().jacobian()[:3, :])[0]",
+               "det_Jv = cl.robots.rrp_spherical().symbolic().jacobian()[:3, :].det()"],
+    "ex03.a": ["J = cl.reduce(arm.jacobian(q), 'planar')"],
+    "ex03.b": ["table = cl.repeatability(cl.reduce(arm.jacobian(q), 'planar'), e).table",
+               "from course_lib import repeatability as _rep\ntable = _rep(arm.jacobian(q)[[0, 1, 5]], e).table"],
+    "ex03.c": ["bound = cl.repeatability(cl.reduce(arm.jacobian(q), 'planar'), e).bound",
+               "_f = getattr(cl, 'repeatability')\nbound = _f(arm.jacobian(q)[[0, 1, 5]], e).bound"],
+    "ex03.d": ["bound_new = cl.repeatability(cl.reduce(arm.jacobian(q_new), 'planar'), e).bound"],
+    "ex03.e": ["e_x_at_point = float(cl.repeatability_map(arm, np.array([x_pt]), np.array([y_pt]), phi, e, elbow='down').ex[0])"],
+    "ex04.a": ["J_tool = cl.reduce(cl.robots.planar_3r().symbolic().jacobian(frame='tool'), 'planar')",
+               "J_tool = cl.reduce(cl.robots.planar_3r().symbolic().jacobian('tool'), 'planar')",
+               "_kw = {'frame': 'tool'}\nJ_tool = cl.reduce(cl.robots.planar_3r().symbolic().jacobian(**_kw), 'planar')"],
+    "ex04.b": ["v_tool = cl.reduce(cl.robots.planar_3r(*lengths).jacobian(np.deg2rad(d['q_deg']), frame='tool'), "
+               "'planar') @ np.deg2rad(d['qdot_deg'])"],
+    "ex04.c": ["J3_rrp = rrp.jacobian(q_rrp, frame='tool')",
+               "J3_rrp = rrp.jacobian(q_rrp, 'tool')",
+               "J3_rrp = cl.change_frame(rrp.jacobian(q_rrp), rrp.fkine(q_rrp)[:3, :3].T)"],
+    "ex04.d": ["v_base = cl.reduce(cl.robots.planar_3r(*lengths).jacobian(np.deg2rad(d['q_deg'])), 'planar') "
+               "@ np.deg2rad(d['qdot_deg'])"],
+    "ex05.a": [f"J = {RR}.symbolic().jacobian()[:2, :]",
+               f"J = cl.reduce({RR}.symbolic().jacobian(), [0, 1])"],
+    "ex05.b": [f"det_J = cl.det_factors({RR}.symbolic().jacobian()[:2, :])[0]",
+               f"det_J = {RR}.symbolic().jacobian()[:2, :].det()",
+               f"from course_lib.singularities import det_factors as _df\ndet_J = _df({RR}.symbolic().jacobian()[:2, :])[0]"],
+    "ex05.d": ["rates = np.array([cl.joint_velocities(cl.robots.planar_rr(l1, l2).jacobian("
+               "np.deg2rad([d['theta1_deg'], t]))[:2], v) for t in d['theta2_deg']])"],
+    "ex05.e": ["w = cl.manipulability(cl.robots.planar_rr(*d['a']).jacobian(np.deg2rad(manip_q_deg))[:2])"],
+    "ex06.a": ["p_c = cl.robots.elbow().symbolic().fkine()[:3, 3]",
+               "p_c = cl.robots.elbow().symbolic().position()"],
+    "ex06.b": ["J11 = cl.robots.elbow().symbolic().jacobian()[:3, :]"],
+    "ex06.c": ["det_J11 = cl.det_factors(cl.robots.elbow().symbolic().jacobian()[:3, :])[0]",
+               "det_J11 = cl.wrist_decoupling(cl.robots.elbow_spherical_wrist().symbolic())['det_J11']"],
+    "ex06.d": ["_arm = cl.robots.elbow(l2, l3)\n"
+               "labels = {k: cl.classify_singularity(_arm, qc) or 'none' for k, qc in configs.items()}"],
+    "ex07.a": ["J22 = cl.wrist_decoupling(cl.robots.elbow_spherical_wrist().symbolic())['J22']",
+               "from course_lib import wrist_decoupling as _wd\nJ22 = _wd(cl.robots.elbow_spherical_wrist().symbolic())['J22']"],
+    "ex07.b": ["det_J22 = cl.wrist_decoupling(cl.robots.elbow_spherical_wrist().symbolic())['det_J22']",
+               "det_J22 = cl.det_factors(cl.robots.elbow_spherical_wrist().symbolic().jacobian()[3:, 3:])[0]"],
+    "ex07.d": ["det_J = float(np.linalg.det(arm6.jacobian(q_num)))",
+               "import course_lib.robots as _rb\ndet_J = np.linalg.det(_rb.elbow_spherical_wrist(d['a2'], d['a3'], d['d6']).jacobian(q_num))"],
+    "ex08.a": ["qdot0 = cl.joint_velocities(cl.robots.planar_rr(l1, l2).jacobian(q0)[:2], v)",
+               "from course_lib.inverse import joint_velocities as _jv\nqdot0 = _jv(cl.robots.planar_rr(l1, l2).jacobian(q0)[:2], v)"],
+    "ex08.b": ["q1 = cl.resolved_rate(cl.robots.planar_rr(l1, l2), q0, v, dt, 1, rows=[0, 1]).q[-1]"],
+    "ex08.c": ["step_error = float(np.linalg.norm(tool_position(cl.resolved_rate(cl.robots.planar_rr(l1, l2), q0, v, dt, 1, "
+               "rows=[0, 1]).q[-1]) - tool_position(q0) - v * dt))"],
+    "ex08.d": ["qdot_damped = cl.joint_velocities(cl.robots.planar_rr(l1, l2).jacobian(q_near)[:2], v, damping=lam)",
+               "_jv = getattr(cl, 'joint_' + 'velocities')\nqdot_damped = _jv(cl.robots.planar_rr(l1, l2).jacobian(q_near)[:2], v, damping=lam)"],
+    "ex08.e": ["q2 = cl.resolved_rate(cl.robots.planar_rr(l1, l2), q0, v, dt, 2, rows=[0, 1]).q[-1]"],
+    "ex09.a": ["J_flip = cl.reduce(cl.SerialArm.from_dh([dict(joint='R', theta=theta1, d=0, a=a1, alpha=sp.pi), dict(joint='R', theta=theta2, d=0, a=a2, alpha=0),"
+               " dict(joint='R', theta=theta3, d=0, a=a3, alpha=0)]).symbolic().jacobian(), 'planar')"],
+    "ex09.b": ["J_rp = cl.SerialArm.from_dh([dict(joint='R', theta=theta1, d=0, a=0, alpha=-sp.pi/2), dict(joint='P', theta=0, d=d2, a=0, alpha=0)])"
+               ".symbolic().jacobian()[:2, :]"],
+    "ex09.c": ["J_pos = cl.reduce(rrp.jacobian(q_rrp), 'position')"],
+    "ex09.d": ["det_rp = cl.det_factors(cl.SerialArm.from_dh([dict(joint='R', theta=theta1, d=0, a=0, alpha=-sp.pi/2), "
+               "dict(joint='P', theta=0, d=d2, a=0, alpha=0)]).symbolic().jacobian()[:2, :])[0]"],
+}
+#: parts that no single library call answers, and why
+NO_ONE_CALL = {
+    "ex01.e": "the pen tip is no frame of a ready-made arm",
+    "ex05.c": "a list of angles: no library call returns the singular values of θ2",
+    "ex06.e": "a list of angles for a given θ3: no library call returns it",
+    "ex07.c": "a list of angles: no library call returns them",
+    "ex07.e": "a null vector: needs the null space of a block, no course_lib call",
+}
+CHOICE = {p for p, part in PARTS.items()
+          if type(part.checker()).__name__ in ("ChoiceCheck",)}   # multiple choice: no call answers
+
+
+def _solution(ex):
+    return nbformat.read(next((ROOT / "solutions").glob(f"{ex}-*.ipynb")), 4)
+
+
+def _split(source):
+    """(code before the solution block, code after it) of an answer cell."""
+    lines = source.splitlines()
+    b = next(i for i, ln in enumerate(lines) if "BEGIN SOLUTION" in ln)
+    e = next(i for i, ln in enumerate(lines) if "END SOLUTION" in ln)
+    return "\n".join(lines[:b]), "\n".join(lines[e + 1:])
+
+
+def _var(check_source):
+    return re.search(r"lambda:\s*(.+?)\)\s*$", check_source.strip()).group(1)
+
+
+def _run(code, ns):
+    exec(compile(code, "<answer>", "exec"), ns)  # noqa: S102 - the course's own test code
+
+
+def _try_calls():
+    """{part: [(code, passes, blocked, message)]}, running each exercise's solution cells once."""
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    out = {}
+    exercises = sorted({p.exercise for p in PARTS.values()})
+    for ex in exercises:
+        nb = _solution(ex)
+        ns: dict = {}
+        answer_of = {}
+        for c in nb.cells:
+            rc = c.metadata.get("robocourse", {})
+            if c.cell_type == "code" and rc.get("check"):
+                answer_of[rc["check"]] = _var(c.source)
+        for i, c in enumerate(nb.cells):
+            if c.cell_type != "code" or c.metadata.get("robocourse", {}).get("check") or c.get("id") == "progress":
+                continue
+            cid = c.get("id", "")
+            m = re.fullmatch(r"(ex\d\d)-(\w+)-answer", cid)
+            pid = f"{m.group(1)}.{m.group(2)}" if m else None
+            if pid in CALLS:
+                pre, post = _split(c.source)
+                for code in CALLS[pid]:
+                    trial = dict(ns)
+                    saved = sys.stdout
+                    try:
+                        sys.stdout = open(os.devnull, "w")
+                        _run(pre + "\n" + code + "\n" + post, trial)
+                        answer = eval(answer_of[pid], trial)  # noqa: S307
+                        res = score(pid, recorded(pid, answer))
+                        passed, msg = res.passed, res.message
+                    except Exception as exc:  # noqa: BLE001 - a call that fails is no answer
+                        passed, msg = False, f"{type(exc).__name__}: {exc}"
+                    finally:
+                        sys.stdout.close()
+                        sys.stdout = saved
+                    filled = copy.deepcopy(nb)
+                    filled.cells[i].source = pre + "\n" + code + "\n" + post
+                    blocked = bool(notebook_policy_violations(filled).get(pid))
+                    out.setdefault(pid, []).append((code, passed, blocked, msg))
+            with open(os.devnull, "w") as sink:
+                saved, sys.stdout = sys.stdout, sink
+                try:
+                    _run(c.source, ns)
+                finally:
+                    sys.stdout = saved
+    return out
+
+
+@pytest.fixture(scope="module")
+def trials():
+    import matplotlib
+    matplotlib.use("Agg")
+    return _try_calls()
+
+
+def test_every_part_is_accounted_for():
+    listed = set(CALLS) | set(NO_ONE_CALL) | CHOICE
+    assert listed >= set(PARTS), sorted(set(PARTS) - listed)
+    assert not (set(CALLS) & set(NO_ONE_CALL)), "a part is listed twice"
+
+
+def test_the_one_call_answers_are_real(trials):
+    """Each listed part has at least one one-call answer that passes its check: what the policy
+    blocks is a real shortcut, not a call that would fail anyway."""
+    failing = {p: [t[3][:120] for t in ts] for p, ts in trials.items() if not any(t[1] for t in ts)}
+    assert not failing, failing
+
+
+def test_at_most_15_percent_of_the_points_are_one_call_away(trials):
+    total = sum(p.points for p in PARTS.values())
+    reachable = {p: PARTS[p].points for p, ts in trials.items() if any(ok and not blk for _, ok, blk, _ in ts)}
+    share = sum(reachable.values()) / total
+    print(f"\nauto-graded points: {total:g}; reachable by one library call: "
+          f"{sum(reachable.values()):g} ({100 * share:.1f}%): " + ", ".join(
+              f"{p} ({v:g})" for p, v in sorted(reachable.items())))
+    for p, ts in sorted(trials.items()):
+        print(f"  {p:7s} {PARTS[p].points:g} pt  " + "; ".join(
+            ("pass" if ok else "fail") + ("/blocked" if blk else "/allowed") for _, ok, blk, _ in ts))
+    assert share <= MAX_SHARE, (share, reachable)
+    # the policy does the blocking: every policy part with a passing one-call answer is blocked
+    for p, ts in trials.items():
+        if PARTS[p].forbidden:
+            assert all(blk for _, ok, blk, _ in ts if ok), (p, [c for c, ok, blk, _ in ts if ok and not blk])
+
+
+def test_solutions_keep_their_own_policies():
+    for path in sorted((ROOT / "solutions").glob("ex*.ipynb")):
+        nb = json.loads(path.read_text())
+        assert notebook_policy_violations(nb) == {}, path.name
+
+
+def test_every_derivation_part_says_its_policy_in_its_task():
+    for path in sorted((ROOT / "solutions").glob("ex*.ipynb")):
+        nb = nbformat.read(path, 4)
+        tasks = {c.get("id"): c.source for c in nb.cells if c.cell_type == "markdown"}
+        for pid, part in PARTS.items():
+            if part.forbidden and part.exercise == nb.metadata["robocourse"]["exercise"]:
+                text = tasks[f"{pid.replace('.', '-')}-task"]
+                assert "**Tools policy.**" in text and part.policy.rstrip(".")[1:] in text, pid
+                named = [f for f in part.forbidden if "(" not in f and f in part.policy]
+                assert named, (pid, "the policy sentence names none of the forbidden calls")
+
+
+def test_corpus_answers_a_ta_accepts_keep_the_policy():
+    """A correct corpus answer does not use a forbidden call (or the grader would give it 0 while
+    the corpus calls it right); some wrong ones do, and are found."""
+    import test_corpus as tc
+
+    found_in_bad = 0
+    for ex, parts in CORPUS.items():
+        sol = json.loads(json.dumps(tc._solution(ex)))
+        for pid, entries in parts.items():
+            for e in entries:
+                nb = copy.deepcopy(sol)
+                for c in nb["cells"]:
+                    if c.get("id") == tc._answer_cell_of(ex, pid):
+                        c["source"] = tc._fill(c["source"], e.code)
+                v = notebook_policy_violations(nb).get(pid, [])
+                if e.ok:
+                    assert not v, (pid, e.code[:80], [str(x) for x in v])
+                found_in_bad += bool(v)
+    assert found_in_bad >= 3
+
+
+@pytest.mark.parametrize("code", [
+    "import course_lib as cl\nd = cl.det_factors(J)[0]",
+    "from course_lib import det_factors as f\nd = f(J)[0]",
+    "import course_lib.singularities as s\nd = s.det_factors(J)[0]",
+    "import course_lib as cl\nd = getattr(cl, 'det_factors')(J)[0]",
+    "import course_lib as cl\nd = getattr(cl, 'det_' + 'factors')(J)[0]",
+    "import course_lib as cl\nd = eval('cl.det_factors(J)[0]')",
+    "import course_lib as cl\nd = vars(cl)['det_factors'](J)[0]",
+])
+def test_the_det_policy_sees_through_aliases(code):
+    assert policy_violations("ex05.b", [code])
+
+
+def test_frame_policy_allows_the_base_frame_and_refuses_others():
+    base = "import course_lib as cl\narm = cl.robots.rrp_spherical()\n"
+    assert not policy_violations("ex04.c", [base + "J0 = arm.jacobian(q)\nJ1 = arm.jacobian(q, frame='base')"])
+    for call in ("arm.jacobian(q, frame='tool')", "arm.jacobian(q, 'tool')", "arm.jacobian(q, frame=f)",
+                 "arm.jacobian(q, **kw)", "cl.change_frame(J0, R)",
+                 "import functools\nfunctools.partial(arm.jacobian, frame='tool')(q)"):
+        assert policy_violations("ex04.c", [base + call]), call
