@@ -873,3 +873,34 @@ def test_an_array_of_labels_is_read_as_its_labels(tmp_path):
     r = _both("ex05.c", np.array(["0", "pi"]), tmp_path)         # text where numbers are asked
     assert r.status == "fail" and "<U" not in r.message and "dtype" not in r.message
     assert _both("ex03.f", np.array(["A", "B"])[0], tmp_path).status == "pass"
+
+
+def test_rows_or_columns_in_another_order_are_named():
+    J = rr_J()
+    r = score("ex05.a", J[::-1, :])
+    assert r.status == "fail" and "row 1 (v_x) and row 2 (v_y) are swapped" in r.message
+    dh = sp.Matrix([[t1, 0, 0, -sp.pi / 2], [t2, 0, 0, sp.pi / 2], [0, d3, 0, 0]])
+    r = score("ex02.a", dh[:, [1, 2, 3, 0]])            # d, a, α, θ: a cyclic shift
+    assert r.status == "fail" and "columns are right but in another order" in r.message
+    assert "your column 4 is column 1 (θ)" in r.message
+    r = score("ex02.a", dh[::-1, :])
+    assert "row 1 (link 1) and row 3 (link 3) are swapped" in r.message
+    # a matrix with repeated (zero) rows and one real swap: the zeros stay put
+    J6 = j3r()
+    r = score("ex01.b", J6[[0, 1, 2, 5, 4, 3], :])
+    assert "row 4 (ω_x) and row 6 (ω_z) are swapped" in r.message
+    # not a permutation: no such claim
+    bad = J.copy()
+    bad[0, 0] = 0
+    assert "order" not in score("ex05.a", bad[::-1, :]).message
+
+
+def test_millimetres_for_metres_are_named():
+    from course_lib.checks.exercises import _ex08_qdot  # noqa: F401 - the part set is loaded
+    arm = cl.robots.rrp_spherical()
+    qr = np.array([np.deg2rad(-35.0), np.deg2rad(50.0), 0.6])
+    Jp = arm.jacobian(qr)[:3, :]
+    assert score("ex09.c", Jp).status == "pass"
+    r = score("ex09.c", Jp * 1000)
+    assert r.status == "fail" and "1000 times" in r.message
+    assert "1000" not in score("ex09.c", Jp * 2).message

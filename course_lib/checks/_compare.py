@@ -442,6 +442,64 @@ class MatrixCheck:
                     lines.append(f"Columns {i + 1} and {j + 1}{names} are swapped; everything "
                                  "else is right.")
                     return
+        # rows (or columns) all right but in another order
+        for axis, word in ((1, "row"), (2, "column")):
+            if vals.ndim < axis + 1 or vals.shape[axis] < 2 or vals.shape[axis] > 12:
+                continue
+            perm = self._permutation(vals, e, axis)
+            if perm is None:
+                continue
+            moved = [(i, j) for i, j in enumerate(perm) if i != j]
+            label = self._row_label if axis == 1 else (lambda c: f"column {self._col_label(c)}")
+            if len(moved) == 2 and perm[moved[0][0]] == moved[1][0]:
+                i, j = moved[0][0], moved[1][0]
+                if axis == 1 and vals.ndim == 3:
+                    tags.append("rows swapped")
+                    lines.append(f"Your {label(i)} and {label(j)} are swapped; everything else "
+                                 "is right.")
+                    return
+                if axis == 1:
+                    tags.append("entries swapped")
+                    lines.append(f"Your {self.loc((i,))} and {self.loc((j,))} are swapped; "
+                                 "everything else is right.")
+                    return
+            elif moved:
+                tags.append(f"{word}s in another order")
+                said = "; ".join(f"your {word} {i + 1} is {label(j)}" for i, j in moved)
+                lines.append(f"Your {word}s are right but in another order ({said}).")
+                return
+        # lengths in millimetres (numbers only)
+        if not got.symbolic and not self.angle and nz.any():
+            for factor, msg in ((1000.0, "Your values are 1000 times the expected ones: give "
+                                 "lengths in metres (velocities in m/s), not millimetres."),
+                                (1e-3, "Your values are the expected ones divided by 1000: give "
+                                 "lengths in metres, not kilometres or converted twice.")):
+                if close(vals, e * factor).all():
+                    tags.append("units")
+                    lines.append(msg)
+                    return
+
+    def _permutation(self, vals, e, axis):
+        """The order of ``vals`` along ``axis`` (1 rows, 2 columns) if it is ``e``'s with its
+        slices moved: perm[i] = the expected slice that the answer's slice i equals (the same
+        slice preferred, so repeated rows such as zeros stay put); None if no such order."""
+        n = vals.shape[axis]
+        take = (lambda a, i: a[:, i]) if axis == 1 else (lambda a, i: a[:, :, i])
+        perm, used = [], set()
+        for i in range(n):
+            cands = [i] + [j for j in range(n) if j != i]
+            for j in cands:
+                if j in used:
+                    continue
+                a, b = take(vals, i), take(e, j)
+                if np.all(self._close(a[..., None] if a.ndim == 1 else a,
+                                      b[..., None] if b.ndim == 1 else b)):
+                    perm.append(j)
+                    used.add(j)
+                    break
+            else:
+                return None
+        return perm
 
     def _partial(self, ok):
         if not self.blocks:
