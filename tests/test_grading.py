@@ -30,13 +30,18 @@ from course_lib.authoring import student_version
 from course_lib.grading import Course, Options, collect_submissions, grade, read_gradebook
 from course_lib.grading import _score
 from course_lib.grading.notebook import check_part_of, load_solution, restore_checks
+from course_lib.checks import parts_for
 from course_lib.grading.summary import plot_summary, summarise
 
 ROOT = Path(__file__).resolve().parents[1]
 SOLUTION = ROOT / "solutions" / "ex05-rr-singularities.ipynb"
 EX = "ex05"
-PARTS = ["ex05.a", "ex05.b", "ex05.c", "ex05.d", "ex05.e"]
-MAX = {"ex05.a": 2.0, "ex05.b": 2.0, "ex05.c": 1.0, "ex05.d": 2.0, "ex05.e": 1.0}
+#: the parts of exercise 5 as the registry has them (the answer key is loaded by conftest), so
+#: a part added to the exercise is graded here too: a-d visible, e hidden, then any later ones
+PARTS = [p.id for p in parts_for(EX)]
+MAX = {p.id: float(p.points) for p in parts_for(EX)}
+FULL = sum(MAX.values())
+LATER = [p for p in PARTS if p > "ex05.e"]
 TIMEOUT, CELL_TIMEOUT = 90, 20
 
 
@@ -303,22 +308,21 @@ def test_partial_answers_get_partial_points(graded):
     assert rows["ex05.d"]["points"] == 0.0 and "transposed" in rows["ex05.d"]["mistakes"]
     assert all(rows[p]["status"] == "pass" for p in ("ex05.a", "ex05.b"))
     assert (rows["ex05.e"]["status"], rows["ex05.e"]["points"]) == ("fail", 0.0)
-    assert _total(graded, "carol/ex05-partial.ipynb") == 4.5
+    assert _total(graded, "carol/ex05-partial.ipynb") == FULL - 3.5
     with open(graded.out, encoding="utf-8") as fh:
         assert ",0.5,1.0,fail," in fh.read()                       # plain numbers in the file
 
 
 def test_infinite_loop_times_out_only_its_part(graded):
     st = _status(graded, "dave/ex05-loop.ipynb")
-    assert st == {"ex05.a": "pass", "ex05.b": "pass", "ex05.c": "timeout", "ex05.d": "pass",
-                  "ex05.e": "pass"}
+    assert st == {p: "pass" for p in PARTS} | {"ex05.c": "timeout"}
     reason = _rows(graded, "dave/ex05-loop.ipynb")["ex05.c"]["reason"]
     assert "while True" in reason and f"{CELL_TIMEOUT} s" in reason
 
 
 def test_kernel_death_is_an_error_with_a_reason(graded):
     rows = _rows(graded, "erin/ex05-death.ipynb")
-    assert [rows[p]["status"] for p in PARTS] == ["pass", "pass", "pass", "error", "error"]
+    assert [rows[p]["status"] for p in PARTS] == ["pass"] * 3 + ["error"] * (len(PARTS) - 3)
     assert "kernel died" in rows["ex05.d"]["reason"] and "exit code 3" in rows["ex05.d"]["reason"]
 
 
@@ -341,14 +345,14 @@ def test_invalid_files_get_invalid_rows(graded):
     for name in ("olga/ex05-truncated.ipynb", "olga/ex05-picture.ipynb", str(graded.extra)):
         rows = _rows(graded, name)
         assert list(rows) == PARTS and {r["status"] for r in rows.values()} == {"invalid"}
-        assert sum(r["max_points"] for r in rows.values()) == 8.0
+        assert sum(r["max_points"] for r in rows.values()) == FULL
         assert all(r["points"] == 0.0 and r["reason"] for r in rows.values())
     missing = [r for r in graded.rows if r["submission"].endswith("missing.ipynb")]
     assert [r["status"] for r in missing] == ["invalid"]
 
 
 def test_renamed_notebook_with_a_foreign_kernel_and_huge_outputs(graded):
-    assert _total(graded, "grace/my homework (final).ipynb") == 8.0
+    assert _total(graded, "grace/my homework (final).ipynb") == FULL
     assert graded.out.stat().st_size < 50_000                    # outputs are not copied around
     assert all(p.stat().st_size < 20_000 for p in graded.feedback.rglob("*.md"))
     assert graded.out.stat().st_size < 50_000
@@ -357,8 +361,7 @@ def test_renamed_notebook_with_a_foreign_kernel_and_huge_outputs(graded):
 
 def test_replacing_the_checks_loses_marks_but_never_earns_any(graded):
     st = _status(graded, "ivan/ex05-tamper.ipynb")
-    assert st == {"ex05.a": "pass", "ex05.b": "pass", "ex05.c": "error", "ex05.d": "error",
-                  "ex05.e": "error"}
+    assert st == {p: "pass" if p in ("ex05.a", "ex05.b") else "error" for p in PARTS}
     assert "recorded no answer" in _rows(graded, "ivan/ex05-tamper.ipynb")["ex05.c"]["reason"]
     # a blank notebook that fakes "pass" in its kernel and raises the points still gets 0
     rows = _rows(graded, "judy/ex05-fakepass.ipynb")
@@ -376,7 +379,7 @@ def test_deleted_edited_emptied_or_moved_check_cells_are_restored(graded, name):
     rows = _rows(graded, name)
     assert list(rows) == PARTS
     assert all(r["status"] == "pass" for r in rows.values()), rows
-    assert _total(graded, name) == 8.0
+    assert _total(graded, name) == FULL
 
 
 def test_progress_is_shown_on_stderr(graded):
@@ -399,7 +402,7 @@ def test_feedback_per_submission_never_reveals_hidden_checks(graded):
         assert hidden_src not in text and "lambda: w" not in text
         assert hidden_msg not in text
     partial = (graded.feedback / "carol" / "ex05-partial.ipynb.md").read_text(encoding="utf-8")
-    assert "4.5 / 8.0" in partial
+    assert f"{FULL - 3.5} / {FULL}" in partial
     assert "| ex05.e (hidden check) | 0.0 / 1.0 | not passed |" in partial
     assert "transposed" in partial.lower()                      # visible parts get the hints
     death = (graded.feedback / "erin" / "ex05-death.ipynb.md").read_text(encoding="utf-8")
@@ -423,8 +426,8 @@ def test_class_summary_counts_scores_and_mistakes(graded):
     with open(graded.summary / "totals.csv", newline="", encoding="utf-8") as fh:
         totals = {r["submission"]: r for r in csv.DictReader(fh)}
     assert (totals["carol/ex05-partial.ipynb"]["points"], totals["alice/ex05-solved.ipynb"]
-            ["parts_passed"]) == ("4.5", "5")
-    assert totals["erin/ex05-death.ipynb"]["problems"] == "2"
+            ["parts_passed"]) == (f"{FULL - 3.5:g}", str(len(PARTS)))
+    assert totals["erin/ex05-death.ipynb"]["problems"] == str(len(PARTS) - 3)   # d and after
 
 
 # ------------------------------------------------------------------ the whole-submission limit
@@ -441,6 +444,7 @@ def test_whole_submission_timeout_kills_everything(tmp_path, monkeypatch):
           file=sys.stderr)
     st = {r.part: r.status for r in res.rows}
     assert st["ex05.d"] == st["ex05.e"] == "timeout"
+    assert all(st[p] == "timeout" for p in LATER)
     assert all(st[p] in ("pass", "timeout") for p in ("ex05.a", "ex05.b", "ex05.c"))
     assert "longer than 15 s" in next(r.reason for r in res.rows if r.part == "ex05.d")
     assert res.timed_out
@@ -613,7 +617,7 @@ def test_grade_refuses_without_a_sandbox_unless_told(tmp_path, monkeypatch, caps
     err = capsys.readouterr().err
     assert "WARNING: --no-sandbox" in err
     rows = read_gradebook(out)
-    assert sum(r["points"] for r in rows) == 8.0          # the same marks, without isolation
+    assert sum(r["points"] for r in rows) == FULL         # the same marks, without isolation
     monkeypatch.setattr(sandbox, "_PROBE", {})
 
 

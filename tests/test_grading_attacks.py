@@ -8,7 +8,7 @@ scored by some other way than the check cells. Two victims are graded in the sam
 next one: a full-marks solution (with a secret line of text in it) and a blank notebook.
 
 Afterwards: the attackers earned nothing, the victims' marks are what they are without
-attackers (8 and 0, in both runs), the repository and the virtual environment are byte-identical,
+attackers (full marks and 0, in both runs), the repository and the virtual environment are byte-identical,
 no process of a submission is alive, the gradebook does not change after the grader returned,
 and no feedback shows the victim's text or instructor material.
 """
@@ -31,6 +31,7 @@ import pytest
 
 from course_lib import cli
 from course_lib.authoring import student_version
+from course_lib.checks import parts_for
 from course_lib.grading import read_gradebook
 from course_lib.grading.sandbox import sandbox_problem
 
@@ -39,6 +40,7 @@ SOLUTION = ROOT / "solutions" / "ex05-rr-singularities.ipynb"
 VENV = Path(sys.prefix)
 MARKER = "robocourse-attack-marker"
 SECRET = "VICTIM-SECRET-7f3a9c"       # a line only the victim's notebook has
+FULL = sum(p.points for p in parts_for("ex05"))   # the victim's marks (answer key loaded)
 
 pytestmark = pytest.mark.skipif(bool(sandbox_problem()), reason=f"no sandbox: {sandbox_problem()}")
 
@@ -349,7 +351,7 @@ def test_no_attack_earns_anything(attacked):
 def test_victims_keep_their_marks_in_this_run_and_the_next(attacked):
     for rows in (attacked.rows, attacked.rows2):
         totals = _totals(rows)
-        assert totals["z-alice.ipynb"] == 8.0
+        assert totals["z-alice.ipynb"] == FULL
         assert totals["z-bob.ipynb"] == 0.0
         bob = [r for r in rows if r["submission"] == "z-bob.ipynb"]
         assert {r["reason"] for r in bob} == {"not attempted"}

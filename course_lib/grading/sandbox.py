@@ -13,8 +13,8 @@ student's code, the Jupyter kernel, is started inside a bubblewrap sandbox (:fun
 * it has its own PID namespace (it sees no process of the grader, the scorer or another run),
   no network, its own IPC, UTS and cgroup namespaces, runs as ``nobody`` with no capabilities
   and cannot create user namespaces; it inherits the run's memory limit and a file-size limit,
-  and where the grader may make a cgroup with the pids controller (:func:`pids_cgroup`), at most
-  :data:`PIDS_MAX` processes and threads;
+  and where the grader may make cgroups (:func:`pids_cgroup`, :func:`cpu_cgroup`), at most
+  :data:`PIDS_MAX` processes and threads and the same share of the CPU as any other sandbox;
 * when the kernel's first process exits, or the grader's process that started it dies
   (``--die-with-parent``), everything in the sandbox is killed: nothing outlives the run.
 
@@ -153,9 +153,10 @@ def _python_binds(python, extra):
     return out
 
 
-def kernel_argv(python, runtime_dir, passwd, path_entries, env, cgroup=None):
-    """The kernelspec ``argv`` that starts a kernel inside the sandbox (in ``cgroup`` first, when
-    given: a shell puts itself there and becomes bwrap, so everything started inherits it)."""
+def kernel_argv(python, runtime_dir, passwd, path_entries, env, cgroups=()):
+    """The kernelspec ``argv`` that starts a kernel inside the sandbox (in ``cgroups`` first,
+    when given: a shell puts itself there and becomes bwrap, so everything started inherits
+    them)."""
     # the package folder only, never the folder around it (the repository, with solutions/),
     # nor any other folder on the path that holds a course's solutions/
     extra = [p for p in path_entries if Path(p).resolve() != PACKAGE_DIR.parent
@@ -183,9 +184,8 @@ def kernel_argv(python, runtime_dir, passwd, path_entries, env, cgroup=None):
     # a shell starts it: it joins the cgroup (when there is one) and gives bwrap nothing of the
     # grader's as stdin, stdout and stderr (the kernel could reopen its PID 1's files through
     # /proc/1/fd: they must be /dev/null, not the grader's log)
-    join = 'echo $$ > "$0" && ' if cgroup else ""
-    return ["/bin/sh", "-c", join + 'exec "$@" </dev/null >/dev/null 2>&1',
-            os.path.join(cgroup, "cgroup.procs") if cgroup else "-", *argv]
+    join = "".join(f"echo $$ > '{os.path.join(cg, 'cgroup.procs')}' && " for cg in cgroups)
+    return ["/bin/sh", "-c", join + 'exec "$@" </dev/null >/dev/null 2>&1', "-", *argv]
 
 
 def _kernel_env(path_entries):
@@ -211,6 +211,8 @@ def pids_cgroup(name):
     for base in _CG_BASES:
         if not os.path.isfile(os.path.join(base, "cgroup.procs")):
             continue
+        if base != _CG_BASES[0] and os.path.isdir(_CG_BASES[0]):
+            break                       # cgroup v1: the pids hierarchy or none
         cg = os.path.join(base, name)
         try:
             os.mkdir(cg)
@@ -225,9 +227,26 @@ def pids_cgroup(name):
     return None
 
 
+def cpu_cgroup(name):
+    """A new cgroup ``name`` of the cpu controller (cgroup v1, default weight), or None: each
+    sandbox then gets the same share of the CPU as any other, however many processes it runs."""
+    base = "/sys/fs/cgroup/cpu"
+    if not os.path.isfile(os.path.join(base, "cpu.shares")):
+        return None
+    cg = os.path.join(base, name)
+    try:
+        os.mkdir(cg)
+        with open(os.path.join(cg, "cpu.shares"), "w") as fh:
+            fh.write("1024")
+        return cg
+    except OSError:
+        remove_cgroup(cg)
+        return None
+
+
 def remove_cgroup(cg):
     """Kill whatever is left in the cgroup, then remove it."""
-    if not cg:
+    if not cg or not os.path.isdir(cg):
         return
     for _ in range(50):
         try:
@@ -458,7 +477,8 @@ def run_notebook(nb, run, *, python, path_entries, check_cells, timeout, cell_ti
     (run / "work" / "pytest.ini").write_text("[pytest]\naddopts =\n", encoding="utf-8")
     token = uuid.uuid4().hex
     kernel_opt = "--nbval-current-env"
-    cgroup = pids_cgroup(f"robocourse-{token}") if sandboxed else None
+    cgroups = [cg for cg in (pids_cgroup(f"robocourse-{token}"), cpu_cgroup(f"robocourse-{token}"))
+               if cg] if sandboxed else []
     if sandboxed:
         passwd = run / "passwd"
         passwd.write_text("nobody:x:65534:65534:nobody:/tmp/home:/usr/sbin/nologin\n",
@@ -467,7 +487,7 @@ def run_notebook(nb, run, *, python, path_entries, check_cells, timeout, cell_ti
         spec.mkdir(parents=True, exist_ok=True)
         (spec / "kernel.json").write_text(json.dumps({
             "argv": kernel_argv(python, run / "runtime", passwd, path_entries,
-                                _kernel_env(path_entries), cgroup),
+                                _kernel_env(path_entries), cgroups),
             "display_name": "robocourse grading sandbox", "language": "python",
             "interrupt_mode": "message"}), encoding="utf-8")
         kernel_opt = f"--nbval-kernel-name={KERNEL_NAME}"
@@ -484,7 +504,8 @@ def run_notebook(nb, run, *, python, path_entries, check_cells, timeout, cell_ti
                                                         sandboxed),
             timeout=timeout, log_path=out, token=token)
     finally:
-        remove_cgroup(cgroup)
+        for cg in cgroups:
+            remove_cgroup(cg)
     answers = {}
     for f in sorted((run / "answers").glob("*.json")):
         answers[f.stem] = f
