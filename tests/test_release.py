@@ -85,7 +85,9 @@ def test_no_file_of_the_release_contains_solution_code(release):
     assert len(lines) > 30
     key = (ROOT / "solutions" / "answer_key.py").read_text(encoding="utf-8")
     key_lines = {ln.strip() for ln in key.splitlines() if len(ln.strip()) >= 30
-                 and not ln.strip().startswith(("from ", "import ", "#", '"""'))}
+                 and not ln.strip().startswith(("from ", "import ", "#", '"""'))
+                 and ln.strip() not in library}    # a phrase a visible part also uses is no leak
+    assert len(key_lines) > 10
     for path, text in _texts(release).items():
         found = [ln for ln in lines | key_lines if ln in text]
         assert not found, (path, found[:3])
