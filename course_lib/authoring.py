@@ -9,6 +9,9 @@
   ``# PLACEHOLDER: <code>``); a line ending in ``# SOLUTION`` becomes ``name = None`` too;
   in markdown cells the text between the markers becomes "*Your answer here.*";
 * check cells locked (``editable``/``deletable`` false, which Jupyter honours);
+* free-response cells (Markdown, metadata ``robocourse.free_response`` with ``part``,
+  ``points``, ``rubric`` and ``placeholder``; id ``fr-exNN-x``) holding the placeholder instead
+  of the model answer, their metadata without the rubric;
 * hidden / instructor-only cells removed (metadata ``robocourse.hidden`` or
   ``robocourse.instructor`` true, or a tag ``hidden`` / ``instructor``);
 * outputs cleared and execution counts set to None; per-cell execution timings dropped;
@@ -122,6 +125,17 @@ def student_source(source, cell_type="code"):
     return "\n".join(out)
 
 
+#: what a free-response cell holds in the student version when its metadata gives no placeholder
+FREE_RESPONSE_PLACEHOLDER = "*Write your answer here.*"
+
+
+def _free_response(cell):
+    """The ``robocourse.free_response`` metadata of a Markdown cell (a dict), or None."""
+    rc = cell.get("metadata", {}).get("robocourse", {})
+    fr = rc.get("free_response") if isinstance(rc, dict) else None
+    return fr if isinstance(fr, dict) and cell.get("cell_type") == "markdown" else None
+
+
 def _is_hidden(cell):
     rc = cell.get("metadata", {}).get("robocourse", {})
     tags = set(cell.get("metadata", {}).get("tags", []))
@@ -141,6 +155,15 @@ def student_version(nb):
     cells = []
     for cell in nb.cells:
         if _is_hidden(cell):
+            continue
+        fr = _free_response(cell)
+        if fr is not None:
+            # the model answer and the rubric stay in solutions/: the student gets the placeholder
+            cell.source = str(fr.get("placeholder") or FREE_RESPONSE_PLACEHOLDER)
+            cell.metadata["robocourse"]["free_response"] = {
+                k: v for k, v in fr.items() if k in ("part", "points", "placeholder")}
+            cell.get("metadata", {}).pop("execution", None)
+            cells.append(cell)
             continue
         cell.source = student_source(cell.source, cell.cell_type)
         if cell.get("metadata", {}).get("robocourse", {}).get("check"):
@@ -211,6 +234,29 @@ def validate(nb, name="notebook"):
         pass
     else:
         problems.append(f"{name}: check cells are not in the order of the parts")
+    for cell in nb.cells:
+        fr = _free_response(cell)
+        if fr is None:
+            continue
+        pid = str(fr.get("part", ""))
+        if not re.fullmatch(r"ex\d\d\.[a-z]\w*", pid) or not pid.startswith(ex + "."):
+            problems.append(f"{name}: free-response cell {cell.get('id')}: part {pid!r} is not a "
+                            f"part of {ex} like '{ex}.g'")
+            continue
+        if pid in PARTS:
+            problems.append(f"{name}: free-response part {pid} is also an auto-graded part")
+        if cell.get("id") != "fr-" + pid.replace(".", "-"):
+            problems.append(f"{name}: free-response cell for {pid} has id {cell.get('id')!r}, "
+                            f"expected {'fr-' + pid.replace('.', '-')!r}")
+        try:
+            if float(fr.get("points")) <= 0:
+                raise ValueError
+        except (TypeError, ValueError):
+            problems.append(f"{name}: free-response part {pid}: points must be a positive number")
+        if not fr.get("rubric"):
+            problems.append(f"{name}: free-response part {pid} has no rubric")
+        if not cell.source.strip():
+            problems.append(f"{name}: free-response part {pid} has no model answer")
     ids = [c.get("id") for c in nb.cells]
     if None in ids or len(set(ids)) != len(ids):
         problems.append(f"{name}: every cell needs a unique id")
