@@ -904,3 +904,26 @@ def test_millimetres_for_metres_are_named():
     r = score("ex09.c", Jp * 1000)
     assert r.status == "fail" and "1000 times" in r.message
     assert "1000" not in score("ex09.c", Jp * 2).message
+
+
+@pytest.mark.parametrize("typed, read", [
+    ("−x0", "-x0"), ("- x0", "-x0"), ("-x_0", "-x0"), ("-x", "-x0"), ("-X₀", "-x0"),
+    ("x0", "x0"), ("+x", "+x0"), ("-y", "-y0"),
+])
+def test_a_direction_typed_loosely_is_the_option_it_names(typed, read):
+    from course_lib.checks._compare import ChoiceCheck
+    c = ChoiceCheck("-x0", ["+x0", "-x0", "+y0", "-y0", "+z0", "-z0"])
+    assert c._read(typed) == read
+    assert c.grade(typed).passed == (read == "-x0")
+
+
+@pytest.mark.parametrize("typed, passed", [
+    ("A: joint 1", True), ("a) joint 1", True), ("(A)", True), ("Answer: A", True),
+    ("B: joint 2", False), ("joint 1", False),
+])
+def test_a_letter_with_its_description_is_the_letter(typed, passed):
+    from course_lib.checks._compare import ChoiceCheck
+    r = ChoiceCheck("a", ["a", "b", "c"]).grade(typed)
+    assert r.passed == passed
+    if typed == "joint 1":
+        assert "'A', 'B', 'C'" in r.lines[0]

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import re
 import zlib
 from dataclasses import dataclass, field
 
@@ -860,6 +861,11 @@ class NullVectorCheck:
                        f"velocity of size {res:.3g} per unit joint rate."], ["not in null space"])
 
 
+_TYPO = str.maketrans({"\u2212": "-", "\u2013": "-", "\u2014": "-", "\u2010": "-",
+                       "\u2011": "-", "\u2018": "'", "\u2019": "'", "\u201c": '"', "\u201d": '"',
+                       **{chr(0x2080 + i): str(i) for i in range(10)}})
+
+
 class ChoiceCheck:
     """One label out of a few options (case and spacing ignored)."""
 
@@ -868,6 +874,36 @@ class ChoiceCheck:
         self.options = [str(o).strip().lower() for o in options]
         self.mistakes = {str(k).strip().lower(): v for k, v in (mistakes or {}).items()}
 
+    @staticmethod
+    def _shown(o):
+        return repr(o.upper() if len(o) == 1 else o)
+
+    def _read(self, answer):
+        """The option a student's text names: "A", "A.", "'A'", "(a)", "candidate A",
+        "A: joint 1", "−x0" (a typographic minus), "- x0", "-x_0", "-x" (for "-x0")."""
+        a = " ".join(answer.translate(_TYPO).strip().lower().split()).strip(" .,;:!'\"()[]")
+        if a in self.options:
+            return a
+        for prefix in ("point ", "config ", "configuration ", "candidate ", "candidate point ",
+                       "option ", "location ", "position ", "answer ", "answer: ", "the "):
+            if a.startswith(prefix) and a[len(prefix):].strip(" .)") in self.options:
+                return a[len(prefix):].strip(" .)")
+        # a letter option followed by its description: "A: joint 1", "b) joint 2", "C - ..."
+        m = re.match(r"([a-z])\s*[:)\-.,]", a)
+        if m and m.group(1) in self.options and all(len(o) == 1 for o in self.options):
+            return m.group(1)
+        # spacing and underscores inside a short option ("- x0", "-x_0"), or the frame's index
+        # left off ("-x" for "-x0")
+        tight = a.replace(" ", "").replace("_", "")
+
+        def forms(o):
+            ot = o.replace(" ", "").replace("_", "")
+            return {ot} | ({ot[:-1]} if len(ot) > 1 and ot[-1].isdigit() else set())
+        hits = [o for o in self.options if tight in forms(o)]
+        if len(hits) == 1:
+            return hits[0]
+        return a
+
     def grade(self, answer):
         if isinstance(answer, (list, tuple)) and len(answer) == 1:
             answer = answer[0]
@@ -875,15 +911,11 @@ class ChoiceCheck:
             return Outcome(0.0, False, ["Give one of the options as a string: "
                            + ", ".join(repr(o.upper() if len(o) == 1 else o) for o in self.options)
                            + "."], ["wrong type"])
-        # "A", "A.", "'A'", "candidate A", "Point A": the option, whatever words frame it
-        a = " ".join(answer.strip().lower().split()).strip(" .,;:!'\"()[]")
-        for prefix in ("point ", "config ", "configuration ", "candidate ", "candidate point ",
-                       "option ", "location ", "position ", "answer ", "answer: ", "the "):
-            if a.startswith(prefix) and a[len(prefix):].strip() in self.options:
-                a = a[len(prefix):].strip()
+        a = self._read(answer)
         if a not in self.options:
             return Outcome(0.0, False, [f"{answer[:30]!r} is not one of the options ("
-                           + ", ".join(self.options) + ")."], ["not an option"])
+                           + ", ".join(self._shown(o) for o in self.options) + ")."],
+                           ["not an option"])
         if a == self.expected:
             return Outcome(1.0, True, ["Correct."])
         tag, msg = self.mistakes.get(a, ("wrong choice", "Not this one."))
