@@ -22,6 +22,8 @@ SUBCOMMANDS = {
     "exercises": ("course_lib.authoring", "regenerate exercises/ from solutions/"),
     "grade": ("course_lib.grading", "grade submitted exercise notebooks with nbval"),
     "release": ("course_lib.release", "write the course as handed out to students"),
+    "autograder": ("course_lib.grading.autograder",
+                   "build a Gradescope autograder zip (instructor material: it holds the key)"),
 }
 
 
@@ -56,6 +58,10 @@ def build_parser(available=None):
 
 
 def main(argv=None) -> int:
+    # The course tooling validates notebooks with nbformat, whose jsonschema imports
+    # rfc3987_syntax (a Lark grammar, about 2.5 s) for an "iri" format notebooks never use.
+    # Only this command skips it; a student's kernel imports course_lib untouched.
+    sys.modules.setdefault("rfc3987_syntax", None)
     argv = sys.argv[1:] if argv is None else list(argv)
     # import only the module of the subcommand asked for (each pulls in its own dependencies)
     first = argv[0] if argv and argv[0] in SUBCOMMANDS else None
