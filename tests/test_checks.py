@@ -918,7 +918,7 @@ def test_a_direction_typed_loosely_is_the_option_it_names(typed, read):
 
 
 @pytest.mark.parametrize("typed, passed", [
-    ("A: joint 1", True), ("a) joint 1", True), ("(A)", True), ("Answer: A", True),
+    ("A: joint 1", True), ("a) joint 1", True), ("A (joint 1)", True), ("(A)", True), ("Answer: A", True),
     ("B: joint 2", False), ("joint 1", False),
 ])
 def test_a_letter_with_its_description_is_the_letter(typed, passed):

@@ -889,7 +889,7 @@ class ChoiceCheck:
             if a.startswith(prefix) and a[len(prefix):].strip(" .)") in self.options:
                 return a[len(prefix):].strip(" .)")
         # a letter option followed by its description: "A: joint 1", "b) joint 2", "C - ..."
-        m = re.match(r"([a-z])\s*[:)\-.,]", a)
+        m = re.match(r"([a-z])\s*[:()\-.,=]", a)
         if m and m.group(1) in self.options and all(len(o) == 1 for o in self.options):
             return m.group(1)
         # spacing and underscores inside a short option ("- x0", "-x_0"), or the frame's index
