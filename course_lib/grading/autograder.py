@@ -53,6 +53,7 @@ _SKIP = {"__pycache__", ".ipynb_checkpoints", ".pytest_cache"}
 
 
 def _copy_course(root: Path, dest: Path) -> None:
+    dest.mkdir(parents=True, exist_ok=True)
     for name in _BUNDLE:
         src = root / name
         if not src.exists():
@@ -148,10 +149,23 @@ def run_gradescope(root="/autograder", course=None, hidden_visibility="hidden") 
                                         "the exercise notebook itself.", "tests": []}
         out.write_text(json.dumps(data, indent=2), encoding="utf-8")
         return out
+    from .runner import Options
+    from .sandbox import sandbox_problem
+
+    why = sandbox_problem()
+    notes = []
+    if why:
+        # Gradescope runs each submission in a throw-away container of its own, so the run
+        # cannot reach other students' work; without the sandbox it could still read the key
+        # that this bundle carries, which is why the sandbox is used wherever it works.
+        notes.append(f"(graded without the bubblewrap sandbox: {why})")
     with tempfile.TemporaryDirectory() as tmp:
         results = grade([str(p) for p in notebooks], Path(tmp) / "gradebook.csv",
-                        course=Course(course) if course else Course(), workers=1)
+                        course=Course(course) if course else Course(), workers=1,
+                        options=Options(sandbox=not why))
     data = results_json(results, hidden_visibility=hidden_visibility)
+    if notes:
+        data["output"] = data["output"] + "\n" + "\n".join(notes)
     out.write_text(json.dumps(data, indent=2), encoding="utf-8")
     return out
 
