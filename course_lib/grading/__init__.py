@@ -127,13 +127,29 @@ def collect_submissions(paths, log=None):
 
 
 def grade(paths, out=None, *, course=None, options=None, workers=1, feedback=None,
-          summary=None, progress=None):
+          summary=None, progress=None, review=None, manual=None, export=None, roster=None):
     """Grade the notebooks in ``paths``; returns the list of :class:`SubmissionResult`.
 
     ``out`` (the gradebook CSV), ``feedback`` and ``summary`` (folders) are written when given.
     ``course`` is a :class:`Course` (default: the course whose ``solutions/`` is next to this
     package). ``progress`` is a text stream for progress lines (e.g. ``sys.stderr``).
+
+    Free responses (:mod:`.manual`): ``review`` (a folder) gets the review pages, ``scores.csv``
+    and ``key.csv``; ``manual`` (a filled-in ``scores.csv``, with ``key.csv`` beside it) merges
+    the instructor's marks into the rows before anything is written. ``export`` (a
+    ``{format: path}`` dict, formats of :mod:`.export`) writes the totals for Canvas or Moodle,
+    with the identities of the ``roster`` CSV when given.
     """
+    manual_marks = None
+    if manual is not None:   # read (and validate) the marks before spending time on grading
+        from .manual import read_manual
+
+        manual_marks = read_manual(manual)
+    roster_map = None
+    if roster is not None:
+        from .export import read_roster
+
+        roster_map = read_roster(roster)
     course = course if course is not None else Course()
     options = options or Options()
     subs = collect_submissions(paths, log=progress)
@@ -181,6 +197,17 @@ def grade(paths, out=None, *, course=None, options=None, workers=1, feedback=Non
     finally:
         close_scorers()
     elapsed = time.monotonic() - t0
+    if review is not None:
+        _write_review(results, course, review, progress)
+    if manual_marks is not None:
+        from .manual import apply_manual
+
+        changed = apply_manual(results, manual_marks)
+        if progress is not None:
+            pend = len(manual_marks.pending)
+            print(f"robocourse grade: merged {changed} hand-marked answer(s)"
+                  + (f"; {pend} still without points in {manual}" if pend else ""),
+                  file=progress, flush=True)
     if out is not None:
         write_gradebook(results, out)
     if feedback is not None:
@@ -191,11 +218,43 @@ def grade(paths, out=None, *, course=None, options=None, workers=1, feedback=Non
                 for res in results for r in res.rows]
         write_summary(rows, summary)
         write_totals(results, Path(summary) / "totals.csv")
+    for fmt, path in (export or {}).items():
+        from .export import write_lms_csv
+
+        rows = [{"submission": res.submission, "exercise": res.exercise, "points": r.points,
+                 "max_points": r.max_points} for res in results for r in res.rows]
+        titles = {ex: course.title(ex) for ex in course.exercises}
+        write_lms_csv(rows, fmt, path, roster=roster_map, titles=titles)
     if progress is not None and subs:
         per = sum(r.seconds for r in results) / len(results)
         print(f"robocourse grade: graded {len(subs)} submission(s) in {elapsed:.1f} s "
               f"({per:.1f} s each on average, {workers} worker(s))", file=progress, flush=True)
     return results
+
+
+def _write_review(results, course, folder, progress=None):
+    """The review folder of the free-response answers (see :mod:`.manual`)."""
+    from .manual import Response, write_review
+
+    parts, responses = {}, []
+    for res in results:
+        sol = course.solutions.get(res.exercise)
+        for fr in (sol.free_responses if sol else ()):
+            parts[fr.part] = fr
+            text = (getattr(res, "responses", {}) or {}).get(fr.part)
+            if text is None and res.invalid:
+                continue
+            responses.append(Response(submission=res.submission, part=fr.part, text=text or "",
+                                      blank=not text))
+    if not responses:
+        if progress is not None:
+            print("robocourse grade: no free-response answers to review", file=progress)
+        return None
+    index = write_review(folder, responses, parts)
+    if progress is not None:
+        print(f"robocourse grade: {len(responses)} free-response answer(s) to mark: open {index}, "
+              f"fill in {Path(folder) / 'scores.csv'}, then grade again with --manual", file=progress)
+    return index
 
 
 # ------------------------------------------------------------------ command line
@@ -231,6 +290,19 @@ def add_arguments(parser):
     parser.add_argument("--no-sandbox", action="store_true",
                         help="run submissions without the bubblewrap sandbox (only for "
                              "notebooks you trust: their code then runs as you)")
+    parser.add_argument("--review", metavar="DIR", default=None,
+                        help="write the free-response answers for marking by hand: one page per "
+                             "question (anonymised), scores.csv to fill in and key.csv")
+    parser.add_argument("--manual", metavar="CSV", default=None,
+                        help="merge the hand marks of a filled-in scores.csv (key.csv beside it) "
+                             "into the gradebook, totals and feedback")
+    parser.add_argument("--export", metavar="FORMAT", action="append", default=[],
+                        choices=["canvas", "moodle"],
+                        help="also write the totals for canvas or moodle "
+                             "(<gradebook>-canvas.csv / -moodle.csv; may be given twice)")
+    parser.add_argument("--roster", metavar="CSV", default=None,
+                        help="students' identities for --export: columns submission (the folder "
+                             "name), name, id, sis_user_id, sis_login_id, section, username, email")
     parser.add_argument("--keep-temp", action="store_true",
                         help="keep each submission's temporary folder (for debugging)")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress output")
@@ -272,13 +344,21 @@ def run(args):
                       score_timeout=args.score_timeout, keep_temp=args.keep_temp,
                       memory_limit_mb=args.memory_limit, sandbox=not args.no_sandbox)
     progress = None if args.quiet else sys.stderr
-    results = grade(args.paths, out, course=course, options=options, workers=args.workers,
-                    feedback=feedback, summary=summary, progress=progress)
+    export = {fmt: out.with_name(f"{out.stem}-{fmt}.csv") for fmt in args.export}
+    try:
+        results = grade(args.paths, out, course=course, options=options, workers=args.workers,
+                        feedback=feedback, summary=summary, progress=progress,
+                        review=args.review, manual=args.manual, export=export,
+                        roster=args.roster)
+    except (ValueError, OSError) as exc:   # a bad scores.csv, key.csv or roster, named
+        print(f"robocourse grade: {exc}", file=sys.stderr)
+        return 2
     if not results:
         print("robocourse grade: no submissions found", file=sys.stderr)
         return 2
     if progress is not None:
         print(f"robocourse grade: wrote {out}"
               + (f", feedback in {feedback}" if feedback else "")
-              + (f", summary in {summary}" if summary else ""), file=progress)
+              + (f", summary in {summary}" if summary else "")
+              + "".join(f", {fmt} marks in {p}" for fmt, p in export.items()), file=progress)
     return 0

@@ -142,6 +142,8 @@ class Solution:
     followers: dict = field(default_factory=dict)
     #: normalised source of every non-check cell, by id (to find cells whose id was lost)
     sources: dict = field(default_factory=dict)
+    #: the free-response parts (marked by hand), in notebook order
+    free_responses: list = field(default_factory=list)
 
     @property
     def check_ids(self):
@@ -181,6 +183,9 @@ def load_solution(path):
         elif cell.get("id"):
             before.append(cell["id"])
             sol.sources[cell["id"]] = _norm(cell.get("source", ""))
+    from .manual import free_responses
+
+    sol.free_responses = free_responses(nb)
     for c in sol.checks:
         k = nb.cells.index(c)
         sol.followers[c["id"]] = [x["id"] for x in nb.cells[k + 1:]

@@ -149,6 +149,10 @@ def _repair_lines(repairs):
 
 
 def _result_word(r):
+    reason = str(getattr(r, "reason", "") or "")
+    if reason.startswith("marked by hand"):
+        return "to be marked by hand" if "not reviewed" in reason else (
+            "passed" if r.status == "pass" else "marked by hand")
     if r.status == "pass":
         return "passed"
     if r.status == "fail":

@@ -147,6 +147,64 @@ def _part_id(p, registry):
     return None
 
 
+def _apply_policy(res, restored, view, course):
+    """0 points, with the reason, for each part whose code breaks its tools policy (the checks
+    module's ``notebook_policy_violations``: a forbidden library call above the check cell)."""
+    finder = getattr(course.checks, "notebook_policy_violations", None)
+    if finder is None:
+        return
+    found = finder(restored)
+    if not found:
+        return
+    code_index = {}
+    k = -1
+    for idx, cell in enumerate(restored.cells):
+        if cell.get("cell_type") == "code":
+            k += 1
+            code_index[idx] = k
+
+    def label(v):
+        return view.describe(code_index[v.cell]) if v.cell in code_index else f"cell {v.cell + 1}"
+
+    from ..checks._policy import describe
+
+    message = getattr(course.checks, "policy_message", None)
+    for row in res.rows:
+        violations = found.get(row.part)
+        if not violations:
+            continue
+        first = violations[0]
+        row.points = 0.0
+        if row.status == "pass":
+            row.status = "fail"
+        row.reason = "tools policy: " + describe(first, label(first))
+        note = (message(row.part, violations, cell_label=label, at_grading=True) if message
+                else row.reason)
+        row.message = note + ("\n\n" + row.message if row.message else "")
+        if "library call not allowed" not in row.mistakes:
+            row.mistakes = list(row.mistakes) + ["library call not allowed"]
+
+
+def _free_response_rows(res, nb, solution):
+    """A row per free-response part: 0 points until the instructor's marks are merged
+    (``--manual``); a blank answer is "not attempted". The answers are kept for ``--review``."""
+    from .manual import PENDING, is_blank_response, response_text
+
+    res.responses = {}
+    for fr in getattr(solution, "free_responses", ()) or ():
+        text = response_text(nb, fr)
+        blank = is_blank_response(text, fr)
+        res.responses[fr.part] = "" if blank else (text or "").strip()
+        if blank:
+            res.rows.append(PartRow(fr.part, 0.0, fr.points, "fail", "not attempted",
+                                    message="Not attempted yet (a written answer, marked by hand)."))
+        else:
+            res.rows.append(PartRow(fr.part, 0.0, fr.points, "fail", PENDING,
+                                    message="A written answer: marked by hand, not reviewed yet."))
+    order = {p: k for k, p in enumerate(sorted(r.part for r in res.rows))}
+    res.rows.sort(key=lambda r: order.get(r.part, len(order)))
+
+
 @dataclass
 class SubmissionResult:
     submission: str                  #: as shown in the gradebook
@@ -160,6 +218,7 @@ class SubmissionResult:
     seconds: float = 0.0
     run_seconds: float = 0.0
     timed_out: bool = False
+    responses: dict = field(default_factory=dict)   #: free-response part -> the student's text
 
     @property
     def points(self):
@@ -192,6 +251,8 @@ def _invalid(res, course, reason, exercise=None):
         res.exercise, res.title = exercise, course.title(exercise)
         res.rows = [PartRow(p.part, 0.0, p.max_points, "invalid", reason, hidden=p.hidden)
                     for p in course.parts(exercise)]
+        res.rows += [PartRow(fr.part, 0.0, fr.points, "invalid", reason)
+                     for fr in course.solutions[exercise].free_responses]
     if not res.rows:
         res.rows = [PartRow("", 0.0, 0.0, "invalid", reason)]
 
@@ -235,6 +296,8 @@ def _grade_into(res, course, opts):
         pairs = [(p.part, run.answers[p.part]) for p in parts if p.part in run.answers]
         scores = score_answers(pairs, course, opts) if pairs else {}
         res.rows = build_rows(parts, run, scores, view, opts)
+        _apply_policy(res, restored, view, course)
+        _free_response_rows(res, nb, solution)
     finally:
         if not opts.keep_temp:
             shutil.rmtree(tmp, ignore_errors=True)
