@@ -436,7 +436,7 @@ CORPUS["ex06"] = {
 # ------------------------------------------------------------------ ex07 (wrist)
 J22 = ("_A = lambda th, dd, aa, al: sp.Matrix([[sp.cos(th), -sp.sin(th)*sp.cos(al), sp.sin(th)*sp.sin(al), aa*sp.cos(th)],"
        "[sp.sin(th), sp.cos(th)*sp.cos(al), -sp.cos(th)*sp.sin(al), aa*sp.sin(th)],[0, sp.sin(al), sp.cos(al), dd],[0, 0, 0, 1]])\n"
-       "_rows = [(q[0], 0, 0, sp.pi/2), (q[1], 0, a2, 0), (q[2], 0, a3, 0), (q[3], 0, 0, -sp.pi/2), (q[4], 0, 0, sp.pi/2), (q[5], d6, 0, 0)]\n"
+       "_rows = [(q[0], 0, 0, sp.pi/2), (q[1], 0, a2, 0), (q[2], 0, a3, 0), (q[3], 0, 0, sp.pi/2), (q[4], 0, 0, sp.pi/2), (q[5], d6, 0, 0)]\n"
        "_T = [sp.eye(4)]\nfor _r in _rows:\n    _T.append(_T[-1] * _A(*_r))\n"
        "_J22 = sp.Matrix.hstack(_T[3][:3, 2], _T[4][:3, 2], _T[5][:3, 2])\n")
 DETJ = ("_arm6 = cl.robots.elbow_spherical_wrist(d['a2'], d['a3'], d['d6'])\n"
@@ -458,11 +458,11 @@ CORPUS["ex07"] = {
     "ex07.b": [
         ok(J22 + "det_J22 = sp.simplify(_J22.det())"),
         ok(J22 + "det_J22 = sp.trigsimp(sp.expand(_J22.det()))"),
-        ok("det_J22 = -sp.sin(q[4])"),
+        ok("det_J22 = sp.sin(q[4])"),
         ok(J22 + "det_J22 = _J22.det()"),
-        ok("_t5 = sp.Symbol('theta_5')\ndet_J22 = -sp.sin(_t5)"),
-        bad("det_J22 = sp.sin(q[4])", "negative", must_not=("does not depend on theta1",)),
-        bad("det_J22 = -sp.cos(q[4])", "For example at", must_not=("does not depend on theta1", "depend on theta2")),
+        ok("_t5 = sp.Symbol('theta_5')\ndet_J22 = sp.sin(_t5)"),
+        bad("det_J22 = -sp.sin(q[4])", "negative", must_not=("does not depend on theta1",)),
+        bad("det_J22 = sp.cos(q[4])", "For example at", must_not=("does not depend on theta1", "depend on theta2")),
         bad(J22 + "det_J22 = cl.det_factors(_J22)", "first element", must_not=("different lengths",)),
     ],
     "ex07.c": [
@@ -480,13 +480,14 @@ CORPUS["ex07"] = {
         ok(DEC + "det_J = float(_J11.det().subs(_vals) * _J22.det().subs(_vals))"),
         ok(DEC + "det_J = np.array([[np.linalg.det(_n(_J11)) * np.linalg.det(_n(_J22))]])"),
         bad(DETJ + "det_J = float(np.linalg.det(_arm6.jacobian(_qn, point=_arm6.wrist_centre)[:3, :3]))", "J11"),
-        bad(DETJ + "det_J = -float(np.linalg.det(_arm6.jacobian(_qn)))", "negative"),
+        bad(DEC + "det_J = -float(np.linalg.det(_n(_J11)) * np.linalg.det(_n(_J22)))", "negative"),
+        bad(DETJ + "det_J = float(np.linalg.det(_arm6.jacobian(_qn)))", "negative"),
     ],
     "ex07.e": [
-        ok("wrist_null = [1, 0, -1]"),
-        ok("wrist_null = np.array([-2.0, 0.0, 2.0])"),
+        ok("wrist_null = [1, 0, 1]"),
+        ok("wrist_null = np.array([-2.0, 0.0, -2.0])"),
         bad("wrist_null = [0, 0, 0]"),
-        bad("wrist_null = [1, 0, 1]"),
+        bad("wrist_null = [1, 0, -1]"),
     ],
 }
 

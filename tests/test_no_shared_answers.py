@@ -301,8 +301,6 @@ KNOWN_SHARED = {
     "ex06.a": "the elbow arm's wrist centre, notebook 04",
     "ex06.b": "the elbow arm's J11, notebook 04",
     "ex06.c": "det J11 of the elbow arm, notebook 04",
-    "ex07.a": "J22 of the chapter's wrist rows, notebook 04",
-    "ex07.b": "det J22 = -S5, notebook 04",
     "ex09.d": "det of the RP arm's J = -d2, printed for another arm in notebook 06",
 }
 

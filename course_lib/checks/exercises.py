@@ -188,7 +188,9 @@ def planar3r_rows(l1=a1, l2=a2, l3=a3):
 
 RRP_ROWS = [(t1, 0, 0, -pi / 2), (t2, 0, 0, pi / 2), (0, d3, 0, 0)]
 ELBOW_ROWS = [(t1, 0, 0, pi / 2), (t2, 0, a2, 0), (t3, 0, a3, 0)]
-WRIST_ROWS = [(t4, 0, 0, -pi / 2), (t5, 0, 0, pi / 2), (t6, d6, 0, 0)]
+#: ex07's wrist: twists +90° and +90° (the notes use the chapter's -90°, +90°, whose J22 and
+#: det J22 = -S5 they print; here det J22 = +S5, the singular set is the same)
+WRIST_ROWS = [(t4, 0, 0, pi / 2), (t5, 0, 0, pi / 2), (t6, d6, 0, 0)]
 PLANAR_ROWS = list(TASK_ROWS["planar"])  # [vx, vy, wz]
 PLANAR_NAMES = ["v_x", "v_y", "ω_z"]
 
