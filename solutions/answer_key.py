@@ -58,7 +58,7 @@ _part("ex03.f", 1, "where is e_y largest?", lambda: ChoiceCheck(
 # ============================================================================ ex04
 _part("ex04.d", 1, "tool velocity in the base frame", lambda: MatrixCheck(
     _ex04_v("base"), vector=True, rtol=2e-3, atol=1e-3, hidden=True,
-    mistakes=[Mistake("wrong frame (base vs tool)", "tool frame given", _ex04_v())]),
+    mistakes=[Mistake("wrong frame (base vs frame 2)", "frame-2 coordinates given", _ex04_v())]),
     hidden=True, answer="a 3-vector [v_x, v_y, ω_z]")
 
 

@@ -234,7 +234,7 @@ CORPUS["ex03"] = {
 JB4 = ("_px = a1*sp.cos(t1) + a2*sp.cos(t1+t2) + a3*sp.cos(t1+t2+t3)\n"
        "_py = a1*sp.sin(t1) + a2*sp.sin(t1+t2) + a3*sp.sin(t1+t2+t3)\n"
        "_Jb = sp.Matrix([_px, _py]).jacobian([t1, t2, t3]).col_join(sp.Matrix([[1, 1, 1]]))\n"
-       "_ph = t1 + t2 + t3\n_R = sp.Matrix([[sp.cos(_ph), -sp.sin(_ph)], [sp.sin(_ph), sp.cos(_ph)]])\n")
+       "_ph = t1 + t2\n_R = sp.Matrix([[sp.cos(_ph), -sp.sin(_ph)], [sp.sin(_ph), sp.cos(_ph)]])\n")
 V4 = (JB4 + "_q = np.deg2rad(d['q_deg']); _qd = np.deg2rad(d['qdot_deg'])\n"
       "_vals = {a1: d['a'][0], a2: d['a'][1], a3: d['a'][2], t1: _q[0], t2: _q[1], t3: _q[2]}\n")
 RRP4 = ("_r = cl.robots.rrp_spherical(); _th1, _th2, _d3 = d['rrp_q']\n"
@@ -242,27 +242,27 @@ RRP4 = ("_r = cl.robots.rrp_spherical(); _th1, _th2, _d3 = d['rrp_q']\n"
         "_J0 = _r.jacobian(_qr); _R3 = _r.fkine(_qr)[:3, :3]; _Z = np.zeros((3, 3))\n")
 CORPUS["ex04"] = {
     "ex04.a": [
-        ok(JB4 + "J_tool = sp.diag(_R.T, 1) * _Jb"),
-        ok(JB4 + "J_tool = sp.simplify(sp.diag(_R.T, 1) * _Jb)"),
-        ok(JB4 + "J_tool = (sp.diag(_R.T, 1) * _Jb).tolist()"),
-        ok(JB4 + "J_tool = sp.Matrix.vstack(_R.T * _Jb[:2, :], _Jb[2:, :])"),
+        ok(JB4 + "J_2 = sp.diag(_R.T, 1) * _Jb"),
+        ok(JB4 + "J_2 = sp.simplify(sp.diag(_R.T, 1) * _Jb)"),
+        ok(JB4 + "J_2 = (sp.diag(_R.T, 1) * _Jb).tolist()"),
+        ok(JB4 + "J_2 = sp.Matrix.vstack(_R.T * _Jb[:2, :], _Jb[2:, :])"),
         ok("_t = sp.symbols('th1:4')\n" + JB4.replace("t1", "_t[0]").replace("t2", "_t[1]").replace("t3", "_t[2]")
-           + "J_tool = sp.diag(_R.T, 1) * _Jb"),
-        ok(JB4 + "J_tool = sp.Array((sp.diag(_R.T, 1) * _Jb).tolist())"),
+           + "J_2 = sp.diag(_R.T, 1) * _Jb"),
+        ok(JB4 + "J_2 = sp.Array((sp.diag(_R.T, 1) * _Jb).tolist())"),
         ok("_t = sp.symbols('q1:4')\n" + JB4.replace("t1", "_t[0]").replace("t2", "_t[1]").replace("t3", "_t[2]")
-           + "J_tool = sp.diag(_R.T, 1) * _Jb"),
-        bad(JB4 + "J_tool = _Jb", "base-frame"),
-        bad(JB4 + "J_tool = sp.diag(_R, 1) * _Jb", "0R3"),
-        bad(JB4 + "J_tool = (sp.diag(_R.T, 1) * _Jb).T", "transpose"),
+           + "J_2 = sp.diag(_R.T, 1) * _Jb"),
+        bad(JB4 + "J_2 = _Jb", "base-frame"),
+        bad(JB4 + "J_2 = sp.diag(_R, 1) * _Jb", "0R2"),
+        bad(JB4 + "J_2 = (sp.diag(_R.T, 1) * _Jb).T", "transpose"),
     ],
     "ex04.b": [
-        ok(V4 + "v_tool = np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ _qd"),
-        ok(V4 + "v_tool = list(np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ _qd)"),
-        ok(V4 + "v_tool = sp.Matrix(np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ _qd)"),
-        ok(V4 + "v_tool = tuple(float(x) for x in np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ _qd)"),
-        bad(V4 + "v_tool = np.array(_Jb.subs(_vals), dtype=float) @ _qd", "base coordinates"),
-        bad(V4 + "v_tool = np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ np.array(d['qdot_deg'])", "degrees"),
-        bad(V4 + "v_tool = np.array((sp.diag(_R, 1) * _Jb).subs(_vals), dtype=float) @ _qd", "0R3"),
+        ok(V4 + "v_2 = np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ _qd"),
+        ok(V4 + "v_2 = list(np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ _qd)"),
+        ok(V4 + "v_2 = sp.Matrix(np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ _qd)"),
+        ok(V4 + "v_2 = tuple(float(x) for x in np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ _qd)"),
+        bad(V4 + "v_2 = np.array(_Jb.subs(_vals), dtype=float) @ _qd", "base coordinates"),
+        bad(V4 + "v_2 = np.array((sp.diag(_R.T, 1) * _Jb).subs(_vals), dtype=float) @ np.array(d['qdot_deg'])", "degrees"),
+        bad(V4 + "v_2 = np.array((sp.diag(_R, 1) * _Jb).subs(_vals), dtype=float) @ _qd", "0R2"),
     ],
     "ex04.c": [
         ok(RRP4 + "J3_rrp = np.block([[_R3.T, _Z], [_Z, _R3.T]]) @ _J0"),

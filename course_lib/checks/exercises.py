@@ -119,10 +119,10 @@ POLICIES = {
                "repeatability, sign_combinations and repeatability_map are not allowed here."),
     "ex03.d": (_REP_CALLS, "use the closed form Σ|J_kj||e_j| yourself: course_lib's "
                "repeatability, sign_combinations and repeatability_map are not allowed here."),
-    "ex04.a": (_FRAME_CALLS + _J_CALLS, "derive 3J yourself, from 0J (differentiate p as in "
-               "exercise 1) and 3R0: course_lib's jacobian (in any frame), change_frame and "
+    "ex04.a": (_FRAME_CALLS + _J_CALLS, "derive 2J yourself, from 0J (differentiate p as in "
+               "exercise 1) and 2R0: course_lib's jacobian (in any frame), change_frame and "
                "reduce are not allowed here."),
-    "ex04.b": (_FRAME_CALLS + _J_CALLS, "use your 3J from part (a): course_lib's jacobian (in "
+    "ex04.b": (_FRAME_CALLS + _J_CALLS, "use your 2J from part (a): course_lib's jacobian (in "
                "any frame), change_frame and reduce are not allowed here."),
     "ex04.c": (_FRAME_CALLS, "rotate 0J into the tool frame yourself: course_lib's jacobian "
                "in another frame (frame=\"tool\") and change_frame are not allowed here (0J and "
@@ -464,42 +464,49 @@ _part("ex03.e", 2, "read e_x off the repeatability map", lambda: MatrixCheck(
 _E4 = DATA["ex04"]
 
 
-def _J3_tool(R_transposed=True, lengths=(a1, a2, a3)):
-    R = rotz(t1 + t2 + t3)[:2, :2]
+def _J3_tool(R_transposed=True, lengths=(a1, a2, a3), frame=2):
+    """The planar 3R Jacobian in frame {frame}: blockdiag(frameR0, 1) 0J. Exercise 4 asks for
+    frame 2, the second link's frame (the notes work the tool frame 3)."""
+    R = rotz(sum((t1, t2, t3)[:frame], sp.S(0)))[:2, :2]
     R = R.T if R_transposed else R
     B = sp.diag(R, sp.Matrix([[1]]))
     return B * J3r_planar(*lengths)
 
 
-_part("ex04.a", 3, "the tool-frame Jacobian 3J", lambda: MatrixCheck(
-    _J3_tool(), R3, row_names=["v_x3", "v_y3", "ω_z3"], col_names=["θ1", "θ2", "θ3"],
+_part("ex04.a", 3, "the Jacobian 2J in frame 2", lambda: MatrixCheck(
+    _J3_tool(), R3, row_names=["v_x2", "v_y2", "ω_z2"], col_names=["θ1", "θ2", "θ3"],
     blocks=[("linear", slice(0, 2), 2), ("angular", slice(2, 3), 1)],
-    mistakes=[Mistake("wrong frame (base vs tool)", "This is the base-frame Jacobian 0J; "
-                      "express it in the tool frame: 3J = 3R0 0J with 3R0 = (0R3)^T.", J3r_planar()),
-              Mistake("R for R^T", "You multiplied by 0R3; the tool-frame Jacobian needs "
-                      "3R0 = (0R3)^T.", _J3_tool(False))],
+    mistakes=[Mistake("wrong frame (base vs frame 2)", "This is the base-frame Jacobian 0J; "
+                      "express it in frame 2: 2J = 2R0 0J with 2R0 = (0R2)^T.", J3r_planar()),
+              Mistake("tool frame for frame 2", "This is the Jacobian in the tool frame {3}; "
+                      "this part asks for frame {2}, which turns with θ1 + θ2 only.",
+                      _J3_tool(frame=3)),
+              Mistake("R for R^T", "You multiplied by 0R2; the Jacobian in frame 2 needs "
+                      "2R0 = (0R2)^T.", _J3_tool(False))],
     what="Jacobian"),
-    answer="a 3×3 sympy Matrix in theta1..3 and a1..a3, rows [v_x3, v_y3, ω_z3]")
+    answer="a 3×3 sympy Matrix in theta1..3 and a1..a3, rows [v_x2, v_y2, ω_z2]")
 
 
-def _ex04_v(frame="tool", q=None, qdot=None, R_transposed=True):
+def _ex04_v(frame="tool", q=None, qdot=None, R_transposed=True, k=2):
     q = _rad(_E4["q_deg"]) if q is None else q
     qdot = np.array(_rad(_E4["qdot_deg"]) if qdot is None else qdot)
-    M = _J3_tool(R_transposed, _E4["a"]) if frame == "tool" else J3r_planar(*_E4["a"])
+    M = _J3_tool(R_transposed, _E4["a"], k) if frame == "tool" else J3r_planar(*_E4["a"])
     return numeric(M, _vals(["theta1", "theta2", "theta3"], q)) @ qdot
 
 
-_part("ex04.b", 2, "tool velocity in the tool frame", lambda: MatrixCheck(
-    _ex04_v(), vector=True, row_names=["v_x3", "v_y3", "ω_z3"], rtol=2e-3, atol=1e-3,
-    mistakes=[Mistake("wrong frame (base vs tool)", "This is the velocity in base coordinates; "
-                      "this part asks for tool-frame coordinates.", _ex04_v("base")),
+_part("ex04.b", 2, "tool velocity in frame 2", lambda: MatrixCheck(
+    _ex04_v(), vector=True, row_names=["v_x2", "v_y2", "ω_z2"], rtol=2e-3, atol=1e-3,
+    mistakes=[Mistake("wrong frame (base vs frame 2)", "This is the velocity in base "
+                      "coordinates; this part asks for frame-2 coordinates.", _ex04_v("base")),
+              Mistake("tool frame for frame 2", "These are tool-frame (frame 3) coordinates; "
+                      "this part asks for frame 2.", _ex04_v(k=3)),
               Mistake("degrees for radians", "You used the joint rates in degrees per second: "
                       "convert them to rad/s.", _ex04_v(qdot=_E4["qdot_deg"])),
               Mistake("degrees for radians", "You evaluated J with the angles in degrees: "
                       "convert them to radians.", _ex04_v(q=_E4["q_deg"])),
-              Mistake("R for R^T", "You rotated with 0R3 instead of 3R0 = (0R3)^T.",
+              Mistake("R for R^T", "You rotated with 0R2 instead of 2R0 = (0R2)^T.",
                       _ex04_v(R_transposed=False))]),
-    answer="a 3-vector [v_x3, v_y3, ω_z3] in m/s, m/s, rad/s")
+    answer="a 3-vector [v_x2, v_y2, ω_z2] in m/s, m/s, rad/s")
 
 
 def _ex04_rrp(kind="tool"):
@@ -931,10 +938,10 @@ def _ex04_same_row():
 _part("ex04.e", 1, "which row is the same in both frames?", lambda: ChoiceCheck(
     _ex04_same_row(), _ROW_OPTIONS, mistakes={
         "A": ("x row unchanged", "The x component of the tool's velocity is not the same in "
-              "both frames: 3R0 mixes the x and y components (x3 is not x0 unless θ1 + θ2 + θ3 = 0)."),
-        "B": ("y row unchanged", "The y component is not the same in both frames: 3R0 mixes the "
-              "x and y components (y3 is not y0 unless θ1 + θ2 + θ3 = 0)."),
-        "D": ("no row unchanged", "One row is the same: 3R0 is a rotation about z, so look at "
+              "both frames: 2R0 mixes the x and y components (x2 is not x0 unless θ1 + θ2 = 0)."),
+        "B": ("y row unchanged", "The y component is not the same in both frames: 2R0 mixes the "
+              "x and y components (y2 is not y0 unless θ1 + θ2 = 0)."),
+        "D": ("no row unchanged", "One row is the same: 2R0 is a rotation about z, so look at "
               "what it does to a component along z.")}),
     answer="one of the letters 'A' (v_x), 'B' (v_y), 'C' (ω_z), 'D' (none)")
 
