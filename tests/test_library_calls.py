@@ -34,6 +34,10 @@ load_key()
 MAX_SHARE = 0.15
 
 RR = "cl.robots.planar_rr()"
+#: ex07's arm (its wrist is not the library's elbow_spherical_wrist) from its DH rows
+W6 = ("cl.SerialArm.from_dh([dict(joint='R', theta=q[0], d=0, a=0, alpha=sp.pi/2), dict(joint='R', theta=q[1], d=0, a=a2, alpha=0), "
+      "dict(joint='R', theta=q[2], d=0, a=a3, alpha=0), dict(joint='R', theta=q[3], d=0, a=0, alpha=sp.pi/2), "
+      "dict(joint='R', theta=q[4], d=0, a=0, alpha=sp.pi/2), dict(joint='R', theta=q[5], d=d6, a=0, alpha=0)], wrist_centre=3)")
 CALLS = {
     "ex01.a": ["p = cl.robots.planar_3r().symbolic().fkine()[:3, 3]",
                "p = cl.robots.planar_3r().symbolic().position()",
@@ -57,10 +61,10 @@ CALLS = {
                "_f = getattr(cl, 'repeatability')\nbound = _f(arm.jacobian(q)[[0, 1, 5]], e).bound"],
     "ex03.d": ["bound_new = cl.repeatability(cl.reduce(arm.jacobian(q_new), 'planar'), e).bound"],
     "ex03.e": ["e_x_at_point = float(cl.repeatability_map(arm, np.array([x_pt]), np.array([y_pt]), phi, e, elbow='down').ex[0])"],
-    "ex04.a": ["J_tool = cl.reduce(cl.robots.planar_3r().symbolic().jacobian(frame='tool'), 'planar')",
-               "J_tool = cl.reduce(cl.robots.planar_3r().symbolic().jacobian('tool'), 'planar')",
-               "_kw = {'frame': 'tool'}\nJ_tool = cl.reduce(cl.robots.planar_3r().symbolic().jacobian(**_kw), 'planar')"],
-    "ex04.b": ["v_tool = cl.reduce(cl.robots.planar_3r(*lengths).jacobian(np.deg2rad(d['q_deg']), frame='tool'), "
+    "ex04.a": ["J_2 = cl.reduce(cl.robots.planar_3r().symbolic().jacobian(frame=2), 'planar')",
+               "J_2 = cl.reduce(cl.robots.planar_3r().symbolic().jacobian(2), 'planar')",
+               "_kw = {'frame': 2}\nJ_2 = cl.reduce(cl.robots.planar_3r().symbolic().jacobian(**_kw), 'planar')"],
+    "ex04.b": ["v_2 = cl.reduce(cl.robots.planar_3r(*lengths).jacobian(np.deg2rad(d['q_deg']), frame=2), "
                "'planar') @ np.deg2rad(d['qdot_deg'])"],
     "ex04.c": ["J3_rrp = rrp.jacobian(q_rrp, frame='tool')",
                "J3_rrp = rrp.jacobian(q_rrp, 'tool')",
@@ -82,12 +86,11 @@ CALLS = {
                "det_J11 = cl.wrist_decoupling(cl.robots.elbow_spherical_wrist().symbolic())['det_J11']"],
     "ex06.d": ["_arm = cl.robots.elbow(l2, l3)\n"
                "labels = {k: cl.classify_singularity(_arm, qc) or 'none' for k, qc in configs.items()}"],
-    "ex07.a": ["J22 = cl.wrist_decoupling(cl.robots.elbow_spherical_wrist().symbolic())['J22']",
-               "from course_lib import wrist_decoupling as _wd\nJ22 = _wd(cl.robots.elbow_spherical_wrist().symbolic())['J22']"],
-    "ex07.b": ["det_J22 = cl.wrist_decoupling(cl.robots.elbow_spherical_wrist().symbolic())['det_J22']",
-               "det_J22 = cl.det_factors(cl.robots.elbow_spherical_wrist().symbolic().jacobian()[3:, 3:])[0]"],
-    "ex07.d": ["det_J = float(np.linalg.det(arm6.jacobian(q_num)))",
-               "import course_lib.robots as _rb\ndet_J = np.linalg.det(_rb.elbow_spherical_wrist(d['a2'], d['a3'], d['d6']).jacobian(q_num))"],
+    "ex07.a": [f"J22 = cl.wrist_decoupling({W6})['J22']",
+               f"from course_lib import wrist_decoupling as _wd\nJ22 = _wd({W6})['J22']"],
+    "ex07.b": [f"det_J22 = cl.wrist_decoupling({W6})['det_J22']",
+               f"det_J22 = cl.det_factors({W6}.symbolic().jacobian()[3:, 3:])[0]"],
+    "ex07.d": [f"det_J = float(np.linalg.det(np.array({W6}.subs({{a2: d['a2'], a3: d['a3'], d6: d['d6']}}).jacobian(q_num), dtype=float)))"],
     "ex08.a": ["qdot0 = cl.joint_velocities(cl.robots.planar_rr(l1, l2).jacobian(q0)[:2], v)",
                "from course_lib.inverse import joint_velocities as _jv\nqdot0 = _jv(cl.robots.planar_rr(l1, l2).jacobian(q0)[:2], v)"],
     "ex08.b": ["q1 = cl.resolved_rate(cl.robots.planar_rr(l1, l2), q0, v, dt, 1, rows=[0, 1]).q[-1]"],
