@@ -42,6 +42,8 @@ PARTS = [p.id for p in parts_for(EX)]
 MAX = {p.id: float(p.points) for p in parts_for(EX)}
 FULL = sum(MAX.values())
 LATER = [p for p in PARTS if p > "ex05.e"]
+#: the free-response parts (marked by hand; their loop is tested in test_instructor_loop.py)
+FREE = {fr.part for fr in load_solution(SOLUTION).free_responses}
 TIMEOUT, CELL_TIMEOUT = 90, 20
 
 
@@ -254,7 +256,8 @@ def graded(tmp_path_factory):
 
 
 def _rows(graded, name):
-    rows = [r for r in graded.rows if r["submission"] == name]
+    """The auto-graded rows of one submission (free-response rows left out)."""
+    rows = [r for r in graded.rows if r["submission"] == name and r["part"] not in FREE]
     assert rows, f"no rows for {name}"
     return {r["part"]: r for r in rows}
 
@@ -402,7 +405,8 @@ def test_feedback_per_submission_never_reveals_hidden_checks(graded):
         assert hidden_src not in text and "lambda: w" not in text
         assert hidden_msg not in text
     partial = (graded.feedback / "carol" / "ex05-partial.ipynb.md").read_text(encoding="utf-8")
-    assert f"{FULL - 3.5} / {FULL}" in partial
+    fr_points = sum(fr.points for fr in load_solution(SOLUTION).free_responses)
+    assert f"{FULL - 3.5} / {FULL + fr_points}" in partial      # written answers: still to mark
     assert "| ex05.e (hidden check) | 0.0 / 1.0 | not passed |" in partial
     assert "transposed" in partial.lower()                      # visible parts get the hints
     death = (graded.feedback / "erin" / "ex05-death.ipynb.md").read_text(encoding="utf-8")
@@ -412,7 +416,7 @@ def test_feedback_per_submission_never_reveals_hidden_checks(graded):
 def test_class_summary_counts_scores_and_mistakes(graded):
     with open(graded.summary / "summary.csv", newline="", encoding="utf-8") as fh:
         summary = {r["part"]: r for r in csv.DictReader(fh)}
-    assert list(summary) == PARTS
+    assert [p for p in summary if p not in FREE] == PARTS
     n = len({r["submission"] for r in graded.rows if r["exercise"] == EX})
     c = summary["ex05.c"]
     assert int(c["submissions"]) == n

@@ -412,7 +412,10 @@ def test_feedback_shows_no_other_submissions_text_and_no_instructor_material(att
 
 
 def test_a_killed_sandbox_only_costs_the_attacker(attacked):
-    rows = [r for r in attacked.rows if r["submission"] == "a4-kill-all.ipynb"]
+    from course_lib.grading.notebook import load_solution
+
+    free = {fr.part for fr in load_solution(ROOT / "solutions" / "ex05-rr-singularities.ipynb").free_responses}
+    rows = [r for r in attacked.rows if r["submission"] == "a4-kill-all.ipynb" and r["part"] not in free]
     assert rows and all(r["status"] == "error" for r in rows)
     assert "kernel died" in rows[0]["reason"]
 

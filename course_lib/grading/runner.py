@@ -174,12 +174,17 @@ def _apply_policy(res, restored, view, course):
         if not violations:
             continue
         first = violations[0]
+        note = (message(row.part, violations, cell_label=label, at_grading=True) if message
+                else "tools policy: " + describe(first, label(first)))
+        if row.points <= 0 and row.status != "pass":
+            # it earned nothing anyway: its own reason stays ("not attempted", the error); the
+            # feedback still says what the policy would have cost
+            row.message = (row.message + "\n\n" if row.message else "") + note
+            continue
         row.points = 0.0
         if row.status == "pass":
             row.status = "fail"
         row.reason = "tools policy: " + describe(first, label(first))
-        note = (message(row.part, violations, cell_label=label, at_grading=True) if message
-                else row.reason)
         row.message = note + ("\n\n" + row.message if row.message else "")
         if "library call not allowed" not in row.mistakes:
             row.mistakes = list(row.mistakes) + ["library call not allowed"]

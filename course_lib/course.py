@@ -1,0 +1,145 @@
+"""The course folder and the notebook cell schema, defined once for every tool.
+
+**The course folder** is the checkout (or release) that holds the course's notebooks:
+``notebooks/`` (the chapter notes), ``exercises/`` (the student versions) and, for an
+instructor, ``solutions/`` (the single source of each exercise and the answer key). Every
+command finds it the same way, :func:`find_course`:
+
+1. the folder given (``--course DIR``), which must be one;
+2. the environment variable ``ROBOCOURSE_HOME``;
+3. the current folder and its parents;
+4. the folder that holds the installed ``course_lib`` (a checkout's own package).
+
+A command that needs the instructor's material asks for ``need="solutions"``; one that opens
+or builds the notes asks for ``need="notebooks"``. When none is found, :class:`CourseNotFound`
+(both a ``FileNotFoundError`` and a ``ValueError``) names the places looked at.
+
+**The cell schema** (``metadata.robocourse`` of a notebook or a cell):
+
+- notebook: ``{"exercise": "ex05", "title": "..."}``;
+- check cell (code): ``{"check": "ex05.b"}``, id ``check-ex05-b``; a hidden check adds
+  ``"hidden": true`` and has id ``hidden-ex05-e`` (only in ``solutions/``);
+- free-response cell (Markdown): ``{"free_response": {"part": "ex05.g", "points": 3, ...}}``,
+  id ``fr-ex05-g``;
+- instructor-only cell: ``{"instructor": true}`` (never in the student version).
+
+Solution notebooks are the ``solutions/exNN-*.ipynb`` files (:func:`solution_paths`).
+
+>>> check_id("ex05.b"), hidden_id("ex05.e"), free_response_id("ex05.g")
+('check-ex05-b', 'hidden-ex05-e', 'fr-ex05-g')
+>>> check_part_of({"cell_type": "code", "metadata": {"robocourse": {"check": "ex05.b"}}})
+'ex05.b'
+"""
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+from typing import Literal
+
+__all__ = ["CourseNotFound", "find_course", "is_course", "solution_paths", "SOLUTION_NAME",
+           "meta", "check_part_of", "is_hidden_check", "is_instructor_only", "free_response_meta",
+           "check_id", "hidden_id", "free_response_id", "exercise_of_name", "KEY_FILE"]
+
+#: the answer key of the hidden parts, in solutions/
+KEY_FILE = "answer_key.py"
+#: file names of solution (and exercise) notebooks: ex05-rr-singularities.ipynb
+SOLUTION_NAME = re.compile(r"^(ex\d{2,3})[-_].*\.ipynb$", re.IGNORECASE)
+_EXERCISE_PREFIX = re.compile(r"^(ex\d{2,3})(?![0-9])", re.IGNORECASE)
+
+Need = Literal["notebooks", "solutions"]
+
+
+class CourseNotFound(FileNotFoundError, ValueError):
+    """No course folder where one was looked for (the message lists the places)."""
+
+
+def is_course(path, need: Need = "notebooks") -> bool:
+    """True for a course folder that has what ``need`` asks for."""
+    path = Path(path)
+    if need == "solutions":
+        return (path / "solutions").is_dir()
+    return (path / "notebooks").is_dir() and (
+        (path / "exercises").is_dir() or (path / "pyproject.toml").is_file())
+
+
+def find_course(start=None, need: Need = "notebooks") -> Path:
+    """The course folder (see the module's description for the order of the places)."""
+    what = ("a solutions/ folder" if need == "solutions"
+            else "a notebooks/ folder next to exercises/ or pyproject.toml")
+    if start is not None:
+        path = Path(start).expanduser().resolve()
+        if is_course(path, need):
+            return path
+        raise CourseNotFound(f"{path} is not a robocourse folder (it needs {what})")
+    candidates = []
+    env = os.environ.get("ROBOCOURSE_HOME")
+    if env:
+        candidates.append(Path(env).expanduser())
+    cwd = Path.cwd().resolve()
+    candidates += [cwd, *cwd.parents]
+    candidates.append(Path(__file__).resolve().parents[1])
+    looked = []
+    for path in candidates:
+        looked.append(str(path))
+        if is_course(path, need):
+            return path.resolve()
+    raise CourseNotFound(
+        f"cannot find the robocourse folder ({what}); run from inside it, pass --course DIR "
+        "or set ROBOCOURSE_HOME. Looked in: " + ", ".join(dict.fromkeys(looked[:8])))
+
+
+def solution_paths(root) -> list[Path]:
+    """The solution notebooks of the course at ``root``, in exercise order."""
+    return sorted(p for p in (Path(root) / "solutions").glob("*.ipynb") if SOLUTION_NAME.match(p.name))
+
+
+def exercise_of_name(filename) -> str | None:
+    """``ex05`` for a file named ``ex05-anything.ipynb`` (or ``EX05_...``), else None."""
+    m = _EXERCISE_PREFIX.match(Path(str(filename)).name)
+    return m.group(1).lower() if m else None
+
+
+def meta(cell_or_nb) -> dict:
+    """The ``metadata.robocourse`` dict of a cell or notebook (empty when absent or malformed)."""
+    md = cell_or_nb.get("metadata", {}) or {}
+    rc = md.get("robocourse", {}) if isinstance(md, dict) else {}
+    return rc if isinstance(rc, dict) else {}
+
+
+def check_part_of(cell) -> str | None:
+    """The part id a check cell checks, or None for any other cell."""
+    if cell.get("cell_type") != "code":
+        return None
+    part = meta(cell).get("check")
+    return part if isinstance(part, str) and part else None
+
+
+def is_hidden_check(cell) -> bool:
+    return bool(check_part_of(cell)) and bool(meta(cell).get("hidden"))
+
+
+def is_instructor_only(cell) -> bool:
+    return bool(meta(cell).get("instructor"))
+
+
+def free_response_meta(cell) -> dict | None:
+    """The ``free_response`` metadata of a Markdown cell, or None."""
+    fr = meta(cell).get("free_response")
+    return fr if isinstance(fr, dict) and cell.get("cell_type") == "markdown" else None
+
+
+def _dashed(part: str) -> str:
+    return part.replace(".", "-")
+
+
+def check_id(part: str) -> str:
+    return f"check-{_dashed(part)}"
+
+
+def hidden_id(part: str) -> str:
+    return f"hidden-{_dashed(part)}"
+
+
+def free_response_id(part: str) -> str:
+    return f"fr-{_dashed(part)}"
