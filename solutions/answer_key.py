@@ -23,7 +23,7 @@ from course_lib.checks._ref import numeric
 from course_lib.checks.exercises import (DATA, DEG, PLANAR_NAMES, PLANAR_ROWS, RP_RANGES, RRP_RANGES,
                                          _ex01_num, _ex03_map_bound, _ex04_v, _ex07_vals, _J22,
                                          _J_rp, _J_rr, _J_rrp, _part, _rad, _rr_num, _vals,
-                                         ex06_theta2_C)
+                                         ex06_theta2_roots)
 
 _E3, _E5, _E6, _E7, _E8 = (DATA[k] for k in ("ex03", "ex05", "ex06", "ex07", "ex08"))
 
@@ -78,16 +78,15 @@ _part("ex05.e", 1, "manipulability", lambda: MatrixCheck(
 # ============================================================================ ex06
 def _ex06_e():
     a2v, a3v = _E6["a"]
-    th = ex06_theta2_C(a2v, a3v, _E6["theta3_C_deg"] * DEG)
-    return [th, th + math.pi]
+    return ex06_theta2_roots(_E6["a1"], a2v, a3v, _E6["theta3_C_deg"] * DEG)
 
 
 _part("ex06.e", 1, "all interior-singular θ2 for θ3 = 60°", lambda: SetCheck(
     _ex06_e(), periodic=2 * math.pi, what="values of θ2", variable="theta2"), hidden=True,
     answer="a list of θ2 values in (-π, π], radians, each to within 0.002 rad",
     forbidden=("det_factors", "wrist_decoupling", "classify_singularity", "joint_values"),
-    policy="solve a2 C2 + a3 C23 = 0 yourself: course_lib's det_factors and joint_values are "
-           "not allowed here.")
+    policy="solve a1 + a2 C2 + a3 C23 = 0 yourself: course_lib's det_factors and joint_values "
+           "are not allowed here.")
 
 # ============================================================================ ex07
 _part("ex07.e", 1, "a wrist motion that does nothing", lambda: NullVectorCheck(

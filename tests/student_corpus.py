@@ -374,16 +374,19 @@ CORPUS["ex05"] = {
 }
 
 # ------------------------------------------------------------------ ex06 (elbow)
-PC = ("_r = a2*sp.cos(theta2) + a3*sp.cos(theta2 + theta3)\n"
+PC = ("_r = a1 + a2*sp.cos(theta2) + a3*sp.cos(theta2 + theta3)\n"
       "_pc = sp.Matrix([_r*sp.cos(theta1), _r*sp.sin(theta1), a2*sp.sin(theta2) + a3*sp.sin(theta2 + theta3)])\n")
 J11 = PC + "_J11 = _pc.jacobian([theta1, theta2, theta3])\n"
 LAB = "{'A': 'boundary', 'B': 'boundary', 'C': 'interior', 'D': 'none'}"
+E6R = ("_l1, (_l2, _l3), _th3 = d['a1'], d['a'], np.deg2rad(d['theta3_C_deg'])\n"
+       "_R, _ph = np.hypot(_l2 + _l3*np.cos(_th3), _l3*np.sin(_th3)), np.arctan2(_l3*np.sin(_th3), _l2 + _l3*np.cos(_th3))\n"
+       "_c = np.arccos(-_l1/_R)\n")
 CORPUS["ex06"] = {
     "ex06.a": [
         ok(PC + "p_c = _pc"),
         ok(PC + "p_c = list(_pc)"),
         ok("_A = lambda th, aa, al: sp.Matrix([[sp.cos(th), -sp.sin(th)*sp.cos(al), sp.sin(th)*sp.sin(al), aa*sp.cos(th)], [sp.sin(th), sp.cos(th)*sp.cos(al), -sp.cos(th)*sp.sin(al), aa*sp.sin(th)], [0, sp.sin(al), sp.cos(al), 0], [0, 0, 0, 1]])\n"
-           "p_c = (_A(theta1, 0, sp.pi/2)*_A(theta2, a2, 0)*_A(theta3, a3, 0))[:3, 3]"),
+           "p_c = (_A(theta1, a1, sp.pi/2)*_A(theta2, a2, 0)*_A(theta3, a3, 0))[:3, 3]"),
         ok("_l = sp.symbols('l2 l3')\n" + PC.replace("a2*", "_l[0]*").replace("a3*", "_l[1]*") + "p_c = _pc"),
         bad(PC + "p_c = _pc.subs(a3, 0)", "a3"),
         bad(PC + "p_c = _pc[:2, :]", "Wrong shape"),
@@ -400,10 +403,11 @@ CORPUS["ex06"] = {
     "ex06.c": [
         ok(J11 + "det_J11 = sp.factor(sp.simplify(_J11.det()))"),
         ok(J11 + "det_J11 = _J11.det()"),
-        ok("det_J11 = -a2*a3*sp.sin(theta3)*(a2*sp.cos(theta2) + a3*sp.cos(theta2 + theta3))"),
+        ok("det_J11 = -a2*a3*sp.sin(theta3)*(a1 + a2*sp.cos(theta2) + a3*sp.cos(theta2 + theta3))"),
         ok(J11 + "det_J11 = _J11.det(method='berkowitz')"),
-        bad("det_J11 = a2*a3*sp.sin(theta3)*(a2*sp.cos(theta2) + a3*sp.cos(theta2 + theta3))", "errata",
-            must_not=("-a2 a3", "S3 (a2 C2", "does not depend on theta1")),
+        bad("det_J11 = a2*a3*sp.sin(theta3)*(a1 + a2*sp.cos(theta2) + a3*sp.cos(theta2 + theta3))", "errata",
+            must_not=("-a2 a3", "S3 (a1", "does not depend on theta1")),
+        bad("det_J11 = -a2*a3*sp.sin(theta3)*(a2*sp.cos(theta2) + a3*sp.cos(theta2 + theta3))", "a1"),
         bad("det_J11 = -a2*a3*sp.sin(theta3)", "theta2", must_not=("does not depend on theta1",)),
         bad(J11 + "det_J11 = cl.det_factors(_J11)", "first element"),
     ],
@@ -414,7 +418,7 @@ CORPUS["ex06"] = {
         ok("labels = ['boundary', 'boundary', 'interior', 'none']"),
         ok("l2, l3 = d['a']\nlabels = {}\nfor _n, (_q1, _q2, _q3) in configs.items():\n"
            "    if abs(np.sin(_q3)) < 1e-6: labels[_n] = 'boundary'\n"
-           "    elif abs(l2*np.cos(_q2) + l3*np.cos(_q2 + _q3)) < 1e-6: labels[_n] = 'interior'\n"
+           "    elif abs(d['a1'] + l2*np.cos(_q2) + l3*np.cos(_q2 + _q3)) < 1e-6: labels[_n] = 'interior'\n"
            "    else: labels[_n] = 'none'"),
         bad("labels = {'A': None, 'B': None, 'C': None, 'D': None}", "Not attempted"),
         bad("labels = {'A': 'boundary', 'B': None, 'C': None, 'D': None}", "No answer for configuration B, C, D"),
@@ -422,14 +426,14 @@ CORPUS["ex06"] = {
         bad("labels = {'A': 'interior', 'B': 'boundary', 'C': 'interior', 'D': 'none'}", "configuration A"),
     ],
     "ex06.e": [
-        ok("_l2, _l3 = d['a']\n_th3 = np.deg2rad(d['theta3_C_deg'])\n"
-           "_r = np.arctan2(_l2 + _l3*np.cos(_th3), _l3*np.sin(_th3))\ntheta2_interior = [_r, _r - np.pi]"),
-        ok("_l2, _l3 = d['a']\n_th3 = np.deg2rad(d['theta3_C_deg'])\n"
-           "_r = np.arctan2(_l2 + _l3*np.cos(_th3), _l3*np.sin(_th3))\ntheta2_interior = np.array([_r - np.pi, _r])"),
+        ok(E6R + "theta2_interior = [-_ph + _c, -_ph - _c]"),
+        ok(E6R + "theta2_interior = np.array([np.angle(np.exp(1j*(-_ph - _c))), -_ph + _c])"),
+        ok("_t2 = sp.Symbol('theta2')\n_l1, (_l2, _l3), _th3 = d['a1'], d['a'], np.deg2rad(d['theta3_C_deg'])\n"
+           "theta2_interior = [float(x) for x in sp.solve(_l1 + _l2*sp.cos(_t2) + _l3*sp.cos(_t2 + _th3), _t2)]"),
+        bad(E6R + "theta2_interior = [-_ph + _c]"),
+        bad(E6R + "theta2_interior = [-_ph + _c, -_ph + _c - np.pi]"),
         bad("_l2, _l3 = d['a']\n_th3 = np.deg2rad(d['theta3_C_deg'])\n"
-            "_r = np.arctan2(_l2 + _l3*np.cos(_th3), _l3*np.sin(_th3))\ntheta2_interior = [_r]"),
-        bad("_l2, _l3 = d['a']\n_th3 = np.deg2rad(d['theta3_C_deg'])\n"
-            "_r = np.arctan2(_l2 + _l3*np.cos(_th3), _l3*np.sin(_th3))\ntheta2_interior = [_r, _r + np.pi]"),
+            "_r = np.arctan2(_l2 + _l3*np.cos(_th3), _l3*np.sin(_th3))\ntheta2_interior = [_r, _r - np.pi]"),
     ],
 }
 

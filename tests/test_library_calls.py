@@ -34,6 +34,11 @@ load_key()
 MAX_SHARE = 0.15
 
 RR = "cl.robots.planar_rr()"
+#: ex06's arm (a shoulder offset a1: not the library's elbow) from its DH rows
+E6 = ("cl.SerialArm.from_dh([dict(joint='R', theta=theta1, d=0, a={a1}, alpha=sp.pi/2), "
+      "dict(joint='R', theta=theta2, d=0, a={a2}, alpha=0), dict(joint='R', theta=theta3, d=0, a={a3}, alpha=0)])")
+E6S = E6.format(a1="a1", a2="a2", a3="a3")
+E6N = E6.format(a1="l1", a2="l2", a3="l3")
 #: ex07's arm (its wrist is not the library's elbow_spherical_wrist) from its DH rows
 W6 = ("cl.SerialArm.from_dh([dict(joint='R', theta=q[0], d=0, a=0, alpha=sp.pi/2), dict(joint='R', theta=q[1], d=0, a=a2, alpha=0), "
       "dict(joint='R', theta=q[2], d=0, a=a3, alpha=0), dict(joint='R', theta=q[3], d=0, a=0, alpha=sp.pi/2), "
@@ -79,12 +84,11 @@ CALLS = {
     "ex05.d": ["rates = np.array([cl.joint_velocities(cl.robots.planar_rr(l1, l2).jacobian("
                "np.deg2rad([d['theta1_deg'], t]))[:2], v) for t in d['theta2_deg']])"],
     "ex05.e": ["w = cl.manipulability(cl.robots.planar_rr(*d['a']).jacobian(np.deg2rad(manip_q_deg))[:2])"],
-    "ex06.a": ["p_c = cl.robots.elbow().symbolic().fkine()[:3, 3]",
-               "p_c = cl.robots.elbow().symbolic().position()"],
-    "ex06.b": ["J11 = cl.robots.elbow().symbolic().jacobian()[:3, :]"],
-    "ex06.c": ["det_J11 = cl.det_factors(cl.robots.elbow().symbolic().jacobian()[:3, :])[0]",
-               "det_J11 = cl.wrist_decoupling(cl.robots.elbow_spherical_wrist().symbolic())['det_J11']"],
-    "ex06.d": ["_arm = cl.robots.elbow(l2, l3)\n"
+    "ex06.a": [f"p_c = {E6S}.symbolic().fkine()[:3, 3]",
+               f"p_c = {E6S}.symbolic().position()"],
+    "ex06.b": [f"J11 = {E6S}.symbolic().jacobian()[:3, :]"],
+    "ex06.c": [f"det_J11 = cl.det_factors({E6S}.symbolic().jacobian()[:3, :])[0]"],
+    "ex06.d": [f"_arm = {E6N}\n"
                "labels = {k: cl.classify_singularity(_arm, qc) or 'none' for k, qc in configs.items()}"],
     "ex07.a": [f"J22 = cl.wrist_decoupling({W6})['J22']",
                f"from course_lib import wrist_decoupling as _wd\nJ22 = _wd({W6})['J22']"],
@@ -283,3 +287,23 @@ def test_frame_policy_allows_the_base_frame_and_refuses_others():
                  "arm.jacobian(q, **kw)", "cl.change_frame(J0, R)",
                  "import functools\nfunctools.partial(arm.jacobian, frame='tool')(q)"):
         assert policy_violations("ex04.c", [base + call]), call
+
+
+def test_ex06_labels_agree_with_the_geometric_classification():
+    """ex06's labels come from the factors of det J11; with its shoulder offset that is right
+    only for the configurations it gives, so they are checked against course_lib's geometric
+    classify_singularity (which looks at whether the wrist centre can move everywhere)."""
+    import numpy as np
+    import sympy as sp
+
+    import course_lib as cl
+    from course_lib.checks import DATA
+    from course_lib.checks.exercises import ex06_configs
+
+    d = DATA["ex06"]
+    th = sp.symbols("theta1:4")
+    arm = cl.SerialArm.from_dh([dict(joint="R", theta=th[0], d=0, a=d["a1"], alpha=sp.pi / 2),
+                                dict(joint="R", theta=th[1], d=0, a=d["a"][0], alpha=0),
+                                dict(joint="R", theta=th[2], d=0, a=d["a"][1], alpha=0)])
+    geometric = {k: cl.classify_singularity(arm, np.array(q)) or "none" for k, q in ex06_configs().items()}
+    assert geometric == PARTS["ex06.d"].checker().expected

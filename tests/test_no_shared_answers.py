@@ -297,9 +297,6 @@ KNOWN_SHARED = {
     "ex02.d": "det J_v = -d3² S2 of the RRP arm, printed in notebook 06",
     "ex05.a": "the RR arm of Example 3.4, printed in notebooks 04 and 06",
     "ex05.b": "det J = a1 a2 S2 of the RR arm, printed in notebooks 04 and 06",
-    "ex06.a": "the elbow arm's wrist centre, notebook 04",
-    "ex06.b": "the elbow arm's J11, notebook 04",
-    "ex06.c": "det J11 of the elbow arm, notebook 04",
     "ex09.d": "det of the RP arm's J = -d2, printed for another arm in notebook 06",
 }
 

@@ -62,8 +62,8 @@ DATA = {
              "qdot_deg": (45.0, -90.0, 30.0), "rrp_q": (40.0, 65.0, 0.8)},
     "ex05": {"a": (0.70, 0.40), "a_equal": (0.50, 0.50), "theta1_deg": 40.0, "theta2_deg": (-60.0, -20.0, -5.0, -1.0),
              "v": (0.0, 0.3), "manip_q_deg": (40.0, -20.0)},
-    "ex06": {"a": (0.50, 0.35), "theta3_C_deg": 60.0,
-             "configs_deg": {"A": (30.0, 20.0, 0.0), "B": (-45.0, 60.0, 180.0),
+    "ex06": {"a1": 0.15, "a": (0.50, 0.35), "theta3_C_deg": 60.0,
+             "configs_deg": {"A": (30.0, 20.0, 0.0), "B": (-45.0, 60.0, 0.0),
                              "C": (75.0, None, 60.0), "D": (10.0, 40.0, 100.0)}},
     "ex07": {"a2": 0.45, "a3": 0.40, "d6": 0.10,
              "q_deg": (10.0, 35.0, -70.0, 25.0, 50.0, -15.0),
@@ -83,9 +83,21 @@ def _freeze(x):
 DATA = _freeze(DATA)   # read-only: a notebook cannot change the numbers its checks use
 
 
-def ex06_theta2_C(a2v, a3v, th3):
-    """theta2 that puts the elbow arm's wrist centre on z0 (a2 C2 + a3 C23 = 0)."""
-    return math.atan2(a2v + a3v * math.cos(th3), a3v * math.sin(th3))
+def ex06_theta2_roots(a1v, a2v, a3v, th3):
+    """The two theta2 in (-pi, pi] that put the wrist centre of ex06's arm (shoulder offset a1)
+    on z0: a1 + a2 C2 + a3 C23 = 0, i.e. R cos(theta2 + phi) = -a1 with
+    R cos(phi) = a2 + a3 C3, R sin(phi) = a3 S3."""
+    R = math.hypot(a2v + a3v * math.cos(th3), a3v * math.sin(th3))
+    phi = math.atan2(a3v * math.sin(th3), a2v + a3v * math.cos(th3))
+    if abs(a1v) > R:
+        raise ValueError("the wrist centre can't reach z0 at this theta3")
+    c = math.acos(-a1v / R)
+    return [math.remainder(-phi + c, 2 * math.pi), math.remainder(-phi - c, 2 * math.pi)]
+
+
+def ex06_theta2_C(a1v, a2v, a3v, th3):
+    """theta2 of configuration C: the first of :func:`ex06_theta2_roots`."""
+    return ex06_theta2_roots(a1v, a2v, a3v, th3)[0]
 
 
 # ============================================================================ tools policies
@@ -603,35 +615,38 @@ _part("ex05.d", 2, "joint rates approaching the singularity", lambda: MatrixChec
 
 # ============================================================================ ex06
 _E6 = DATA["ex06"]
-EL_RANGES = {**JOINTS3, "a2": LEN, "a3": LEN}
+#: ex06's arm: the elbow arm with a shoulder offset a1 (the notes work the chapter's arm, a1 = 0,
+#: and print its p_c, J11 and det J11; here det J11 = -a2 a3 S3 (a1 + a2 C2 + a3 C23))
+EL6_ROWS = [(t1, 0, a1, pi / 2), (t2, 0, a2, 0), (t3, 0, a3, 0)]
+EL_RANGES = {**JOINTS3, "a1": (0.05, 0.6), "a2": LEN, "a3": LEN}
 
 
-def _pc():
-    return chain(ELBOW_ROWS)[3][:3, 3]
+def _pc(rows=EL6_ROWS):
+    return chain(rows)[3][:3, 3]
 
 
-def _J11():
-    return _pc().jacobian([t1, t2, t3])
+def _J11(rows=EL6_ROWS):
+    return _pc(rows).jacobian([t1, t2, t3])
 
 
 _part("ex06.a", 1, "wrist-centre position", lambda: MatrixCheck(
     _pc(), EL_RANGES, row_names=["p_x", "p_y", "p_z"], vector=True,
-    mistakes=_forgot_lengths(_pc(), ["a2", "a3"]), what="position vector"),
-    answer="a 3-vector of sympy expressions in theta1..3, a2, a3")
+    mistakes=_forgot_lengths(_pc(), ["a1", "a2", "a3"]), what="position vector"),
+    answer="a 3-vector of sympy expressions in theta1..3, a1, a2, a3")
 
 _part("ex06.b", 3, "J11", lambda: MatrixCheck(
     _J11(), EL_RANGES, row_names=["v_x", "v_y", "v_z"], col_names=["θ1", "θ2", "θ3"],
     blocks=[(f"row {i + 1}", (i, slice(None)), 1) for i in range(3)],
-    mistakes=_forgot_lengths(_J11(), ["a2", "a3"]), what="matrix"),
+    mistakes=_forgot_lengths(_J11(), ["a1", "a2", "a3"]), what="matrix"),
     answer="a 3×3 sympy Matrix ∂p_c/∂(θ1, θ2, θ3)")
 
 _part("ex06.c", 2, "det J11", lambda: MatrixCheck(
     _J11().det(), EL_RANGES,
-    mistakes=[Mistake("chapter's sign of det J11", "Your determinant has the overall sign "
-                      "printed in the chapter's eq. (3.34), which does not hold for these DH rows "
-                      "(see the errata); the singular set is the same.",
+    mistakes=[Mistake("chapter's sign of det J11", "Your determinant has the opposite overall "
+                      "sign (as the chapter's eq. (3.34) has for its arm, which does not hold for "
+                      "its DH rows, see the errata); the singular set is the same.",
                       -_J11().det())], what="determinant"),
-    answer="a sympy expression in theta1..3, a2, a3")
+    answer="a sympy expression in theta1..3, a1, a2, a3")
 
 
 def ex06_configs():
@@ -640,7 +655,7 @@ def ex06_configs():
     out = {}
     for k, (q1, q2, q3) in _E6["configs_deg"].items():
         if q2 is None:
-            q2r = ex06_theta2_C(a2v, a3v, q3 * DEG)
+            q2r = ex06_theta2_C(_E6["a1"], a2v, a3v, q3 * DEG)
             out[k] = (q1 * DEG, q2r, q3 * DEG)
         else:
             out[k] = (q1 * DEG, q2 * DEG, q3 * DEG)
@@ -648,10 +663,14 @@ def ex06_configs():
 
 
 def _classify(q, tol=1e-9):
+    """The label of a configuration of ex06's arm from the factors of det J11. (With the offset
+    a1, S3 = 0 is on the edge of the reachable region only with the wrist centre on the
+    shoulder's side of z0 and the forearm stretched out, as in the configurations given; the
+    test of ex06 checks the labels against course_lib's geometric classify_singularity.)"""
     a2v, a3v = _E6["a"]
     if abs(math.sin(q[2])) < tol:
         return "boundary"
-    if abs(a2v * math.cos(q[1]) + a3v * math.cos(q[1] + q[2])) < tol:
+    if abs(_E6["a1"] + a2v * math.cos(q[1]) + a3v * math.cos(q[1] + q[2])) < tol:
         return "interior"
     return "none"
 
@@ -706,7 +725,7 @@ def _ex07_det(kind="full"):
     if kind == "full":
         return float(np.linalg.det(numeric(schilling(W_ROWS, W_Q, "RRRRRR"), vals)))
     if kind == "J11":
-        return float(np.linalg.det(numeric(_J11(), vals)))
+        return float(np.linalg.det(numeric(_J11(ELBOW_ROWS), vals)))
     return float(np.linalg.det(numeric(_J22(), vals)))
 
 
@@ -981,9 +1000,9 @@ _part("ex06.f", 2, "why is configuration B singular?", lambda: ChoiceCheck(
     _ex06_why_B(), ["A", "B", "C", "D"], mistakes={
         "C": ("wrong factor", "Check which factor of det J11 is zero at B."),
         "A": ("boundary and interior swapped", "At B the wrist centre is not on z0 (work out "
-              "a2 C2 + a3 C23 there): check which factor of det J11 is zero."),
-        "B": ("θ2 is not the cause", "det J11 = −a2 a3 S3 (a2 C2 + a3 C23) vanishes for reasons "
-              "that do not involve θ2 alone: check which factor is zero at B."),
+              "a1 + a2 C2 + a3 C23 there): check which factor of det J11 is zero."),
+        "B": ("θ2 is not the cause", "det J11 = −a2 a3 S3 (a1 + a2 C2 + a3 C23) vanishes for "
+              "reasons that do not involve θ2 alone: check which factor is zero at B."),
         "D": ("not singular", "B is singular: one factor of det J11 is zero there.")}),
     answer="one of the letters 'A', 'B', 'C', 'D'")
 
