@@ -51,7 +51,8 @@ def joint_values(q, arm, allow_batch=True):
     """Check a configuration (n,) or a batch (N, n) for ``arm``; returns (array, batched)."""
     n = arm.n
     if q is None:
-        raise ValueError(f"q is missing: give {n} joint value{'s' if n != 1 else ''} for {arm.name} ({arm.joint_types})")
+        raise ValueError(f"q is missing: give {n} joint value{'s' if n != 1 else ''} for {arm.name} "
+                         f"({arm.joint_types})")
     arr = as_float_array(q, "q")
     if arr.ndim == 0:
         arr = arr.reshape(1)

@@ -33,6 +33,8 @@ from pathlib import Path
 
 import nbformat
 
+from .course import check_part_of, free_response_meta, meta
+
 __all__ = ["student_version", "student_source", "render", "check_cells", "validate",
            "generate", "drift", "find_root", "add_arguments", "run", "PLACEHOLDER_TEXT"]
 
@@ -131,13 +133,11 @@ FREE_RESPONSE_PLACEHOLDER = "*Write your answer here.*"
 
 def _free_response(cell):
     """The ``robocourse.free_response`` metadata of a Markdown cell (a dict), or None."""
-    rc = cell.get("metadata", {}).get("robocourse", {})
-    fr = rc.get("free_response") if isinstance(rc, dict) else None
-    return fr if isinstance(fr, dict) and cell.get("cell_type") == "markdown" else None
+    return free_response_meta(cell)
 
 
 def _is_hidden(cell):
-    rc = cell.get("metadata", {}).get("robocourse", {})
+    rc = meta(cell)
     tags = set(cell.get("metadata", {}).get("tags", []))
     return bool(rc.get("hidden") or rc.get("instructor") or (tags & HIDE_TAGS))
 
@@ -160,13 +160,13 @@ def student_version(nb):
         if fr is not None:
             # the model answer and the rubric stay in solutions/: the student gets the placeholder
             cell.source = str(fr.get("placeholder") or FREE_RESPONSE_PLACEHOLDER)
-            cell.metadata["robocourse"]["free_response"] = {
+            meta(cell)["free_response"] = {
                 k: v for k, v in fr.items() if k in ("part", "points", "placeholder")}
             cell.get("metadata", {}).pop("execution", None)
             cells.append(cell)
             continue
         cell.source = student_source(cell.source, cell.cell_type)
-        if cell.get("metadata", {}).get("robocourse", {}).get("check"):
+        if check_part_of(cell):
             # JupyterLab/Notebook honour these: check cells cannot be edited or deleted by accident
             cell.metadata["editable"] = False
             cell.metadata["deletable"] = False
@@ -193,8 +193,8 @@ def check_cells(nb):
     """Check cells of a notebook: list of dicts with ``id``, ``part``, ``hidden``, ``index``, ``cell``."""
     out = []
     for i, cell in enumerate(nb.cells):
-        rc = cell.get("metadata", {}).get("robocourse", {})
-        if cell.cell_type == "code" and rc.get("check"):
+        rc = meta(cell)
+        if check_part_of(cell):
             out.append({"id": cell.get("id"), "part": rc["check"], "hidden": bool(rc.get("hidden")),
                         "index": i, "cell": cell})
     return out
@@ -203,7 +203,7 @@ def check_cells(nb):
 def validate(nb, name="notebook"):
     """Problems with a solution notebook (list of strings; empty when fine)."""
     problems = []
-    rc = nb.metadata.get("robocourse", {})
+    rc = meta(nb)
     ex = rc.get("exercise")
     if not ex:
         return [f"{name}: notebook metadata has no robocourse.exercise"]
@@ -270,19 +270,17 @@ def validate(nb, name="notebook"):
 
 # ------------------------------------------------------------------------ files
 def find_root(start=None):
-    """The course folder: the nearest folder (upwards) holding ``solutions/``."""
-    here = Path(start or Path.cwd()).resolve()
-    for d in [here, *here.parents]:
-        if (d / "solutions").is_dir():
-            return d
-    pkg_root = Path(__file__).resolve().parents[1]
-    if (pkg_root / "solutions").is_dir():
-        return pkg_root
-    raise ValueError(f"no solutions/ folder found above {here}; pass --root")
+    """The instructor's course folder (with ``solutions/``), found as every command finds it
+    (:func:`course_lib.course.find_course`; CourseNotFound, a ValueError, if there is none)."""
+    from .course import find_course
+
+    return find_course(start, need="solutions")
 
 
 def _solutions(root):
-    return sorted(p for p in (Path(root) / "solutions").glob("*.ipynb") if NB_NAME_RE.match(p.name))
+    from .course import solution_paths
+
+    return solution_paths(root)
 
 
 def generate(root):
@@ -362,16 +360,14 @@ def drift(root):
 def add_arguments(parser: argparse.ArgumentParser):
     parser.add_argument("--check", action="store_true",
                         help="only report drift between solutions/ and exercises/ (exit 1 if any)")
-    parser.add_argument("--root", default=None,
+    parser.add_argument("--course", "--root", dest="course", default=None, metavar="DIR",
                         help="course folder holding solutions/ and exercises/ (default: found "
-                             "upwards from the current folder)")
+                             "as every robocourse command finds it)")
 
 
 def run(args) -> int:
     try:
-        root = Path(args.root).resolve() if getattr(args, "root", None) else find_root()
-        if not (root / "solutions").is_dir():
-            raise ValueError(f"{root} has no solutions/ folder")
+        root = find_root(getattr(args, "course", None))
         if args.check:
             report = drift(root)
             if not report:

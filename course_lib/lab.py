@@ -14,46 +14,19 @@ import subprocess
 import sys
 from pathlib import Path
 
+from .course import find_course
+
 __all__ = ["course_root", "lab_command", "add_arguments", "run"]
 
 
-def _is_course(path: Path) -> bool:
-    return (path / "notebooks").is_dir() and (
-        (path / "exercises").is_dir() or (path / "pyproject.toml").is_file()
-    )
-
-
 def course_root(start=None) -> Path:
-    """The course folder (the one that holds ``notebooks/``).
+    """The course folder (the one that holds ``notebooks/``): :func:`course_lib.course.find_course`.
 
-    ``start`` (a path) is checked first and must be a course folder if given.
-    Raises ``FileNotFoundError`` naming the places looked at when there is none.
+    ``start`` (a path) is checked first and must be a course folder if given. Raises
+    :class:`~course_lib.course.CourseNotFound` (a ``FileNotFoundError``) naming the places
+    looked at when there is none.
     """
-    looked = []
-    if start is not None:
-        path = Path(start).expanduser().resolve()
-        if _is_course(path):
-            return path
-        raise FileNotFoundError(
-            f"{path} is not a robocourse folder (it needs a notebooks/ folder next to "
-            "exercises/ or pyproject.toml)"
-        )
-    candidates = []
-    env = os.environ.get("ROBOCOURSE_HOME")
-    if env:
-        candidates.append(Path(env).expanduser())
-    cwd = Path.cwd().resolve()
-    candidates.extend([cwd, *cwd.parents])
-    candidates.append(Path(__file__).resolve().parents[1])
-    for path in candidates:
-        looked.append(str(path))
-        if _is_course(path):
-            return path.resolve()
-    raise FileNotFoundError(
-        "cannot find the robocourse folder (a folder with notebooks/ and exercises/); "
-        "run from inside it, pass --course DIR or set ROBOCOURSE_HOME. Looked in: "
-        + ", ".join(looked[:6])
-    )
+    return find_course(start, need="notebooks")
 
 
 def _is_root() -> bool:

@@ -110,13 +110,13 @@ def make_release(out, root=None):
 def add_arguments(parser: argparse.ArgumentParser):
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="folder to write the release into (new or empty)")
-    parser.add_argument("--root", default=None, metavar="DIR",
+    parser.add_argument("--course", "--root", dest="course", default=None, metavar="DIR",
                         help="course folder holding solutions/ (default: this course)")
 
 
 def run(args) -> int:
     try:
-        files = make_release(args.out, args.root)
+        files = make_release(args.out, args.course)
     except (ValueError, OSError) as exc:
         print(f"robocourse release: {exc}", file=sys.stderr)
         return 2

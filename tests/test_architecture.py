@@ -95,7 +95,8 @@ def test_every_core_module_is_placed_in_a_layer():
     maths = {m for m in graph if m.count(".") == 1 and m not in CORE_LAYERS}
     tooling = {"course_lib.plotting", "course_lib.widgets", "course_lib.authoring",
                "course_lib.cli", "course_lib.lab", "course_lib.pytest_plugin", "course_lib._render",
-               "course_lib.checks", "course_lib.grading", "course_lib.notes", "course_lib.release"}
+               "course_lib.checks", "course_lib.grading", "course_lib.notes", "course_lib.release",
+               "course_lib.course"}
     assert maths - tooling == set(), "place the new module in CORE_LAYERS (or the tooling above it)"
 
 
@@ -176,3 +177,45 @@ def test_public_api_is_typed():
         assert "return" in hints, f.__qualname__
     assert typing.get_type_hints(cl.SerialArm.jacobian)["frame"] == tasks.Frame
     assert set(typing.get_args(tasks.Task)) == set(tasks.TASK_ROWS)
+
+
+def test_every_command_finds_the_course_the_same_way(tmp_path, monkeypatch):
+    """One definition of the course folder (course_lib.course): --course, ROBOCOURSE_HOME,
+    the current folder and its parents, the package's own checkout; one error type that both
+    FileNotFoundError and ValueError handlers catch."""
+    from course_lib import course
+    from course_lib.authoring import find_root
+    from course_lib.grading.runner import find_course_root
+    from course_lib.lab import course_root
+
+    repo = Path(__file__).resolve().parents[1]
+    inner = repo / "course_lib" / "data"
+    monkeypatch.chdir(inner)
+    assert find_root() == find_course_root() == course_root() == repo
+    other = tmp_path / "other"
+    (other / "notebooks").mkdir(parents=True)
+    (other / "exercises").mkdir()
+    (other / "solutions").mkdir()
+    monkeypatch.setenv("ROBOCOURSE_HOME", str(other))
+    monkeypatch.chdir(tmp_path)
+    assert find_root() == find_course_root() == course_root() == other.resolve()
+    for finder in (find_root, find_course_root, course_root):
+        with pytest.raises(course.CourseNotFound, match="is not a robocourse folder"):
+            finder(tmp_path / "nowhere")
+    with pytest.raises(ValueError):
+        find_root(tmp_path / "nowhere")
+    with pytest.raises(FileNotFoundError):
+        course_root(tmp_path / "nowhere")
+
+
+def test_the_cell_schema_is_read_in_one_place():
+    """Only course_lib/course.py reads a cell's metadata["robocourse"] directly."""
+    offenders = []
+    for path in PKG.rglob("*.py"):
+        if path.name == "course.py":
+            continue
+        text = path.read_text(encoding="utf-8")
+        for pattern in ('get("robocourse"', '["robocourse"]'):
+            if pattern in text:
+                offenders.append(f"{path.relative_to(PKG)}: {pattern}")
+    assert offenders == [], offenders

@@ -247,7 +247,7 @@ def test_exercises_check_rejects_a_solution_without_its_check_cell(tmp_path, cap
     rc, out = _exercises(capsys, "--check", "--root", str(course))
     assert rc == 1 and "has no check cell" in out
     rc, out = _exercises(capsys, "--root", str(tmp_path / "nowhere"))
-    assert rc == 1 and "no solutions/ folder" in out
+    assert rc == 1 and "it needs a solutions/ folder" in out
 
 
 def test_exercise_files_equal_the_generated_text():

@@ -381,6 +381,8 @@ def notebook_policy_violations(nb):
     tools policy its code breaks. Each part is judged on the code cells above its check cell
     (``check-exNN-x`` / ``hidden-exNN-x``, found by the ``robocourse.check`` metadata); a
     violation's ``cell`` is the index of that cell in ``nb["cells"]``."""
+    from ..course import check_part_of
+
     cells = nb["cells"] if isinstance(nb, dict) else nb.cells
     code = []          # (notebook index, source) of the code cells that are not check cells
     out = {}
@@ -389,8 +391,7 @@ def notebook_policy_violations(nb):
             continue
         src = cell.get("source", "")
         src = "".join(src) if isinstance(src, list) else str(src)
-        rc = (cell.get("metadata", {}) or {}).get("robocourse", {}) or {}
-        pid = rc.get("check") if isinstance(rc, dict) else None
+        pid = check_part_of(cell)
         if pid:
             found = policy_violations(pid, [s for _, s in code])
             if found:

@@ -26,6 +26,8 @@ import secrets
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..course import free_response_id, free_response_meta
+
 __all__ = ["FreeResponse", "free_responses", "response_text", "is_blank_response",
            "Response", "collect_responses", "write_review", "ManualMarks", "read_manual",
            "PENDING", "apply_manual"]
@@ -49,13 +51,11 @@ class FreeResponse:
 
     @property
     def cell_id(self) -> str:
-        return "fr-" + self.part.replace(".", "-")
+        return free_response_id(self.part)
 
 
 def _meta(cell) -> dict:
-    fr = (cell.get("metadata", {}) or {}).get("robocourse", {}) or {}
-    fr = fr.get("free_response") if isinstance(fr, dict) else None
-    return fr if isinstance(fr, dict) else {}
+    return free_response_meta(cell) or {}
 
 
 def _source(cell) -> str:

@@ -13,12 +13,14 @@ from __future__ import annotations
 
 import copy
 import json
-import re
 import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import nbformat
+
+from ..course import check_part_of, exercise_of_name, solution_paths  # the one cell schema
+from ..course import meta as _meta
 
 __all__ = [
     "InvalidSubmission", "Solution", "load_submission", "identify_exercise", "load_solution",
@@ -28,24 +30,12 @@ __all__ = [
 #: a submitted file larger than this is not read (stored outputs can be big; 64 MB is plenty)
 MAX_NOTEBOOK_BYTES = 64 * 1024 * 1024
 
-_EXERCISE_RE = re.compile(r"^(ex\d{2,3})(?![0-9])", re.IGNORECASE)
 
 
 class InvalidSubmission(ValueError):
     """The file is not a usable notebook (the message says why, for the gradebook)."""
 
 
-def _meta(cell_or_nb):
-    rc = cell_or_nb.get("metadata", {}).get("robocourse", {})
-    return rc if isinstance(rc, dict) else {}
-
-
-def check_part_of(cell):
-    """The part id a check cell checks, or None for any other cell."""
-    if cell.get("cell_type") != "code":
-        return None
-    part = _meta(cell).get("check")
-    return part if isinstance(part, str) and part else None
 
 
 def load_submission(path, max_bytes=MAX_NOTEBOOK_BYTES):
@@ -120,9 +110,9 @@ def identify_exercise(nb, filename=None, known=()):
         if ok(ex):
             return ex
     if filename is not None:
-        m = _EXERCISE_RE.match(Path(filename).name)
-        if m and ok(m.group(1).lower()):
-            return m.group(1).lower()
+        ex = exercise_of_name(filename)
+        if ex and ok(ex):
+            return ex
     return None
 
 
@@ -194,9 +184,10 @@ def load_solution(path):
 
 
 def find_solutions(solutions_dir):
-    """``{exercise id: Solution}`` for every ``*.ipynb`` in ``solutions_dir``."""
+    """``{exercise id: Solution}`` for every solution notebook (``exNN-*.ipynb``) in
+    ``solutions_dir``."""
     out = {}
-    for p in sorted(Path(solutions_dir).glob("*.ipynb")):
+    for p in solution_paths(Path(solutions_dir).parent):
         sol = load_solution(p)
         if sol.exercise in out:
             raise ValueError(f"{p}: exercise {sol.exercise} already defined by "

@@ -11,6 +11,7 @@ import math
 import re
 from dataclasses import dataclass, field
 
+from ..course import is_hidden_check
 from .notebook import check_part_of
 
 __all__ = ["PartInfo", "PartRow", "RunView", "build_rows", "run_notes", "MAX_REASON"]
@@ -97,7 +98,7 @@ class RunView:
         cell = self.code_cells[i] if 0 <= i < len(self.code_cells) else {}
         part = check_part_of(cell) if cell else None
         if part:
-            hidden = bool(cell.get("metadata", {}).get("robocourse", {}).get("hidden"))
+            hidden = is_hidden_check(cell)
             return f"the hidden check of {part}" if hidden else f"the check cell of {part}"
         n = self.sub_code_index.get(cell.get("id")) if cell else None
         first = _describe_cell(cell) if cell else ""

@@ -23,6 +23,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..course import find_course, is_hidden_check
 from .notebook import (InvalidSubmission, check_part_of, find_solutions, identify_exercise,
                        load_submission, restore_checks, MAX_NOTEBOOK_BYTES)
 from .rows import PartInfo, PartRow, RunView, build_rows, run_notes
@@ -51,14 +52,9 @@ class Options:
 
 
 def find_course_root(start=None):
-    """The folder holding ``solutions/``: ``start``, else the repository around course_lib, else
-    the current directory (ValueError if none has one)."""
-    candidates = [Path(start)] if start is not None else [Path(PACKAGE_PARENT), Path.cwd()]
-    for c in candidates:
-        if (c / "solutions").is_dir():
-            return c.resolve()
-    where = ", ".join(str(c) for c in candidates)
-    raise ValueError(f"no solutions/ folder found in {where}; pass --course DIR")
+    """The instructor's course folder (the one holding ``solutions/``), found as every command
+    finds it (:func:`course_lib.course.find_course`); CourseNotFound (a ValueError) if none."""
+    return find_course(start, need="solutions")
 
 
 class Course:
@@ -280,7 +276,7 @@ def _grade_into(res, course, opts):
     parts = course.parts(ex)
     restored, repairs = restore_checks(nb, solution)
     hidden_ids = {c.get("id") for c in solution.checks
-                  if c.get("metadata", {}).get("robocourse", {}).get("hidden")}
+                  if is_hidden_check(c)}
     # a student's notebook never has the hidden check cells: they are not "deleted"
     res.repairs = {k: [i for i in v if i not in hidden_ids] for k, v in repairs.items()}
     view = RunView(nb, restored)
