@@ -20,9 +20,9 @@ import numpy as np
 
 from course_lib.checks._compare import ChoiceCheck, MatrixCheck, Mistake, NullVectorCheck, SetCheck
 from course_lib.checks._ref import numeric
-from course_lib.checks.exercises import (DATA, DEG, PLANAR_NAMES, PLANAR_ROWS, RP_RANGES, RRP_RANGES,
+from course_lib.checks.exercises import (DATA, DEG, PLANAR_NAMES, PLANAR_ROWS, RP_RANGES, RRP2_RANGES,
                                          _ex01_num, _ex03_map_bound, _ex04_v, _ex07_vals, _J22,
-                                         _J_rp, _J_rr, _J_rrp, _part, _rad, _rr_num, _vals,
+                                         _J_rp, _J_rr, _J_rrp2, _part, _rad, _rr_num, _vals,
                                          ex06_theta2_roots)
 
 _E3, _E5, _E6, _E7, _E8 = (DATA[k] for k in ("ex03", "ex05", "ex06", "ex07", "ex08"))
@@ -35,9 +35,9 @@ _part("ex01.d", 1, "tool velocity for given joint rates", lambda: MatrixCheck(
 
 # ============================================================================ ex02
 _part("ex02.d", 2, "determinant of the linear block", lambda: MatrixCheck(
-    _J_rrp()[:3, :].det(), RRP_RANGES, joint_vars=("theta1", "theta2", "d3"), hidden=True,
+    _J_rrp2()[:3, :].det(), RRP2_RANGES, joint_vars=("theta1", "theta2", "d3"), hidden=True,
     what="determinant"),
-    hidden=True, answer="a sympy expression in theta1, theta2, d3",
+    hidden=True, answer="a sympy expression in theta1, theta2, d3, a1",
     forbidden=("det_factors", "wrist_decoupling", "jacobian", "geometric_columns", "reduce",
                "rrp_spherical", "stanford"),
     policy="expand the determinant of your own linear block: course_lib's det_factors, "

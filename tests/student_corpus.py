@@ -124,27 +124,28 @@ CORPUS["ex01"] = {
 }
 
 # ------------------------------------------------------------------ ex02 (RRP spherical)
-DH = "[[theta1, 0, 0, -sp.pi/2], [theta2, 0, 0, sp.pi/2], [0, d3, 0, 0]]"
+DH = "[[theta1, 0, a1, -sp.pi/2], [theta2, 0, 0, sp.pi/2], [0, d3, 0, 0]]"
 T03 = ("_A = lambda th, dd, aa, al: sp.Matrix([[sp.cos(th), -sp.sin(th)*sp.cos(al), sp.sin(th)*sp.sin(al), aa*sp.cos(th)],"
        "[sp.sin(th), sp.cos(th)*sp.cos(al), -sp.cos(th)*sp.sin(al), aa*sp.sin(th)],[0, sp.sin(al), sp.cos(al), dd],[0, 0, 0, 1]])\n"
-       "_A1, _A2, _A3 = _A(theta1, 0, 0, -sp.pi/2), _A(theta2, 0, 0, sp.pi/2), _A(0, d3, 0, 0)\n")
+       "_A1, _A2, _A3 = _A(theta1, 0, a1, -sp.pi/2), _A(theta2, 0, 0, sp.pi/2), _A(0, d3, 0, 0)\n")
 JRRP = T03 + ("_T1, _T2 = _A1, _A1*_A2\n_pp = (_A1*_A2*_A3)[:3, 3]\n"
               "J = _pp.jacobian([theta1, theta2, d3]).col_join(sp.Matrix.hstack(sp.Matrix([0, 0, 1]), _T1[:3, 2], sp.zeros(3, 1)))\n")
 CORPUS["ex02"] = {
     "ex02.a": [
         ok(f"dh_table = sp.Matrix({DH})"),
         ok(f"dh_table = {DH}"),
-        ok("dh_table = np.array([[theta1, 0, 0, -np.pi/2], [theta2, 0, 0, np.pi/2], [0, d3, 0, 0]], dtype=object)"),
-        ok("dh_table = [[theta1, 0, 0, -1.5708], [theta2, 0, 0, 1.5708], [0, d3, 0, 0]]"),
-        ok("_t = sp.symbols('q1:4')\ndh_table = [[_t[0], 0, 0, -sp.pi/2], [_t[1], 0, 0, sp.pi/2], [0, _t[2], 0, 0]]"),
+        ok("dh_table = np.array([[theta1, 0, a1, -np.pi/2], [theta2, 0, 0, np.pi/2], [0, d3, 0, 0]], dtype=object)"),
+        ok("dh_table = [[theta1, 0, a1, -1.5708], [theta2, 0, 0, 1.5708], [0, d3, 0, 0]]"),
+        ok("_t = sp.symbols('q1:4')\ndh_table = [[_t[0], 0, a1, -sp.pi/2], [_t[1], 0, 0, sp.pi/2], [0, _t[2], 0, 0]]"),
         ok(f"dh_table = sp.Array({DH})"),
         bad(f"dh_table = sp.Matrix({DH}).T", "transpose", "θ, d, a, α"),
-        bad("dh_table = [[theta1, 0, 0, -90], [theta2, 0, 0, 90], [0, d3, 0, 0]]", "degrees"),
-        bad("dh_table = [[theta1, 0, 0, sp.pi/2], [theta2, 0, 0, -sp.pi/2], [0, d3, 0, 0]]", "swapped",
+        bad("dh_table = [[theta1, 0, a1, -90], [theta2, 0, 0, 90], [0, d3, 0, 0]]", "degrees"),
+        bad("dh_table = [[theta1, 0, a1, sp.pi/2], [theta2, 0, 0, -sp.pi/2], [0, d3, 0, 0]]", "swapped",
             must_not=("[0, -1, 0, 0]",)),
-        bad("dh_table = [[theta1, 0, 0, -sp.pi/2], [theta2, 0, 0, sp.pi/2], [d3, 0, 0, 0]]", "prismatic"),
-        bad("dh_table = [[theta1, 0, 0, -sp.pi/2], [theta2, 0, 0, sp.pi/2]]", "Wrong shape"),
-        bad("dh_table = [[0, 0, -sp.pi/2, theta1], [0, 0, sp.pi/2, theta2], [d3, 0, 0, 0]]", "another order", "column 1 (θ)"),
+        bad("dh_table = [[theta1, 0, a1, -sp.pi/2], [theta2, 0, 0, sp.pi/2], [d3, 0, 0, 0]]", "prismatic"),
+        bad("dh_table = [[theta1, 0, 0, -sp.pi/2], [theta2, 0, 0, sp.pi/2], [0, d3, 0, 0]]", "a1 C1"),
+        bad("dh_table = [[theta1, 0, a1, -sp.pi/2], [theta2, 0, 0, sp.pi/2]]", "Wrong shape"),
+        bad("dh_table = [[0, a1, -sp.pi/2, theta1], [0, 0, sp.pi/2, theta2], [d3, 0, 0, 0]]", "another order", "column 1 (θ)"),
     ],
     "ex02.b": [
         ok(T03 + "T03 = _A1*_A2*_A3"),

@@ -34,6 +34,10 @@ load_key()
 MAX_SHARE = 0.15
 
 RR = "cl.robots.planar_rr()"
+#: ex02's arm (the RRP of in-class exercise 3.1 with a shoulder offset a1) from its DH rows
+R2ROWS = ("[dict(joint='R', theta=theta1, d=0, a=a1, alpha=-sp.pi/2), dict(joint='R', theta=theta2, d=0, a=0, alpha=sp.pi/2), "
+          "dict(joint='P', theta=0, d=d3, a=0, alpha=0)]")
+R2 = f"cl.SerialArm.from_dh({R2ROWS})"
 #: ex06's arm (a shoulder offset a1: not the library's elbow) from its DH rows
 E6 = ("cl.SerialArm.from_dh([dict(joint='R', theta=theta1, d=0, a={a1}, alpha=sp.pi/2), "
       "dict(joint='R', theta=theta2, d=0, a={a2}, alpha=0), dict(joint='R', theta=theta3, d=0, a={a3}, alpha=0)])")
@@ -52,13 +56,12 @@ CALLS = {
                "from course_lib import robots as _r\nJ = type(_r.planar_3r().symbolic()).jacobian(_r.planar_3r().symbolic())"],
     "ex01.c": ["J_planar = cl.reduce(cl.robots.planar_3r(*lengths).jacobian(np.deg2rad(q_deg)), 'planar')"],
     "ex01.d": ["v_tool = cl.reduce(cl.robots.planar_3r(*lengths).jacobian(np.deg2rad(q_deg)), 'planar') @ qdot"],
-    "ex02.a": ["dh_table = [[r['theta'], r['d'], r['a'], r['alpha']] for r in cl.robots.rrp_spherical().dh_table()]"],
-    "ex02.b": ["T03 = cl.robots.rrp_spherical().symbolic().fkine()",
-               "from course_lib.robots import rrp_spherical as _s\nT03 = _s().symbolic().transforms()[-1]"],
-    "ex02.c": ["J = cl.robots.rrp_spherical().symbolic().jacobian()",
-               "import course_lib.robots as _rb\nJ = _rb.rrp_spherical().symbolic().jacobian()"],
-    "ex02.d": ["det_Jv = cl.det_factors(cl.robots.rrp_spherical().symbolic().jacobian()[:3, :])[0]",
-               "det_Jv = cl.robots.rrp_spherical().symbolic().jacobian()[:3, :].det()"],
+    "ex02.a": [f"dh_table = [[r['theta'], r['d'], r['a'], r['alpha']] for r in {R2}.dh_table()]"],
+    "ex02.b": [f"T03 = {R2}.symbolic().fkine()",
+               f"from course_lib import SerialArm as _S\nT03 = _S.from_dh({R2ROWS}).symbolic().transforms()[-1]"],
+    "ex02.c": [f"J = {R2}.symbolic().jacobian()"],
+    "ex02.d": [f"det_Jv = cl.det_factors({R2}.symbolic().jacobian()[:3, :])[0]",
+               f"det_Jv = {R2}.symbolic().jacobian()[:3, :].det()"],
     "ex03.a": ["J = cl.reduce(arm.jacobian(q), 'planar')"],
     "ex03.b": ["table = cl.repeatability(cl.reduce(arm.jacobian(q), 'planar'), e).table",
                "from course_lib import repeatability as _rep\ntable = _rep(arm.jacobian(q)[[0, 1, 5]], e).table"],

@@ -293,8 +293,6 @@ def test_the_comparison_sees_equivalent_forms():
 KNOWN_SHARED = {
     "ex01.a": "the planar 3R of Example 3.1, worked symbolically in notebook 01",
     "ex01.b": "the planar 3R of Example 3.1, worked symbolically in notebook 01",
-    "ex02.b": "the corrected 0T3 of in-class exercise 3.1, printed in notebook 01",
-    "ex02.d": "det J_v = -d3² S2 of the RRP arm, printed in notebook 06",
     "ex05.a": "the RR arm of Example 3.4, printed in notebooks 04 and 06",
     "ex05.b": "det J = a1 a2 S2 of the RR arm, printed in notebooks 04 and 06",
     "ex09.d": "det of the RP arm's J = -d2, printed for another arm in notebook 06",

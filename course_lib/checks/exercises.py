@@ -52,7 +52,7 @@ EXERCISES = {
 #: question and the check can never disagree)
 DATA = {
     "ex01": {"a": (0.40, 0.35, 0.15), "q_deg": (20.0, 75.0, -40.0), "qdot": (0.2, -0.4, 0.6)},
-    "ex02": {"q_dir": (90.0, 45.0, 0.5)},
+    "ex02": {"a1": 0.2, "q_dir": (90.0, 45.0, 0.5)},
     "ex03": {"a": (0.45, 0.40, 0.12), "q_deg": (15.0, 100.0, -40.0),
              "e_deg": (0.05, 0.05, 0.10), "q_new_deg": (-30.0, 120.0, 120.0),
              "phi_deg": 90.0, "xy": (0.35, 0.45),
@@ -287,7 +287,12 @@ _part("ex01.e", 2, "Jacobian of a pen held off the link", lambda: MatrixCheck(
 
 # ============================================================================ ex02
 RRP_RANGES = {"theta1": ANG, "theta2": ANG, "d3": (0.2, 1.5)}
-DH_TABLE = sp.Matrix([[t1, 0, 0, -pi / 2], [t2, 0, 0, pi / 2], [0, d3, 0, 0]])
+#: ex02's arm: the RRP arm of in-class exercise 3.1 with its shoulder offset by a1 from z0 (the
+#: notes work the exercise itself and print its 0T3 and det J_v = -d3² S2; here det J_v =
+#: -d3 (a1 + d3 S2)). ex04.c and ex09.c use the chapter's RRP (RRP_ROWS) at their own numbers.
+RRP2_ROWS = [(t1, 0, a1, -pi / 2), (t2, 0, 0, pi / 2), (0, d3, 0, 0)]
+RRP2_RANGES = RRP_RANGES | {"a1": (0.05, 0.6)}
+DH_TABLE = sp.Matrix([[t1, 0, a1, -pi / 2], [t2, 0, 0, pi / 2], [0, d3, 0, 0]])
 
 
 def _dh_alpha_deg():
@@ -308,8 +313,14 @@ def _dh_prismatic_theta():
     return M
 
 
+def _dh_no_offset():
+    M = DH_TABLE.copy()
+    M[0, 2] = 0
+    return M
+
+
 _part("ex02.a", 3, "DH table", lambda: MatrixCheck(
-    DH_TABLE, RRP_RANGES, joint_vars=("theta1", "theta2", "d3"),
+    DH_TABLE, RRP2_RANGES, joint_vars=("theta1", "theta2", "d3"),
     row_names=["link 1", "link 2", "link 3"], col_names=["θ", "d", "a", "α"],
     blocks=[(f"row {i + 1}", (i, slice(None)), 1) for i in range(3)],
     mistakes=[Mistake("degrees for radians", "Your twist angles α are in degrees; give them in "
@@ -318,14 +329,17 @@ _part("ex02.a", 3, "DH table", lambda: MatrixCheck(
                       "your first row and compare its third row with the A1 given in the task.",
                       _dh_alpha_swapped()),
               Mistake("prismatic variable in the θ column", "Joint 3 is prismatic: its variable "
-                      "d3 goes in the d column and its θ is a constant (0).", _dh_prismatic_theta())],
+                      "d3 goes in the d column and its θ is a constant (0).", _dh_prismatic_theta()),
+              Mistake("offset a1 left out", "Row 1 has no link length: the last column of A1 "
+                      "in the task has a1 C1 and a1 S1, a translation along x1 after the "
+                      "rotation by θ1.", _dh_no_offset())],
     rtol=1e-4, atol=1e-4, what="DH table", periodic_cols=(0, 3)),
     answer="a 3×4 table (rows = links, columns θ, d, a, α; angles in radians), "
            "e.g. a sympy Matrix or nested list")
 
 
 def _T03():
-    return chain(RRP_ROWS)[3]
+    return chain(RRP2_ROWS)[3]
 
 
 def _T03_misprint():
@@ -335,24 +349,29 @@ def _T03_misprint():
 
 
 _part("ex02.b", 3, "forward kinematics 0T3", lambda: MatrixCheck(
-    _T03(), RRP_RANGES, joint_vars=("theta1", "theta2", "d3"),
+    _T03(), RRP2_RANGES, joint_vars=("theta1", "theta2", "d3"),
     blocks=[("rotation", (slice(0, 3), slice(0, 3)), 2), ("position", (slice(0, 3), 3), 1)],
     mistakes=[Mistake("chapter's misprinted entry", "Row 3, column 1 has the sign of the "
                       "chapter's misprint: as printed there, the rotation part is not orthogonal "
                       "(see the errata). Multiply the link transforms again for that entry.",
-                      _T03_misprint())],
+                      _T03_misprint())] + _forgot_lengths(_T03(), ["a1"]),
     what="transform"),
-    answer="a 4×4 sympy Matrix in theta1, theta2, d3")
+    answer="a 4×4 sympy Matrix in theta1, theta2, d3, a1")
 
 
-def _J_rrp():
-    return schilling(RRP_ROWS, [t1, t2, d3], "RRP")
+def _J_rrp(rows=RRP_ROWS):
+    return schilling(rows, [t1, t2, d3], "RRP")
+
+
+def _J_rrp2():
+    """ex02's J (the RRP arm with the shoulder offset a1)."""
+    return _J_rrp(RRP2_ROWS)
 
 
 def _J_rrp_zshift():
     """Angular columns with z_i instead of z_{i-1} (revolute joints)."""
-    T = chain(RRP_ROWS)
-    J = _J_rrp().copy()
+    T = chain(RRP2_ROWS)
+    J = _J_rrp2().copy()
     for i, typ in enumerate("RRP"):
         if typ == "R":
             J[3:, i] = T[i + 1][:3, 2]
@@ -360,14 +379,14 @@ def _J_rrp_zshift():
 
 
 def _J_rrp_prismatic_angular():
-    T = chain(RRP_ROWS)
-    J = _J_rrp().copy()
+    T = chain(RRP2_ROWS)
+    J = _J_rrp2().copy()
     J[3:, 2] = T[2][:3, 2]
     return J
 
 
 _part("ex02.c", 4, "the 6×3 Jacobian", lambda: MatrixCheck(
-    _J_rrp(), RRP_RANGES, joint_vars=("theta1", "theta2", "d3"),
+    _J_rrp2(), RRP2_RANGES, joint_vars=("theta1", "theta2", "d3"),
     row_names=ROW_NAMES_6, col_names=["θ1", "θ2", "d3"],
     blocks=[("linear", slice(0, 3), 2), ("angular", slice(3, 6), 2)],
     mistakes=[Mistake("z_i for z_{i-1}", "The angular part of column i is ζ_i z_{i-1}, the axis "
@@ -375,9 +394,9 @@ _part("ex02.c", 4, "the 6×3 Jacobian", lambda: MatrixCheck(
                       _J_rrp_zshift(), rows=slice(3, 6)),
               Mistake("prismatic angular part not zero", "Joint 3 is prismatic (ζ3 = 0): sliding "
                       "does not rotate the tool, so the angular part of column 3 is zero.",
-                      _J_rrp_prismatic_angular(), rows=slice(3, 6))],
+                      _J_rrp_prismatic_angular(), rows=slice(3, 6))] + _forgot_lengths(_J_rrp2(), ["a1"]),
     what="Jacobian"),
-    answer="a 6×3 sympy Matrix in theta1, theta2, d3, rows [v; ω], columns θ1, θ2, d3")
+    answer="a 6×3 sympy Matrix in theta1, theta2, d3, a1, rows [v; ω], columns θ1, θ2, d3")
 
 
 # ============================================================================ ex03
@@ -892,7 +911,8 @@ _DIRS = ["+x0", "-x0", "+y0", "-y0", "+z0", "-z0"]
 
 def _ex02_dir(col=0):
     t1_, t2_, d3_ = DATA["ex02"]["q_dir"]
-    v = numeric(_J_rrp(), {"theta1": t1_ * DEG, "theta2": t2_ * DEG, "d3": d3_})[:3, col]
+    v = numeric(_J_rrp2(), {"theta1": t1_ * DEG, "theta2": t2_ * DEG, "d3": d3_,
+                            "a1": DATA["ex02"]["a1"]})[:3, col]
     k = int(np.argmax(np.abs(v)))
     if np.sum(np.abs(v) > 1e-9) != 1:
         raise ValueError("ex02.e needs a configuration where the velocity lies along one axis")
