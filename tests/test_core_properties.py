@@ -420,8 +420,9 @@ def test_wrist_decoupling_symbolic_matches_numeric(factory):
         J = arm.jacobian(q, point=arm.wrist_centre)
         for key, block in (("J11", J[:3, :3]), ("J12", J[:3, 3:]), ("J21", J[3:, :3]), ("J22", J[3:, 3:])):
             np.testing.assert_allclose(_eval(sym, dec[key], q), block, atol=1e-9, err_msg=key)
-        assert float(_eval(sym, sp.Matrix([dec["det_J22"]]), q)[0, 0]) == pytest.approx(np.linalg.det(J[3:, 3:]), abs=1e-9)
-        assert float(_eval(sym, sp.Matrix([dec["det_J11"]]), q)[0, 0]) == pytest.approx(np.linalg.det(J[:3, :3]), abs=1e-9)
+        for key, block in (("det_J22", J[3:, 3:]), ("det_J11", J[:3, :3])):
+            value = float(_eval(sym, sp.Matrix([dec[key]]), q)[0, 0])
+            assert value == pytest.approx(np.linalg.det(block), abs=1e-9), key
     # the wrist factor is +-sin(theta5)
     t5 = sp.Symbol("theta5")
     assert sp.simplify(dec["det_J22"] ** 2 - sp.sin(t5) ** 2) == 0
