@@ -93,7 +93,7 @@ def test_no_computed_number_typed_into_the_prose(nbs, key):
 @pytest.mark.parametrize("key", sorted(NB))
 def test_equations_use_tags_not_myst_labels(nbs, key):
     prose = "\n".join(c.source for c in nbs[key].cells if c.cell_type == "markdown")
-    assert not re.search(r"\$\$\s*\(3\.\d+\)", prose), "use \\tag{3.x} (NOTES_CONVENTIONS.md)"
+    assert not re.search(r"\$\$\s*\(3\.\d+\)", prose), "use \\tag{3.x} (docs/notes-conventions.md)"
     if key == "04":  # section 3.5 numbers (3.23)-(3.36); every one is shown with its number
         tags = set(re.findall(r"\\tag\{(3\.\d+)\}", prose))
         assert tags == {f"3.{i}" for i in range(23, 37)}, sorted(tags)

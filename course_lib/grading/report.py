@@ -9,7 +9,7 @@ from pathlib import Path
 __all__ = ["GRADEBOOK_COLUMNS", "write_gradebook", "read_gradebook", "feedback_markdown",
            "write_feedback", "feedback_path", "write_totals"]
 
-#: columns of the gradebook, in order (CONTRACT.md asks for the first five)
+#: columns of the gradebook, in order (docs/contract.md: the first five are the contract)
 GRADEBOOK_COLUMNS = ["submission", "exercise", "points", "max_points", "status", "part",
                      "mistakes", "reason"]
 
