@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/run.py            # every row (a few minutes)
     .venv/bin/python benchmarks/run.py --quick    # skip notebooks and grading (about a minute)
-    .venv/bin/python benchmarks/run.py --markdown # the table as Markdown (for BENCHMARKS.md)
+    .venv/bin/python benchmarks/run.py --markdown # the table as Markdown (for the README's Speed table)
 
 Anchors (the optional ``bench`` extra: ``pip install -e .[bench]``): pinocchio (``pin``) and
 the Robotics Toolbox for Python (``roboticstoolbox-python``). A missing anchor is skipped and

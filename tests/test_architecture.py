@@ -219,3 +219,25 @@ def test_the_cell_schema_is_read_in_one_place():
             if pattern in text:
                 offenders.append(f"{path.relative_to(PKG)}: {pattern}")
     assert offenders == [], offenders
+
+
+def test_the_tree_cites_only_files_it_has():
+    """A document named in the code or the docs (an upper-case name such as a contract file) must be in the repository;
+    nothing refers to material outside it (../shared)."""
+    import re
+    import subprocess as sp_
+
+    repo = Path(__file__).resolve().parents[1]
+    files = sp_.run(["git", "ls-files"], cwd=repo, capture_output=True, text=True, check=True).stdout.split()
+    have = {Path(f).name for f in files}
+    missing = []
+    for f in files:
+        if not f.endswith((".py", ".md", ".css", ".js", ".toml", ".sh", ".cfg")) or "vendor/" in f:
+            continue
+        text = (repo / f).read_text(encoding="utf-8", errors="replace")
+        if "../shared" in text and f != "tests/test_architecture.py":
+            missing.append(f"{f}: ../shared")
+        for name in set(re.findall(r"\b[A-Z][A-Z_]{3,}\.md\b", text)):
+            if name not in have:
+                missing.append(f"{f}: {name}")
+    assert missing == []
