@@ -876,18 +876,21 @@ def test_an_array_of_labels_is_read_as_its_labels(tmp_path):
 
 
 def test_rows_or_columns_in_another_order_are_named():
+    from course_lib.checks._compare import MatrixCheck
     J = rr_J()
     r = score("ex05.a", J[::-1, :])
     assert r.status == "fail" and "row 1 (v_x) and row 2 (v_y) are swapped" in r.message
     dh = sp.Matrix([[t1, 0, 0, -sp.pi / 2], [t2, 0, 0, sp.pi / 2], [0, d3, 0, 0]])
-    r = score("ex02.a", dh[:, [1, 2, 3, 0]])            # d, a, α, θ: a cyclic shift
-    assert r.status == "fail" and "columns are right but in another order" in r.message
-    assert "your column 4 is column 1 (θ)" in r.message
-    r = score("ex02.a", dh[::-1, :])
-    assert "row 1 (link 1) and row 3 (link 3) are swapped" in r.message
+    c = MatrixCheck(dh, ranges={"theta1": (-3, 3), "theta2": (-3, 3), "d3": (0.2, 1.5)},
+                    joint_vars=("theta1", "theta2", "d3"), row_names=["link 1", "link 2", "link 3"],
+                    col_names=["θ", "d", "a", "α"])
+    out = c.grade(dh[:, [1, 2, 3, 0]])                 # d, a, α, θ: a cyclic shift
+    text = "\n".join(out.lines)
+    assert not out.passed and "columns are right but in another order" in text
+    assert "your column 4 is column 1 (θ)" in text
+    assert "row 1 (link 1) and row 3 (link 3) are swapped" in "\n".join(c.grade(dh[::-1, :]).lines)
     # a matrix with repeated (zero) rows and one real swap: the zeros stay put
-    J6 = j3r()
-    r = score("ex01.b", J6[[0, 1, 2, 5, 4, 3], :])
+    r = score("ex01.b", j3r()[[0, 1, 2, 5, 4, 3], :])
     assert "row 4 (ω_x) and row 6 (ω_z) are swapped" in r.message
     # not a permutation: no such claim
     bad = J.copy()
@@ -927,3 +930,12 @@ def test_a_letter_with_its_description_is_the_letter(typed, passed):
     assert r.passed == passed
     if typed == "joint 1":
         assert "'A', 'B', 'C'" in r.lines[0]
+
+
+@pytest.mark.parametrize("typed, read", [
+    ("negative (clockwise)", "negative"), ("Zero, since joint 2 is prismatic", "zero"),
+    ("not positive", "not positive"), ("non-zero", "non-zero"), ("positive-ish", "positive-ish"),
+])
+def test_a_word_option_followed_by_a_reason_is_that_option(typed, read):
+    from course_lib.checks._compare import ChoiceCheck
+    assert ChoiceCheck("negative", ["positive", "negative", "zero"])._read(typed) == read

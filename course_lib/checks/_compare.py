@@ -892,6 +892,10 @@ class ChoiceCheck:
         m = re.match(r"([a-z])\s*[:()\-.,=]", a)
         if m and m.group(1) in self.options and all(len(o) == 1 for o in self.options):
             return m.group(1)
+        # a word option followed by a reason: "negative (clockwise)", "zero, since ..."
+        starts = [o for o in self.options if len(o) > 1 and re.match(re.escape(o) + r"(?![\w+-])", a)]
+        if len(starts) == 1:
+            return starts[0]
         # spacing and underscores inside a short option ("- x0", "-x_0"), or the frame's index
         # left off ("-x" for "-x0")
         tight = a.replace(" ", "").replace("_", "")
