@@ -326,7 +326,7 @@ CORPUS["ex05"] = {
         ok("det_J = sp.Matrix([[a1*a2*sp.sin(theta2)]])"),
         ok("det_J = a1*a2*sp.sin(theta2).rewrite(sp.exp)"),
         bad("det_J = a1*a2*sp.exp(sp.I*theta2)", "real number", must_not=("does not depend",)),
-        bad(f"det_J = cl.det_factors({jrr()})", "cl.det_factors", "first element",
+        bad("det_J = (a1*a2*sp.sin(theta2), [a1, a2, sp.sin(theta2)])", "first element",
             must_not=("different lengths",)),
         bad("det_J = sp.Eq(sp.Symbol('D'), a1*a2*sp.sin(theta2))", "equation"),
         bad("det_J = a1*sp.sin(theta2)", "a2"),
@@ -410,7 +410,7 @@ CORPUS["ex06"] = {
             must_not=("-a2 a3", "S3 (a1", "does not depend on theta1")),
         bad("det_J11 = -a2*a3*sp.sin(theta3)*(a2*sp.cos(theta2) + a3*sp.cos(theta2 + theta3))", "a1"),
         bad("det_J11 = -a2*a3*sp.sin(theta3)", "theta2", must_not=("does not depend on theta1",)),
-        bad(J11 + "det_J11 = cl.det_factors(_J11)", "first element"),
+        bad(J11 + "det_J11 = (sp.factor(_J11.det()), [a2, a3, sp.sin(theta3)])", "first element"),
     ],
     "ex06.d": [
         ok(f"labels = {LAB}"),
@@ -444,8 +444,6 @@ J22 = ("_A = lambda th, dd, aa, al: sp.Matrix([[sp.cos(th), -sp.sin(th)*sp.cos(a
        "_rows = [(q[0], 0, 0, sp.pi/2), (q[1], 0, a2, 0), (q[2], 0, a3, 0), (q[3], 0, 0, sp.pi/2), (q[4], 0, 0, sp.pi/2), (q[5], d6, 0, 0)]\n"
        "_T = [sp.eye(4)]\nfor _r in _rows:\n    _T.append(_T[-1] * _A(*_r))\n"
        "_J22 = sp.Matrix.hstack(_T[3][:3, 2], _T[4][:3, 2], _T[5][:3, 2])\n")
-DETJ = ("_arm6 = cl.robots.elbow_spherical_wrist(d['a2'], d['a3'], d['d6'])\n"
-        "_qn = np.deg2rad(d['q_deg'])\n")
 DEC = (J22 + "_J11 = _T[3][:3, 3].jacobian(q[:3])\n"
        "_vals = {a2: d['a2'], a3: d['a3'], d6: d['d6']} | dict(zip(q, np.deg2rad(d['q_deg'])))\n"
        "_n = lambda M: np.array(M.subs(_vals), dtype=float)\n")
@@ -468,7 +466,7 @@ CORPUS["ex07"] = {
         ok("_t5 = sp.Symbol('theta_5')\ndet_J22 = sp.sin(_t5)"),
         bad("det_J22 = -sp.sin(q[4])", "negative", must_not=("does not depend on theta1",)),
         bad("det_J22 = sp.cos(q[4])", "For example at", must_not=("does not depend on theta1", "depend on theta2")),
-        bad(J22 + "det_J22 = cl.det_factors(_J22)", "first element", must_not=("different lengths",)),
+        bad(J22 + "det_J22 = (sp.simplify(_J22.det()), [sp.sin(q[4])])", "first element", must_not=("different lengths",)),
     ],
     "ex07.c": [
         ok("theta5_singular = [0.0, np.pi]"),
@@ -484,9 +482,9 @@ CORPUS["ex07"] = {
         ok(DEC + "det_J = np.linalg.det(_n(_J11)) * np.linalg.det(_n(_J22))"),
         ok(DEC + "det_J = float(_J11.det().subs(_vals) * _J22.det().subs(_vals))"),
         ok(DEC + "det_J = np.array([[np.linalg.det(_n(_J11)) * np.linalg.det(_n(_J22))]])"),
-        bad(DETJ + "det_J = float(np.linalg.det(_arm6.jacobian(_qn, point=_arm6.wrist_centre)[:3, :3]))", "J11"),
+        bad(DEC + "det_J = float(np.linalg.det(_n(_J11)))", "J11"),
         bad(DEC + "det_J = -float(np.linalg.det(_n(_J11)) * np.linalg.det(_n(_J22)))", "negative"),
-        bad(DETJ + "det_J = float(np.linalg.det(_arm6.jacobian(_qn)))", "negative"),
+        bad(DEC + "det_J = float(np.linalg.det(_n(_J22)))", "J22"),
     ],
     "ex07.e": [
         ok("wrist_null = [1, 0, 1]"),

@@ -249,25 +249,36 @@ def test_every_derivation_part_says_its_policy_in_its_task():
                 assert named, (pid, "the policy sentence names none of the forbidden calls")
 
 
-def test_corpus_answers_a_ta_accepts_keep_the_policy():
-    """A correct corpus answer does not use a forbidden call (or the grader would give it 0 while
-    the corpus calls it right); some wrong ones do, and are found."""
+def test_corpus_submissions_keep_the_policies():
+    """No corpus submission (the answer-sets test_corpus grades both ways) uses a call a part
+    forbids: a correct answer that did would get 0 from the grader while the corpus calls it
+    right, and a wrong one would carry the grader's policy note, which the notebook's check
+    shows apart from its result."""
     import test_corpus as tc
 
-    found_in_bad = 0
-    for ex, parts in CORPUS.items():
-        sol = json.loads(json.dumps(tc._solution(ex)))
-        for pid, entries in parts.items():
-            for e in entries:
-                nb = copy.deepcopy(sol)
-                for c in nb["cells"]:
-                    if c.get("id") == tc._answer_cell_of(ex, pid):
-                        c["source"] = tc._fill(c["source"], e.code)
-                v = notebook_policy_violations(nb).get(pid, [])
-                if e.ok:
-                    assert not v, (pid, e.code[:80], [str(x) for x in v])
-                found_in_bad += bool(v)
-    assert found_in_bad >= 3
+    bad = {}
+    for ex, k, chosen, cells, nb in tc.SETS:
+        found = notebook_policy_violations(nb)
+        if found:
+            bad[(ex, k)] = {p: [str(v) for v in vs] for p, vs in found.items()}
+    assert not bad, bad
+
+
+def test_using_the_library_where_allowed_does_not_cost_a_later_part():
+    """ex01.c may use arm.jacobian; ex01.e (after it) forbids it: the later part is judged on
+    what reaches its own cells."""
+    sol = json.loads(next((ROOT / "solutions").glob("ex01-*.ipynb")).read_text())
+    nb = copy.deepcopy(sol)
+    cell = next(c for c in nb["cells"] if c.get("id") == "ex01-c-answer")
+    src = "".join(cell["source"])
+    cell["source"] = src + "\n_arm = cl.robots.planar_3r(*lengths)\nJ_planar = cl.reduce(_arm.jacobian(np.deg2rad(q_deg)), 'planar')"
+    assert notebook_policy_violations(nb) == {}
+    # ... but a forbidden result computed early and used later is found
+    cell["source"] += "\n_Jsym = cl.robots.planar_3r().symbolic().jacobian()"
+    pen = next(c for c in nb["cells"] if c.get("id") == "ex01-e-answer")
+    pen["source"] = "".join(pen["source"]).replace("### END SOLUTION", "J_pen = _Jsym[[0, 1, 5], :]\n### END SOLUTION")
+    found = notebook_policy_violations(nb)
+    assert list(found) == ["ex01.e"] and found["ex01.e"][0].what == "jacobian"
 
 
 @pytest.mark.parametrize("code", [

@@ -14,7 +14,8 @@ from ._serial import AnswerError, Unsupported, dump_answer, load_answer, loaded_
 
 __all__ = ["Part", "CheckResult", "PARTS", "register", "parts_for", "score", "check",
            "NOT_ATTEMPTED", "is_blank", "progress", "Progress", "LAST_RESULTS",
-           "policy_violations", "notebook_policy_violations", "policy_message", "FRAME_CALL"]
+           "policy_violations", "part_policy_violations", "notebook_policy_violations",
+           "policy_message", "FRAME_CALL"]
 
 NOT_ATTEMPTED = "Not attempted yet: replace the placeholder with your answer and run the cell again."
 PLACEHOLDER = "YOUR ANSWER HERE"
@@ -376,29 +377,101 @@ def policy_violations(part_id, sources, record=None):
     return sorted(set(found), key=lambda v: (v.cell, v.line, v.what))
 
 
+def _names(stmt):
+    """(names a top-level statement binds, names it reads)."""
+    import ast
+
+    stores, loads = set(), set()
+    for n in ast.walk(stmt):
+        if isinstance(n, ast.Name):
+            (stores if isinstance(n.ctx, (ast.Store, ast.Del)) else loads).add(n.id)
+        elif isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            stores.add(n.name)
+        elif isinstance(n, ast.alias):
+            stores.add((n.asname or n.name).split(".")[0])
+    return stores, loads
+
+
+def part_policy_violations(part_id, sources, window):
+    """The violations of part ``part_id``'s policy that count for the answer computed in the
+    cells ``window`` (indices into ``sources``, the code cells in order; every cell is read).
+
+    A violation inside the window counts. One in an earlier cell (another part's answer, where
+    that call may be allowed) counts only if what it computes reaches the window: the names the
+    violating statement binds, and the names later statements compute from them, are followed
+    cell by cell, and the violation counts when a window cell reads one of them. So using
+    ``arm.jacobian`` where a part allows it does not cost a later part that forbids it, and
+    computing a forbidden result early to use it later does not escape the policy.
+    """
+    import ast
+
+    from ._policy import strip_magics
+
+    window = set(window)
+    found = policy_violations(part_id, sources)
+    if not found:
+        return []
+    trees = []
+    for src in sources:
+        try:
+            trees.append(ast.parse(strip_magics(src or "")).body)
+        except SyntaxError:
+            trees.append([])
+    out = [v for v in found if v.cell in window]
+    for v in (v for v in found if v.cell not in window):
+        tainted = set()
+        reached = False
+        for i, body in enumerate(trees):
+            if i < v.cell:
+                continue
+            for stmt in body:
+                stores, loads = _names(stmt)
+                hit = (i == v.cell and stmt.lineno <= v.line <= getattr(stmt, "end_lineno", stmt.lineno))
+                if i in window and loads & tainted:
+                    reached = True
+                    break
+                if hit or (loads & tainted):
+                    tainted |= stores
+            if reached:
+                break
+        if reached:
+            out.append(v)
+    return sorted(set(out), key=lambda v: (v.cell, v.line, v.what))
+
+
 def notebook_policy_violations(nb):
     """{part id: [Violation, ...]} for the parts of a notebook (nbformat or plain dict) whose
     tools policy its code breaks. Each part is judged on the code cells above its check cell
-    (``check-exNN-x`` / ``hidden-exNN-x``, found by the ``robocourse.check`` metadata); a
-    violation's ``cell`` is the index of that cell in ``nb["cells"]``."""
-    from ..course import check_part_of
+    (``check-exNN-x`` / ``hidden-exNN-x``, found by the ``robocourse.check`` metadata): the
+    cells since the previous check cell are its own, earlier ones count as far as what they
+    compute reaches them (:func:`part_policy_violations`). A violation's ``cell`` is the index
+    of that cell in ``nb["cells"]``."""
+    import dataclasses
+
+    import re
 
     cells = nb["cells"] if isinstance(nb, dict) else nb.cells
-    code = []          # (notebook index, source) of the code cells that are not check cells
+    code = []          # (notebook index, source, part of its answer cell or None), check cells left out
+    start = 0          # index in ``code`` of the first cell after the previous check cell
     out = {}
     for idx, cell in enumerate(cells):
         if cell.get("cell_type") != "code":
             continue
         src = cell.get("source", "")
         src = "".join(src) if isinstance(src, list) else str(src)
-        pid = check_part_of(cell)
+        rc = (cell.get("metadata", {}) or {}).get("robocourse", {}) or {}
+        pid = rc.get("check") if isinstance(rc, dict) else None
         if pid:
-            found = policy_violations(pid, [s for _, s in code])
+            # its window: the cells since the previous check cell, other parts' answer cells left
+            # out (a student's copy has no hidden check cells between the parts)
+            window = [i for i in range(start, len(code)) if code[i][2] in (None, pid)]
+            found = part_policy_violations(pid, [c[1] for c in code], window)
             if found:
-                import dataclasses
                 out[pid] = [dataclasses.replace(v, cell=code[v.cell][0]) for v in found]
+            start = len(code)
             continue
-        code.append((idx, src))
+        m = re.fullmatch(r"(ex\d\d)-(\w+)-answer", str(cell.get("id") or ""))
+        code.append((idx, src, f"{m.group(1)}.{m.group(2)}" if m else None))
     return out
 
 
@@ -438,7 +511,8 @@ def _kernel_sources():
             continue
         if "from course_lib.checks import" in src and ("check(" in src or "progress(" in src) \
                 and len(src.strip().splitlines()) <= 3:
-            continue            # a check or progress cell
+            out.append((k, None))   # a check or progress cell: a window boundary
+            continue
         out.append((k, src))
     return out
 
@@ -449,10 +523,17 @@ def _policy_warning(part_id):
     if part is None or not part.forbidden:
         return None
     try:
-        sources = _kernel_sources()
-        if not sources:
+        entries = _kernel_sources()
+        if not entries:
             return None
-        found = policy_violations(part_id, [src for _, src in sources])
+        # the code run since the check before this one is this part's window
+        while entries and entries[-1][1] is None:
+            entries = entries[:-1]          # this check cell itself (and any just before it)
+        last = max((i for i, (_, src) in enumerate(entries) if src is None), default=-1)
+        sources = [(k, src) for k, src in entries if src is not None]
+        first = sum(1 for _, src in entries[:last + 1] if src is not None)
+        found = part_policy_violations(part_id, [src for _, src in sources],
+                                       range(first, len(sources)))
     except Exception:  # noqa: BLE001 - a policy problem must never break the check
         return None
     if not found:
