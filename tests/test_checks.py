@@ -36,15 +36,16 @@ def j3r(th=(t1, t2, t3), L=(a1, a2, a3)):
 
 
 def rrp_J():
-    p = sp.Matrix([d3 * C(t1) * S(t2), d3 * S(t1) * S(t2), d3 * C(t2)])
+    # ex02's RRP arm: in-class exercise 3.1 with the shoulder offset a1
+    p = sp.Matrix([(a1 + d3 * S(t2)) * C(t1), (a1 + d3 * S(t2)) * S(t1), d3 * C(t2)])
     lin = p.jacobian([t1, t2, d3])
     ang = sp.Matrix([[0, -S(t1), 0], [0, C(t1), 0], [1, 0, 0]])
     return lin.col_join(ang)
 
 
 def rrp_T03():
-    return sp.Matrix([[C(t1) * C(t2), -S(t1), C(t1) * S(t2), d3 * C(t1) * S(t2)],
-                      [S(t1) * C(t2), C(t1), S(t1) * S(t2), d3 * S(t1) * S(t2)],
+    return sp.Matrix([[C(t1) * C(t2), -S(t1), C(t1) * S(t2), (a1 + d3 * S(t2)) * C(t1)],
+                      [S(t1) * C(t2), C(t1), S(t1) * S(t2), (a1 + d3 * S(t2)) * S(t1)],
                       [-S(t2), 0, C(t2), d3 * C(t2)],
                       [0, 0, 0, 1]])
 
@@ -55,7 +56,7 @@ def rr_J(L=(a1, a2)):
 
 
 def tool_J3():
-    phi = t1 + t2 + t3
+    phi = t1 + t2                     # ex04 (a), (b): frame 2
     Jb = j3r()[[0, 1, 5], :]
     R = sp.Matrix([[C(phi), -S(phi)], [S(phi), C(phi)]])
     return sp.diag(R.T, 1) * Jb, sp.diag(R, 1) * Jb, Jb
@@ -168,7 +169,10 @@ def test_trig_identity_determinant():
                                   lambda x: np.array([x]), lambda x: [[x]], sp.Float,
                                   lambda x: sp.Matrix([x])])
 def test_numeric_scalar_answers_in_any_type(wrap):
-    arm = cl.robots.elbow_spherical_wrist(0.45, 0.4, 0.1)
+    q = sp.symbols("theta1:7")
+    arm = cl.SerialArm.from_dh([dict(joint="R", theta=th, d=dd, a=aa, alpha=al) for th, dd, aa, al in [
+        (q[0], 0, 0, sp.pi / 2), (q[1], 0, 0.45, 0), (q[2], 0, 0.4, 0), (q[3], 0, 0, sp.pi / 2),
+        (q[4], 0, 0, sp.pi / 2), (q[5], 0.1, 0, 0)]])         # ex07's wrist (+90°, +90°)
     det = np.linalg.det(arm.jacobian(np.deg2rad(checks.DATA["ex07"]["q_deg"])))
     r = score("ex07.d", wrap(det))
     assert r.status == "pass" and type(r.points) is float and r.points == 2.0
@@ -206,7 +210,7 @@ def test_hint_transposed():
 
 
 def _j11():
-    r = a2 * C(t2) + a3 * C(t2 + t3)
+    r = a1 + a2 * C(t2) + a3 * C(t2 + t3)      # ex06's arm has the shoulder offset a1
     p = sp.Matrix([r * C(t1), r * S(t1), a2 * S(t2) + a3 * S(t2 + t3)])
     return p.jacobian([t1, t2, t3])
 
@@ -253,7 +257,7 @@ def test_hint_z_i_for_z_i_minus_1():
 def _wrist_axes(shift=0):
     q = sp.symbols("theta1:7")
     rows = [(q[0], 0, 0, sp.pi / 2), (q[1], 0, a2, 0), (q[2], 0, a3, 0),
-            (q[3], 0, 0, -sp.pi / 2), (q[4], 0, 0, sp.pi / 2), (q[5], sp.Symbol("d6"), 0, 0)]
+            (q[3], 0, 0, sp.pi / 2), (q[4], 0, 0, sp.pi / 2), (q[5], sp.Symbol("d6"), 0, 0)]
     T = _ref.chain(rows)
     return sp.Matrix.hstack(*[T[i + shift][:3, 2] for i in (3, 4, 5)])
 
@@ -267,7 +271,7 @@ def test_hint_prismatic_angular_part_not_zero():
 def test_hint_wrong_frame_and_R_for_RT():
     tool, wrong_R, base = tool_J3()
     assert score("ex04.a", tool).status == "pass"
-    _mistake("ex04.a", base, "wrong frame (base vs tool)", "row 1 (v_x3)")
+    _mistake("ex04.a", base, "wrong frame (base vs frame 2)", "row 1 (v_x2)")
     _mistake("ex04.a", wrong_R, "R for R^T")
 
 
@@ -279,7 +283,7 @@ def test_hint_tool_velocity_frame_and_degrees():
     v_tool = np.array(tool.subs(vals), dtype=float) @ qd
     v_base = np.array(base.subs(vals), dtype=float) @ qd
     assert score("ex04.b", v_tool).status == "pass"
-    _mistake("ex04.b", v_base, "wrong frame (base vs tool)")
+    _mistake("ex04.b", v_base, "wrong frame (base vs frame 2)")
     _mistake("ex04.b", np.array(tool.subs(vals), dtype=float) @ np.array(d["qdot_deg"]),
              "degrees for radians")
 
@@ -299,7 +303,7 @@ def test_hint_degrees_for_radians():
     L, qd = checks.DATA["ex01"]["a"], checks.DATA["ex01"]["q_deg"]
     _mistake("ex01.c", num_3r(qd, L)[[0, 1, 5]], "degrees for radians")     # degrees plugged in
     _mistake("ex05.c", [0, 180], "degrees for radians")
-    _mistake("ex02.a", [[t1, 0, 0, -90], [t2, 0, 0, 90], [0, d3, 0, 0]], "degrees for radians")
+    _mistake("ex02.a", [[t1, 0, a1, -90], [t2, 0, 0, 90], [0, d3, 0, 0]], "degrees for radians")
     d = checks.DATA["ex08"]
     l1, l2 = d["a"]
     q0 = np.deg2rad(d["q0_deg"])
@@ -323,9 +327,9 @@ def test_hint_chapter_errata():
     T[2, 0] = S(t2)                           # the chapter's printed entry
     r = _mistake("ex02.b", T, "chapter's misprinted entry", "row 3, column 1")
     assert r.points == 1.0                    # position still right
-    _mistake("ex06.c", a2 * a3 * S(t3) * (a2 * C(t2) + a3 * C(t2 + t3)),
+    _mistake("ex06.c", a2 * a3 * S(t3) * (a1 + a2 * C(t2) + a3 * C(t2 + t3)),
              "chapter's sign of det J11")
-    assert score("ex06.c", -a2 * a3 * S(t3) * (a2 * C(t2) + a3 * C(t2 + t3))).status == "pass"
+    assert score("ex06.c", -a2 * a3 * S(t3) * (a1 + a2 * C(t2) + a3 * C(t2 + t3))).status == "pass"
 
 
 def test_hint_angular_rows_first_and_absolute_angles():
@@ -373,17 +377,17 @@ def test_sets_labels_and_null_vectors():
     r = score("ex06.d", {**labels, "C": "boundary"})
     assert r.points == 1.5 and "C" in r.message and "wrong label" in r.mistakes
     # any non-zero multiple of a null vector of J22 passes (wrist rates at theta5 = 0)
-    for v in ([1, 0, -1], [-2.5, 0, 2.5]):
+    for v in ([1, 0, 1], [-2.5, 0, -2.5]):          # ex07's wrist: z5 = -z3 at theta5 = 0
         assert score("ex07.e", v).status == "pass"
     assert score("ex07.e", [0, 0, 0]).status == "fail"
-    assert score("ex07.e", [1, 0, 1]).status == "fail"
+    assert score("ex07.e", [1, 0, -1]).status == "fail"
 
 
 def test_hidden_feedback_does_not_reveal_the_answer():
-    r = score("ex02.d", d3 ** 2 * S(t2))            # sign wrong
+    r = score("ex02.d", d3 * (a1 + d3 * S(t2)))      # sign wrong
     assert r.status == "fail" and r.hidden
     assert "d3" not in r.message and "sin" not in r.message and "Hidden check" in r.message
-    assert score("ex02.d", -d3 ** 2 * S(t2)).status == "pass"
+    assert score("ex02.d", -d3 * (a1 + d3 * S(t2))).status == "pass"
 
 
 # ------------------------------------------------------------------ blanks and robustness
@@ -597,13 +601,13 @@ def test_unexplained_symbolic_error_shows_values_at_a_sample():
 
 
 def test_dh_angles_compare_modulo_two_pi_and_symbol_pi():
-    table = [[t1, 0, 0, 3 * sp.pi / 2], [t2, 0, 0, sp.pi / 2], [2 * sp.pi, d3, 0, 0]]
+    table = [[t1, 0, a1, 3 * sp.pi / 2], [t2, 0, 0, sp.pi / 2], [2 * sp.pi, d3, 0, 0]]
     assert score("ex02.a", table).status == "pass"
     P = sp.Symbol("pi")
-    assert score("ex02.a", [[t1, 0, 0, -P / 2], [t2, 0, 0, P / 2], [0, d3, 0, 0]]).status == "pass"
-    r = score("ex02.a", [[t1, 0, 0, -sp.pi / 2], [t2, 0, 0, sp.pi / 2], [d3, 0, 0, 0]])
+    assert score("ex02.a", [[t1, 0, a1, -P / 2], [t2, 0, 0, P / 2], [0, d3, 0, 0]]).status == "pass"
+    r = score("ex02.a", [[t1, 0, a1, -sp.pi / 2], [t2, 0, 0, sp.pi / 2], [d3, 0, 0, 0]])
     assert "prismatic variable in the θ column" in r.mistakes and r.points == 2.0
-    assert "alpha signs swapped" in score("ex02.a", [[t1, 0, 0, sp.pi / 2], [t2, 0, 0, -sp.pi / 2],
+    assert "alpha signs swapped" in score("ex02.a", [[t1, 0, a1, sp.pi / 2], [t2, 0, 0, -sp.pi / 2],
                                                      [0, d3, 0, 0]]).mistakes
 
 
@@ -784,7 +788,7 @@ def test_dependence_is_judged_by_value_not_by_the_expression():
 
 
 def test_messages_name_the_right_things():
-    table = sp.Matrix([[t1, 0, 0, -sp.pi / 2], [t2, 0, 0, sp.pi / 2], [0, d3, 0, 0]])
+    table = sp.Matrix([[t1, 0, a1, -sp.pi / 2], [t2, 0, 0, sp.pi / 2], [0, d3, 0, 0]])
     r = score("ex02.a", table.T)
     assert "transposed" in r.mistakes and "θ, d, a, α" in r.message and "joints" not in r.message
     from course_lib.checks.exercises import _ex03_table
@@ -792,7 +796,7 @@ def test_messages_name_the_right_things():
     t[4] = t[1]
     r = score("ex03.b", t)
     assert "row 5 repeats row 2" in r.message and "match no expected row" not in r.message
-    r = score("ex06.c", -(-a2 * a3 * S(t3) * (a2 * C(t2) + a3 * C(t2 + t3))))
+    r = score("ex06.c", -(-a2 * a3 * S(t3) * (a1 + a2 * C(t2) + a3 * C(t2 + t3))))
     assert "errata" in r.message and "a2 C2" not in r.message
     for pid in PARTS:
         for m in getattr(PARTS[pid].checker(), "mistakes", []):
