@@ -664,3 +664,18 @@ def test_the_answer_door_and_the_check_agree_on_the_item_type():
     from course_lib.grading import _nbval_hooks
 
     assert _nbval_hooks.MIME == MIME          # the hooks never import course_lib: two spellings
+
+
+def test_binds_below_tmp_sit_in_a_read_only_tmpfs():
+    """A course or venv cloned under /tmp: the folders on the way to its binds would otherwise
+    be writable in the sandbox's /tmp (a kernel could add solutions/ next to the package)."""
+    from course_lib.grading.sandbox import _under_tmp
+
+    binds = ["--ro-bind", "/tmp/clone/.venv", "/tmp/clone/.venv",
+             "--ro-bind", "/tmp/clone/course_lib", "/tmp/clone/course_lib",
+             "--ro-bind", "/opt/py", "/opt/py", "--ro-bind", "/tmp/direct", "/tmp/direct"]
+    out = _under_tmp(binds)
+    assert out.count("--tmpfs") == 1 and out[out.index("--tmpfs") + 1] == "/tmp/clone"
+    assert out[-2:] == ["--remount-ro", "/tmp/clone"]
+    assert out.index("--tmpfs") < out.index("/tmp/clone/.venv")
+    assert _under_tmp(["--ro-bind", "/opt/py", "/opt/py"]) == ["--ro-bind", "/opt/py", "/opt/py"]

@@ -153,6 +153,32 @@ def _python_binds(python, extra):
     return out
 
 
+def _under_tmp(binds):
+    """``binds`` (bwrap ``--ro-bind SRC DEST`` triples), made safe where a DEST lies below /tmp
+    (a course, venv or runtime folder cloned under /tmp): the folders bwrap creates on the way
+    to it would sit in the sandbox's writable /tmp, where the kernel could add to them (a
+    ``solutions/`` next to the package, say). Each such top folder gets a tmpfs of its own that
+    is remounted read-only once the binds are in it."""
+    tops = []
+    for k in range(0, len(binds), 3):
+        dest = Path(binds[k + 2])
+        try:
+            rel = dest.relative_to("/tmp")
+        except ValueError:
+            continue
+        if len(rel.parts) > 1:
+            top = str(Path("/tmp") / rel.parts[0])
+            if top not in tops:
+                tops.append(top)
+    out = []
+    for top in tops:
+        out += ["--size", str(1 << 20), "--tmpfs", top]
+    out += list(binds)
+    for top in tops:
+        out += ["--remount-ro", top]
+    return out
+
+
 def kernel_argv(python, runtime_dir, passwd, path_entries, env, cgroups=()):
     """The kernelspec ``argv`` that starts a kernel inside the sandbox (in ``cgroups`` first,
     when given: a shell puts itself there and becomes bwrap, so everything started inherits
@@ -172,8 +198,7 @@ def kernel_argv(python, runtime_dir, passwd, path_entries, env, cgroups=()):
             "--remount-ro", "/dev", "--proc", "/proc",
             "--size", str(TMP_BYTES), "--tmpfs", "/tmp",
             "--dir", "/tmp/work", "--dir", "/tmp/home", "--dir", IPC_DIR,
-            *_python_binds(python, extra),
-            "--ro-bind", str(runtime_dir), str(runtime_dir),
+            *_under_tmp(_python_binds(python, extra) + ["--ro-bind", str(runtime_dir), str(runtime_dir)]),
             "--remount-ro", "/",            # the sandbox's own root (mount points) read-only too
             "--chdir", "/tmp/work",
             "--unshare-all", "--unshare-user", "--uid", "65534", "--gid", "65534",
