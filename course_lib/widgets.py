@@ -113,6 +113,18 @@ def _sigma_ratio(J):
     return 0.0 if not np.isfinite(cond) or cond <= 0 else float(1.0 / cond)
 
 
+def _posed(pose, **values):
+    """A copy of the tool pose dict with the given x, y, phi (finite numbers) put in."""
+    p = dict(pose)
+    for key, val in values.items():
+        if val is not None:
+            val = float(val)
+            if not math.isfinite(val):
+                raise ValueError(f"{key} must be finite, got {val!r}")
+            p[key] = val
+    return p
+
+
 def _reach(arm, prismatic_max=1.0):
     """An upper bound on how far the arm's frame origins get from the base (metres)."""
     total = 0.0
@@ -400,13 +412,7 @@ class RepeatabilityExplorer(_Explorer):
 
         Returns the :func:`course_lib.repeatability` result, or None when the pose is out of reach.
         """
-        p = dict(self.pose)
-        for key, val in (("x", x), ("y", y), ("phi", phi)):
-            if val is not None:
-                val = float(val)
-                if not math.isfinite(val):
-                    raise ValueError(f"{key} must be finite, got {val!r}")
-                p[key] = val
+        p = _posed(self.pose, x=x, y=y, phi=phi)
         if joint_errors is not None:
             e = np.broadcast_to(np.asarray(joint_errors, dtype=float), (3,)).copy()
             if not np.all(np.isfinite(e)) or np.any(e < 0):
@@ -575,13 +581,7 @@ class NullspaceExplorer(_Explorer):
 
         Returns the joint values q, or None when the tool point is out of reach for this phi.
         """
-        p = dict(self.pose)
-        for key, val in (("x", x), ("y", y), ("phi", phi)):
-            if val is not None:
-                val = float(val)
-                if not math.isfinite(val):
-                    raise ValueError(f"{key} must be finite, got {val!r}")
-                p[key] = val
+        p = _posed(self.pose, x=x, y=y, phi=phi)
         if elbow is not None:
             p["elbow"] = _check_elbow(elbow)
         out = self._compute(p)
