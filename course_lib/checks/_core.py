@@ -450,6 +450,8 @@ def notebook_policy_violations(nb):
 
     import re
 
+    from ..course import check_part_of
+
     cells = nb["cells"] if isinstance(nb, dict) else nb.cells
     code = []          # (notebook index, source, part of its answer cell or None), check cells left out
     start = 0          # index in ``code`` of the first cell after the previous check cell
@@ -459,8 +461,7 @@ def notebook_policy_violations(nb):
             continue
         src = cell.get("source", "")
         src = "".join(src) if isinstance(src, list) else str(src)
-        rc = (cell.get("metadata", {}) or {}).get("robocourse", {}) or {}
-        pid = rc.get("check") if isinstance(rc, dict) else None
+        pid = check_part_of(cell)
         if pid:
             # its window: the cells since the previous check cell, other parts' answer cells left
             # out (a student's copy has no hidden check cells between the parts)
