@@ -483,7 +483,8 @@ def policy_message(part_id, violations, cell_label=None, at_grading=False):
     part = PARTS.get(part_id)
     head = (f"Tools policy of part {part_id}: " + (part.policy if part and part.policy else
             "this part asks you to derive the answer yourself.")).strip()
-    cost = ("The grader gave 0 points for this part: its code uses a call the part does not allow."
+    cost = ("0 points for this part: its code uses a call the part does not allow (what the "
+            "check says of the answer itself follows)."
             if at_grading else
             "Warning: as written, the grader will give 0 points for this part (the check below "
             "still says whether the answer is right).")
@@ -539,28 +540,8 @@ def _policy_warning(part_id):
         return None
     if not found:
         return None
-    return policy_message(part_id, found,
+    return policy_message(part_id, found, at_grading=True,
                           cell_label=lambda v: f"the cell run as In [{sources[v.cell][0]}]")
-
-
-class PolicyWarning:
-    """Shown above a check's result when the part's tools policy is broken."""
-
-    def __init__(self, text):
-        self.text = text
-
-    def __str__(self):
-        return "⚠ " + self.text.replace("\n", "\n  ")
-
-    __repr__ = __str__
-
-    def _repr_html_(self):
-        lines = [html.escape(x) for x in self.text.splitlines() if x.strip()]
-        return ("<div class='robocourse-policy' role='alert' style='border-left:6px solid #E69F00;"
-                "background:#fdf3e1;color:#1a1a1a;padding:6px 12px;margin:4px 0;"
-                "font-family:sans-serif;font-size:14px'><div style='font-weight:bold'>"
-                "<span aria-hidden='true'>⚠</span> " + lines[0] + "</div><ul style='margin:4px 0 0 "
-                "0;padding-left:20px'>" + "".join(f"<li>{x}</li>" for x in lines[1:]) + "</ul></div>")
 
 
 def _evaluate(answer_or_thunk):
@@ -600,8 +581,9 @@ def check(part_id, answer_or_thunk):
     the gradebook give the same verdict and the same message.
 
     If the part has a tools policy (:attr:`Part.forbidden`) and the code this kernel has run
-    (excluding check cells) reaches a call it does not allow, a warning is shown above the
-    result: the grader will give the part 0 points.
+    for the part (excluding check cells) reaches a call it does not allow, the part gets 0
+    points here as in the gradebook, and the message says why before what the check says of
+    the answer itself.
 
     If ``ROBOCOURSE_ANSWERS_DIR`` is set, the answer is also written there (see
     :func:`dump_answer`); if ``ROBOCOURSE_CHECKS_RAISE=1`` (set by the pytest plugin under
@@ -622,16 +604,21 @@ def check(part_id, answer_or_thunk):
     part = PARTS.get(part_id) if isinstance(part_id, str) else None
     earlier = {q: LAST_RESULTS[q].status for q in _uses(part) if q in LAST_RESULTS} if part else None
     result = score(part_id, answer, earlier=earlier)
-    LAST_RESULTS[result.part] = result
     warning = _policy_warning(part_id)
+    if warning:
+        # one verdict: the part earns here what it earns in the gradebook (0 points), and the
+        # message says why before what the check says of the answer
+        import dataclasses
+
+        status = "fail" if result.status == "pass" else result.status
+        result = dataclasses.replace(result, points=0.0, status=status,
+                                     message=warning + "\n\n" + result.message,
+                                     mistakes=list(result.mistakes) + ["library call not allowed"])
+    LAST_RESULTS[result.part] = result
     if _in_kernel():
         from IPython.display import display
-        if warning:
-            display(PolicyWarning(warning))
         display(result)
     else:
-        if warning:
-            print(str(PolicyWarning(warning)))
         print(str(result))
     if os.environ.get("ROBOCOURSE_CHECKS_RAISE") == "1" and not result.passed:
         raise AssertionError(f"{result.part}: {result.status}, {result.points:g}/{result.max_points:g} "
