@@ -1020,9 +1020,9 @@ _part("ex06.f", 2, "why is configuration B singular?", lambda: ChoiceCheck(
     _ex06_why_B(), ["A", "B", "C", "D"], mistakes={
         "C": ("wrong factor", "Check which factor of det J11 is zero at B."),
         "A": ("boundary and interior swapped", "At B the wrist centre is not on z0 (work out "
-              "a1 + a2 C2 + a3 C23 there): check which factor of det J11 is zero."),
-        "B": ("θ2 is not the cause", "det J11 = −a2 a3 S3 (a1 + a2 C2 + a3 C23) vanishes for "
-              "reasons that do not involve θ2 alone: check which factor is zero at B."),
+              "its distance from the z0 axis there): check which factor of your det J11 is zero."),
+        "B": ("θ2 is not the cause", "No factor of det J11 depends on θ2 alone: check which of "
+              "its factors is zero at B."),
         "D": ("not singular", "B is singular: one factor of det J11 is zero there.")}),
     answer="one of the letters 'A', 'B', 'C', 'D'")
 
