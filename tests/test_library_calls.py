@@ -27,9 +27,6 @@ from course_lib.checks._core import notebook_policy_violations, policy_violation
 from course_lib.checks._serial import recorded
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from student_corpus import CORPUS  # noqa: E402
-
 load_key()
 MAX_SHARE = 0.15
 
