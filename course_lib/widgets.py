@@ -169,6 +169,16 @@ class _Explorer:
     def _plain(self):
         return f"{type(self).__name__}"
 
+    def _build(self):
+        """The front end (its state from :meth:`_front_state`), any extra widgets, the note."""
+        W = _widgets()
+        state = self._front_state()
+        front = self._make_front(state, list(state))
+        return W.VBox([front, *self._extra_widgets(W), W.HTML(value=STATIC_NOTE)])
+
+    def _extra_widgets(self, W):
+        return []
+
     def _make_front(self, state, names):
         front = _front_class()(spec=self._spec(), **state)
         front.observe(self._from_front, names=names)
@@ -280,15 +290,14 @@ class ArmExplorer(_Explorer):
                 "ellipse_scale": self.ellipse_scale, "singular_ratio": self.singular_ratio,
                 "prismatic_range": list(self.prismatic_range), "kin": _kin(self.arm)}
 
-    def _build(self):
-        W = _widgets()
-        front = self._make_front({"q": [float(v) for v in self.q]}, ["q"])
-        parts = [front]
-        if self.sym_tex:
-            self.sym_html = W.HTMLMath(value=self.sym_tex)
-            parts.append(self.sym_html)
-        parts.append(W.HTML(value=STATIC_NOTE))
-        return W.VBox(parts)
+    def _front_state(self):
+        return {"q": [float(v) for v in self.q]}
+
+    def _extra_widgets(self, W):
+        if not self.sym_tex:
+            return []
+        self.sym_html = W.HTMLMath(value=self.sym_tex)
+        return [self.sym_html]
 
     def _front_changed(self, name, value):
         self._compute(np.asarray(value, dtype=float))
@@ -371,7 +380,17 @@ def _check_lengths(a):
     return a
 
 
-class RepeatabilityExplorer(_Explorer):
+class _PoseExplorer(_Explorer):
+    """An explorer driven by a tool pose dict (x, y, phi, elbow, ...) shared with the browser."""
+
+    def _front_state(self):
+        return {"pose": dict(self.pose)}
+
+    def _front_changed(self, name, value):
+        self._compute(dict(value))
+
+
+class RepeatabilityExplorer(_PoseExplorer):
     """Joint errors and a tool pose in; the 2^n predicted tool errors and the bounds out.
 
     The planar 3R arm of Example 3.2 (lengths ``a``), tool pose (x, y, phi) solved by
@@ -399,13 +418,6 @@ class RepeatabilityExplorer(_Explorer):
         return {"kind": "repeatability", "n": 3, "a": list(self.a),
                 "signs": self.signs.astype(int).tolist(), "kin": _kin(self.arm)}
 
-    def _build(self):
-        W = _widgets()
-        front = self._make_front({"pose": dict(self.pose)}, ["pose"])
-        return W.VBox([front, W.HTML(value=STATIC_NOTE)])
-
-    def _front_changed(self, name, value):
-        self._compute(dict(value))
 
     def update(self, x=None, y=None, phi=None, joint_errors=None, elbow=None):
         """Set any of: tool position x, y (m), phi (rad), joint_errors (rad, scalar or 3), elbow.
@@ -494,10 +506,8 @@ class SingularityApproach(_Explorer):
                 "ylim": [float(positive.min()) * 0.5, float(positive.max()) * 2.0],
                 "kin": _kin(self.arm)}
 
-    def _build(self):
-        W = _widgets()
-        front = self._make_front({"theta2": float(self.q[1])}, ["theta2"])
-        return W.VBox([front, W.HTML(value=STATIC_NOTE)])
+    def _front_state(self):
+        return {"theta2": float(self.q[1])}
 
     def _front_changed(self, name, value):
         self._compute(float(value))
@@ -535,7 +545,7 @@ class SingularityApproach(_Explorer):
 # (d) null-space motion (planar 3R, position task)
 # ---------------------------------------------------------------------------------------------
 
-class NullspaceExplorer(_Explorer):
+class NullspaceExplorer(_PoseExplorer):
     """Self-motion of a redundant arm: the planar 3R arm with a position-only task.
 
     The task is the tool point (rows vx, vy of J, a 2x3 block), so one joint direction is
@@ -568,13 +578,6 @@ class NullspaceExplorer(_Explorer):
         return {"kind": "nullspace", "n": 3, "a": list(self.a), "singular_ratio": self.singular_ratio,
                 "kin": _kin(self.arm, J_elbow=1)}
 
-    def _build(self):
-        W = _widgets()
-        front = self._make_front({"pose": dict(self.pose)}, ["pose"])
-        return W.VBox([front, W.HTML(value=STATIC_NOTE)])
-
-    def _front_changed(self, name, value):
-        self._compute(dict(value))
 
     def update(self, phi=None, x=None, y=None, elbow=None):
         """Set the self-motion parameter phi (rad) and/or the tool point x, y (m), elbow branch.
