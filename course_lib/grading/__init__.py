@@ -218,13 +218,14 @@ def grade(paths, out=None, *, course=None, options=None, workers=1, feedback=Non
                 for res in results for r in res.rows]
         write_summary(rows, summary)
         write_totals(results, Path(summary) / "totals.csv")
-    for fmt, path in (export or {}).items():
+    if export:
         from .export import write_lms_csv
 
         rows = [{"submission": res.submission, "exercise": res.exercise, "points": r.points,
                  "max_points": r.max_points} for res in results for r in res.rows]
         titles = {ex: course.title(ex) for ex in course.exercises}
-        write_lms_csv(rows, fmt, path, roster=roster_map, titles=titles)
+        for fmt, path in export.items():
+            write_lms_csv(rows, fmt, path, roster=roster_map, titles=titles)
     if progress is not None and subs:
         per = sum(r.seconds for r in results) / len(results)
         print(f"robocourse grade: graded {len(subs)} submission(s) in {elapsed:.1f} s "
