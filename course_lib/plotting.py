@@ -83,10 +83,10 @@ def _transforms(arm_or_data, q):
     """All 0T_i (i = 0..n) as an (m, 4, 4) array, from an arm and q, or given directly."""
     if hasattr(arm_or_data, "transforms"):
         if q is None:
-            raise ValueError("draw_arm: give the joint values q with an arm")
+            raise ValueError("give the joint values q with an arm")
         q = np.asarray(q, dtype=float)
         if q.ndim != 1:
-            raise ValueError(f"draw_arm: q must be one configuration (shape (n,)), got shape {q.shape}")
+            raise ValueError(f"q must be one configuration (shape (n,)), not a batch; got shape {q.shape}")
         T = np.asarray(arm_or_data.transforms(q), dtype=float)
         return T
     T = np.asarray(arm_or_data, dtype=float)
@@ -564,12 +564,9 @@ def _plt():
 
 def _origins(arm, q):
     """Frame origins 0..n in base coordinates, shape (n+1, 3), and the transforms."""
-    q = np.asarray(q, dtype=float)
-    if q.ndim != 1:
-        raise ValueError("give one configuration q of shape (n,), not a batch")
-    T = np.asarray(arm.transforms(q), dtype=float)
+    T = _transforms(arm, q)
     if not np.all(np.isfinite(T)):
-        raise ValueError(f"the configuration q = {q.tolist()} is not finite")
+        raise ValueError(f"the configuration q = {np.asarray(q).tolist()} is not finite")
     return T[:, :3, 3], T
 
 
