@@ -351,7 +351,7 @@ def bench_widget():
     try:
         from course_lib import widgets
     except ImportError:
-        row("one widget update of the arm explorer", "course_lib.widgets absent: skipped", "",
+        row("one widget update of the arm explorer", "course_lib.pictures.widgets absent: skipped", "",
             "<= 30 ms", "skipped")
         return
     for robot in ("planar_3r", "elbow"):
@@ -444,9 +444,9 @@ def bench_widget_browser(moves=60):
 
 def bench_grading(timeout):
     try:
-        from course_lib.grading import Course, Options, grade
+        from course_lib.tooling.grading import Course, Options, grade
     except ImportError:
-        row("grading one submission", "course_lib.grading absent: skipped", "", "<= 3 s", "skipped")
+        row("grading one submission", "course_lib.tooling.grading absent: skipped", "", "<= 3 s", "skipped")
         return
     sols = sorted((ROOT / "solutions").glob("*.ipynb"))
     if not sols:
@@ -493,9 +493,9 @@ def bench_grading_class(course, opts, tmp):
     graded with 2 workers, each kernel in the sandbox; and the same class with --no-sandbox."""
     import dataclasses
 
-    from course_lib.authoring import render, student_version
-    from course_lib.grading import grade
-    from course_lib.grading.sandbox import sandbox_problem
+    from course_lib.tooling.authoring import render, student_version
+    from course_lib.tooling.grading import grade
+    from course_lib.tooling.grading.sandbox import sandbox_problem
 
     import nbformat
 

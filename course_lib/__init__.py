@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math as _math
 
-from . import robots
+from . import _aliases, robots
 from .arm import DHRow, SerialArm, SymbolicArm
 from .display import is_zero, show, tex
 from .errors import SingularityError
@@ -57,8 +57,13 @@ __all__ = [
     "tex", "show", "is_zero", "pi", "deg2rad", "rad2deg",
 ]
 
-# heavier submodules (matplotlib, ipywidgets, nbformat) load on first use: cl.plotting, cl.widgets
-_LAZY = ("plotting", "widgets", "checks", "authoring", "grading", "notes")
+# The layers: the maths above is what ``cl.*`` is; the pictures (``course_lib.pictures``: arm
+# drawings, plots, the explorers) and the course tooling (``course_lib.tooling``: checks, grading,
+# authoring, notes, lab, the command line) sit on top of it and load on first use, being heavier
+# (matplotlib, ipywidgets, nbformat). Their old flat names (cl.plotting, course_lib.checks, ...)
+# stay importable, as the same modules: see _aliases.
+_aliases.install()
+_LAZY = ("pictures", "tooling", *_aliases.MOVED)
 
 
 def __getattr__(name):

@@ -20,7 +20,7 @@ Two variants are generated from the same trace:
 
 A third target, :func:`javascript`, writes the same trace as the body of a JavaScript
 function (``Math.sin``/``Math.cos``, the same snapping): the browser explorers of
-:mod:`course_lib.widgets` compute with it, so the HTML notes and JupyterLab run the one
+:mod:`course_lib.pictures.widgets` compute with it, so the HTML notes and JupyterLab run the one
 chain and no hand-written second copy of the kinematics exists.
 
 Only input that is already clean takes the fast path (right length, finite, revolute values

@@ -35,7 +35,7 @@ def built_site(tmp_path_factory) -> Path:
     return out
 
 
-#: every explorer of course_lib.widgets, as a notebook shows it (the browser tests drive these)
+#: every explorer of course_lib.pictures.widgets, as a notebook shows it (the browser tests drive these)
 EXPLORER_CELLS = {
     "rr": 'widgets.arm_explorer("planar_rr", (0.5, 0.5), q0=np.radians([45.0, -90.0]))',
     "3r": 'widgets.arm_explorer("planar_3r", (0.5, 0.5, 0.1), q0=np.radians([0.0, 116.6, 0.0]))',

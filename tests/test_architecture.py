@@ -77,30 +77,53 @@ def _cycles(graph):
 
 #: the maths core, lowest first: a module may import only modules before it in this list
 #: (matrix-level functions such as reduce or joint_velocities take J, not an arm, so they sit
-#: below the arm; the arm's convenience methods call down into them)
+#: below the arm; the arm's convenience methods call down into them). These are the modules at
+#: the top of course_lib, the package students import as ``cl``.
 CORE_LAYERS = [
     "course_lib.errors", "course_lib._validate", "course_lib._trigfast", "course_lib.display",
     "course_lib.kinematics", "course_lib.tasks", "course_lib.reduced", "course_lib.repeatability",
     "course_lib.inverse", "course_lib.ik", "course_lib._codegen", "course_lib.arm",
     "course_lib.robots", "course_lib.singularities",
 ]
+#: the package's front door and its import aliases for the modules' old flat names
+FACADE = {"course_lib", "course_lib._aliases"}
+#: the three layers, bottom up: a module may import from its own layer and the ones below
+LAYERS = ["maths", "pictures", "tooling"]
+
+
+def layer_of(module: str) -> str:
+    parts = module.split(".")
+    if len(parts) >= 2 and parts[1] in ("pictures", "tooling"):
+        return parts[1]
+    return "maths"
 
 
 def test_import_graph_has_no_cycle():
     assert _cycles(import_graph()) == []
 
 
-def test_every_core_module_is_placed_in_a_layer():
+def test_the_layout_shows_the_layers():
+    """The top of course_lib holds only the maths (every module placed in CORE_LAYERS) and the
+    front door; the pictures and the course tooling are subpackages of their own."""
+    top = {_module_name(p) for p in PKG.glob("*.py")}
+    assert top - FACADE == set(CORE_LAYERS), "place the new module in CORE_LAYERS, pictures/ or tooling/"
+    subpackages = {p.name for p in PKG.iterdir() if (p / "__init__.py").is_file()}
+    assert subpackages == {"pictures", "tooling"}
+    assert {_module_name(p) for p in (PKG / "pictures").glob("*.py")} == {
+        "course_lib.pictures", "course_lib.pictures.plotting", "course_lib.pictures.widgets"}
+    tooling = {p.stem if p.suffix else p.name for p in (PKG / "tooling").iterdir()
+               if p.suffix == ".py" or (p / "__init__.py").is_file()}
+    assert {"course", "checks", "grading", "authoring", "notes", "lab", "cli", "release"} <= tooling
+
+
+def test_no_layer_imports_a_layer_above_it():
     graph = import_graph()
-    maths = {m for m in graph if m.count(".") == 1 and m not in CORE_LAYERS}
-    tooling = {"course_lib.plotting", "course_lib.widgets", "course_lib.authoring",
-               "course_lib.cli", "course_lib.lab", "course_lib.pytest_plugin", "course_lib._render",
-               "course_lib.checks", "course_lib.grading", "course_lib.notes", "course_lib.release",
-               "course_lib.course"}
-    assert maths - tooling == set(), "place the new module in CORE_LAYERS (or the tooling above it)"
+    upward = [(m, d) for m, deps in graph.items() for d in deps
+              if m not in FACADE and LAYERS.index(layer_of(d)) > LAYERS.index(layer_of(m))]
+    assert upward == []
 
 
-def test_the_core_never_imports_the_tooling():
+def test_the_maths_imports_only_the_maths_and_never_the_front_door():
     graph = import_graph()
     for m in CORE_LAYERS:
         bad = {d for d in graph.get(m, ()) if d not in CORE_LAYERS}
@@ -115,6 +138,52 @@ def test_core_imports_only_go_down():
             if d in CORE_LAYERS and CORE_LAYERS.index(d) > i:
                 upward.append((m, d))
     assert upward == []
+
+
+def test_the_layer_checks_see_an_upward_import(tmp_path):
+    """The graph reader finds a function-level upward import (so the layer tests can fail)."""
+    probe = tmp_path / "probe.py"
+    probe.write_text("def f():\n    from .tooling import grading\n    from .pictures.plotting import draw_arm\n")
+    deps = _imports(probe, "course_lib.kinematics")
+    assert {"course_lib.tooling.grading", "course_lib.pictures.plotting"} <= deps
+    assert {layer_of(d) for d in deps} >= {"tooling", "pictures"}
+
+
+def test_the_package_uses_the_new_names_itself():
+    """Inside course_lib every import names a module where it lives now, never an old alias
+    (an alias would hide the dependency from the layer checks)."""
+    from course_lib._aliases import new_name
+
+    files = {_module_name(p): p for p in PKG.rglob("*.py")}
+    old = sorted((m, d) for m, p in files.items() for d in _imports(p, m) if new_name(d))
+    assert old == []
+
+
+def test_old_module_names_are_the_same_modules():
+    """Notebooks and scripts written before the split keep working: each old flat name (and its
+    submodules) is the very module under its new name, loaded once."""
+    code = """
+import importlib, sys
+import course_lib as cl
+from course_lib._aliases import MOVED
+for old, new in MOVED.items():
+    a = importlib.import_module("course_lib." + old)
+    b = importlib.import_module("course_lib." + new)
+    assert a is b and getattr(cl, old) is b, old
+    assert a.__spec__.name == "course_lib." + new, (old, a.__spec__.name)
+from course_lib.checks import check, DATA, progress
+import course_lib.checks.exercises as e1
+import course_lib.tooling.checks.exercises as e2
+import course_lib.grading.sandbox as s1
+import course_lib.tooling.grading.sandbox as s2
+assert e1 is e2 and s1 is s2
+files = [m.__file__ for m in set(sys.modules.values()) if getattr(m, "__file__", None)]
+assert len(files) == len(set(files)), "a module file was loaded twice"
+assert importlib.util.find_spec("course_lib.no_such_thing") is None
+print("ok")
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.stdout.strip() == "ok", out.stderr
 
 
 def test_task_rows_are_written_once():
@@ -180,13 +249,13 @@ def test_public_api_is_typed():
 
 
 def test_every_command_finds_the_course_the_same_way(tmp_path, monkeypatch):
-    """One definition of the course folder (course_lib.course): --course, ROBOCOURSE_HOME,
+    """One definition of the course folder (course_lib.tooling.course): --course, ROBOCOURSE_HOME,
     the current folder and its parents, the package's own checkout; one error type that both
     FileNotFoundError and ValueError handlers catch."""
     from course_lib import course
-    from course_lib.authoring import find_root
-    from course_lib.grading.runner import find_course_root
-    from course_lib.lab import course_root
+    from course_lib.tooling.authoring import find_root
+    from course_lib.tooling.grading.runner import find_course_root
+    from course_lib.tooling.lab import course_root
 
     repo = Path(__file__).resolve().parents[1]
     inner = repo / "course_lib" / "data"
@@ -209,7 +278,7 @@ def test_every_command_finds_the_course_the_same_way(tmp_path, monkeypatch):
 
 
 def test_the_cell_schema_is_read_in_one_place():
-    """Only course_lib/course.py reads a cell's metadata["robocourse"] directly."""
+    """Only course_lib/tooling/course.py reads a cell's metadata["robocourse"] directly."""
     offenders = []
     for path in PKG.rglob("*.py"):
         if path.name == "course.py":

@@ -518,7 +518,8 @@ def test_explorers_on_the_chapter_pages_respond(visit, site):
             "application/vnd.jupyter.widget-state+json", {}).get("state", {})
         views = {o["data"][WIDGET_VIEW]["model_id"] for c in data["cells"] if c["cell_type"] == "code"
                  for o in c.get("outputs", []) if WIDGET_VIEW in o.get("data", {})}
-        fronts = [m for m in state.values() if m["state"].get("_anywidget_id") == "course_lib.widgets.ExplorerFront"]
+        fronts = [m for m in state.values()
+                  if m["state"].get("_anywidget_id") == "course_lib.pictures.widgets.ExplorerFront"]
         shown = [m for m in fronts if any(f"IPY_MODEL_{mid}" in json.dumps(state.get(vid, {}))
                                           for vid in views for mid in [_model_id(state, m)])]
         if not shown:

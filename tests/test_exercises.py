@@ -18,7 +18,7 @@ import pytest
 from nbclient import NotebookClient
 
 from course_lib import authoring
-from course_lib.checks import PARTS, load_answer, parts_for, score
+from course_lib.tooling.checks import PARTS, load_answer, parts_for, score
 
 ROOT = Path(__file__).resolve().parents[1]
 SOLUTIONS = sorted((ROOT / "solutions").glob("ex*.ipynb"))
@@ -186,13 +186,13 @@ def test_student_version_placeholder_rules():
 
 def _robocourse(*args, cwd=None):
     """The real command line, in a subprocess."""
-    return subprocess.run([sys.executable, "-m", "course_lib.cli", *args], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "course_lib.tooling.cli", *args], capture_output=True,
                           text=True, timeout=300, cwd=cwd)
 
 
 def _exercises(capsys, *args):
     """``robocourse exercises ...`` in-process (faster): (exit status, stdout + stderr)."""
-    from course_lib.cli import main
+    from course_lib.tooling.cli import main
 
     capsys.readouterr()
     rc = main(["exercises", *args])
@@ -270,11 +270,11 @@ def _nbval(path, tmp_path):
 
 def test_nbval_lax_shows_each_check_as_a_test_item(tmp_path):
     cells = [nbformat.v4.new_code_cell("import numpy as np"),
-             nbformat.v4.new_code_cell('from course_lib.checks import check\n'
+             nbformat.v4.new_code_cell('from course_lib.tooling.checks import check\n'
                                        'check("ex05.c", lambda: [0, np.pi])'),
-             nbformat.v4.new_code_cell('from course_lib.checks import check\n'
+             nbformat.v4.new_code_cell('from course_lib.tooling.checks import check\n'
                                        'check("ex05.c", lambda: None)'),
-             nbformat.v4.new_code_cell('from course_lib.checks import check\n'
+             nbformat.v4.new_code_cell('from course_lib.tooling.checks import check\n'
                                        'check("ex05.c", lambda: [0, 180])'),
              nbformat.v4.new_code_cell("x = 1")]
     nb = nbformat.v4.new_notebook(cells=cells)

@@ -170,7 +170,7 @@ def _check_against_course_lib(box):
     assert readouts[:len(q)] == [f"{v:.1f}" for v in np.degrees(q)], (readouts, q)
 
 
-_PROBE = ("import gc, json; from course_lib.widgets import ArmExplorer; "
+_PROBE = ("import gc, json; from course_lib.pictures.widgets import ArmExplorer; "
           "print('PYQ' + json.dumps([[float(v) for v in e.q] for e in gc.get_objects() "
           "if isinstance(e, ArmExplorer) and e._front is not None]))")
 

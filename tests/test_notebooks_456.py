@@ -515,7 +515,7 @@ def test_reductions_used_in_06_match_finite_differences(name):
 
 
 # --------------------------------------------------------------------------------------------
-# course_lib.plotting: the pictures of notebooks 04-06
+# course_lib.pictures.plotting: the pictures of notebooks 04-06
 
 def _units(label):
     return re.search(r"\((m|rad/s|s|deg)\)", label) is not None

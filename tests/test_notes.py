@@ -16,7 +16,7 @@ import pytest
 from course_lib import cli
 from course_lib import lab as lab_mod
 from course_lib import notes
-from course_lib.notes import _ext
+from course_lib.tooling.notes import _ext
 from site_helpers import (EXERCISES, EXPLORER_CELLS, NOTEBOOKS, REPO, WIDGET_STATE, WIDGET_VIEW,
                           explorer_notebook, explorer_site, markdown_of, page_of)
 
@@ -290,7 +290,7 @@ def test_explorer_notebook_is_reproducible(tmp_path):
     a = explorer_notebook(tmp_path / "a" / "01-explorers.ipynb").read_text(encoding="utf-8")
     b = explorer_notebook(tmp_path / "b" / "01-explorers.ipynb").read_text(encoding="utf-8")
     assert a == b
-    assert "course_lib.widgets.ExplorerFront" in a
+    assert "course_lib.pictures.widgets.ExplorerFront" in a
 
 
 def test_explorers_get_a_live_note_and_other_widgets_a_static_one(tmp_path_factory):

@@ -1,4 +1,4 @@
-"""Tests of course_lib.plotting and course_lib.widgets, headless (Agg)."""
+"""Tests of course_lib.pictures.plotting and course_lib.pictures.widgets, headless (Agg)."""
 from __future__ import annotations
 
 import os
@@ -350,7 +350,7 @@ def test_widgets_run_headless_in_a_notebook_executed_by_nbclient(tmp_path):
     assert nb.cells[4].outputs[0]["text"].strip() == f"det J = {0.25 * np.sin(np.radians(-30.0)):.4f}"
     state = nb.metadata["widgets"]["application/vnd.jupyter.widget-state+json"]["state"]
     fronts = [m["state"] for m in state.values()
-              if m["state"].get("_anywidget_id") == "course_lib.widgets.ExplorerFront"]
+              if m["state"].get("_anywidget_id") == "course_lib.pictures.widgets.ExplorerFront"]
     assert sorted(f["spec"]["kind"] for f in fronts) == ["arm", "repeatability", "singularity"]
     arm_front = next(f for f in fronts if f["spec"]["kind"] == "arm")
     np.testing.assert_allclose(arm_front["q"], np.radians([10.0, -30.0]))   # the last update is saved

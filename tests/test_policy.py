@@ -1,10 +1,10 @@
 """The tools policy's static analysis: legitimate derivations pass, every route to a forbidden
-course_lib call is found (see course_lib/checks/_policy.py)."""
+course_lib call is found (see course_lib/tooling/checks/_policy.py)."""
 from __future__ import annotations
 
 import pytest
 
-from course_lib.checks._policy import describe, find_violations
+from course_lib.tooling.checks._policy import describe, find_violations
 
 SETUP = ("import numpy as np\nimport sympy as sp\nimport course_lib as cl\n"
          "arm = cl.robots.planar_3r()\nsym = arm.symbolic()")

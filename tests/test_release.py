@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from course_lib import cli
-from course_lib.authoring import render, student_version
-from course_lib.checks import PARTS
+from course_lib.tooling.authoring import render, student_version
+from course_lib.tooling.checks import PARTS
 
 ROOT = Path(__file__).resolve().parents[1]
 SOLUTIONS = sorted((ROOT / "solutions").glob("ex*.ipynb"))
@@ -106,10 +106,10 @@ def _release_python(release, code):
 def test_the_released_package_cannot_check_or_compute_a_hidden_part(release):
     hidden = sorted(p for p, v in PARTS.items() if v.hidden)     # the key is loaded in tests
     assert hidden and all(PARTS[p].hidden for p in hidden)        # some exist, in the repo
-    from course_lib.checks import score
+    from course_lib.tooling.checks import score
 
     got = _release_python(release, f"""
-import json, course_lib, course_lib.checks as C
+import json, course_lib, course_lib.tooling.checks as C
 assert course_lib.__file__.startswith({str(release)!r}), course_lib.__file__
 out = {{"key": str(C.find_key()), "loaded": C.load_key(),
        "hidden": [p for p, v in C.PARTS.items() if v.hidden],

@@ -1,4 +1,4 @@
-// robocourse explorers: the one front end of course_lib.widgets, for JupyterLab and for the
+// robocourse explorers: the one front end of course_lib.pictures.widgets, for JupyterLab and for the
 // offline HTML notes alike (an anywidget ES module; no imports, nothing loaded from anywhere).
 //
 // The kinematics are not written here: course_lib._codegen.javascript() traces the arm's DH

@@ -351,7 +351,7 @@ def _frame_calls(sources, record):
 
 def policy_violations(part_id, sources, record=None):
     """The places in the code cells ``sources`` (strings, in notebook order) that break the tools
-    policy of part ``part_id`` (a list of :class:`~course_lib.checks._policy.Violation`; empty
+    policy of part ``part_id`` (a list of :class:`~course_lib.tooling.checks._policy.Violation`; empty
     for a part without a policy or an unknown part). ``record``: the indices of the cells to
     report on (default: all; every cell is read so that names carry from cell to cell).
 
@@ -511,7 +511,7 @@ def _kernel_sources():
     for k, src in enumerate(hist[1:], start=1):
         if not isinstance(src, str):
             continue
-        if "from course_lib.checks import" in src and ("check(" in src or "progress(" in src) \
+        if "from course_lib.tooling.checks import" in src and ("check(" in src or "progress(" in src) \
                 and len(src.strip().splitlines()) <= 3:
             out.append((k, None))   # a check or progress cell: a window boundary
             continue

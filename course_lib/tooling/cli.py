@@ -17,12 +17,12 @@ import sys
 
 #: subcommand -> (module, one-line help)
 SUBCOMMANDS = {
-    "lab": ("course_lib.lab", "open the course in JupyterLab"),
-    "notes": ("course_lib.notes", "build the rendered HTML course notes (offline)"),
-    "exercises": ("course_lib.authoring", "regenerate exercises/ from solutions/"),
-    "grade": ("course_lib.grading", "grade submitted exercise notebooks with nbval"),
-    "release": ("course_lib.release", "write the course as handed out to students"),
-    "autograder": ("course_lib.grading.autograder",
+    "lab": ("course_lib.tooling.lab", "open the course in JupyterLab"),
+    "notes": ("course_lib.tooling.notes", "build the rendered HTML course notes (offline)"),
+    "exercises": ("course_lib.tooling.authoring", "regenerate exercises/ from solutions/"),
+    "grade": ("course_lib.tooling.grading", "grade submitted exercise notebooks with nbval"),
+    "release": ("course_lib.tooling.release", "write the course as handed out to students"),
+    "autograder": ("course_lib.tooling.grading.autograder",
                    "build a Gradescope autograder zip (instructor material: it holds the key)"),
 }
 

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from .tasks import looks_planar
+from ..tasks import looks_planar
 
 __all__ = [
     "OKABE_ITO",
@@ -351,7 +351,7 @@ def ellipsoid_sections(J, center=(0.0, 0.0, 0.0), scale=1.0, rows=(0, 1, 2), n=1
 def _error_table(J, joint_errors):
     """(signs, table, bound): the 2^n predicted errors J (s * e) and the per-row worst case
     (eqs. 3.16-3.18, from :func:`course_lib.repeatability`)."""
-    from .repeatability import repeatability
+    from ..repeatability import repeatability
 
     res = repeatability(np.asarray(J, dtype=float), joint_errors)
     return np.asarray(res.signs), np.asarray(res.table), np.asarray(res.bound)

@@ -1,4 +1,4 @@
-"""Sphinx extension used by ``robocourse notes`` (loaded as ``course_lib.notes._ext``).
+"""Sphinx extension used by ``robocourse notes`` (loaded as ``course_lib.tooling.notes._ext``).
 
 What it adds to the pages myst-nb makes from the chapter notebooks:
 
@@ -8,7 +8,7 @@ What it adds to the pages myst-nb makes from the chapter notebooks:
 * a "source notebook" line under each page title, linking the ``.ipynb`` copied next
   to the page;
 * next to every saved widget, a note on what it does in the page: the course's explorers
-  (anywidgets of :mod:`course_lib.widgets`) recompute in the browser, offline; any other
+  (anywidgets of :mod:`course_lib.pictures.widgets`) recompute in the browser, offline; any other
   widget is a static copy that cannot recompute; both link to the notebook;
 * ``# NBVAL_...`` marker lines are left out of the code shown on the pages;
 * the course stylesheet (erratum boxes, the notes above); inline styles that notebooks
@@ -110,8 +110,8 @@ def _live_note(nb_file: str, spec=None) -> nodes.container:
     return box
 
 
-#: the anywidget class of course_lib.widgets (its ``_anywidget_id`` in the saved state)
-EXPLORER_ID = "course_lib.widgets.ExplorerFront"
+#: the anywidget class of course_lib.pictures.widgets (its ``_anywidget_id`` in the saved state)
+EXPLORER_ID = "course_lib.pictures.widgets.ExplorerFront"
 _MODEL_REF = re.compile(r"IPY_MODEL_([0-9a-f]{32})")
 
 

@@ -13,6 +13,7 @@ import os
 import sys
 from pathlib import Path
 
+from ..course import PACKAGE_DIR
 from ._core import PARTS
 
 __all__ = ["load_key", "find_key", "KEY_NAME"]
@@ -26,7 +27,7 @@ _COUNT = [0]
 def find_key(course_root=None):
     """The answer key of the course at ``course_root`` (default: the repository around this
     package), or None if there is none (a student's installation)."""
-    root = Path(course_root) if course_root is not None else Path(__file__).resolve().parents[2]
+    root = Path(course_root) if course_root is not None else PACKAGE_DIR.parent
     f = root / "solutions" / KEY_NAME
     return f.resolve() if f.is_file() else None
 

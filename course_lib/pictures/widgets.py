@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .inverse import condition_number, manipulability
+from ..inverse import condition_number, manipulability
 
 __all__ = [
     "STATIC_NOTE",
@@ -44,7 +44,7 @@ __all__ = [
     "nullspace_explorer",
 ]
 
-FRONT_END = Path(__file__).resolve().parent / "data" / "widgets" / "explorers.js"
+FRONT_END = Path(__file__).resolve().parents[1] / "data" / "widgets" / "explorers.js"
 
 STATIC_NOTE = (
     "<div class='robocourse-static-note' style='font-size:90%;color:#555;'>"
@@ -235,7 +235,7 @@ class ArmExplorer(_Explorer):
     def __init__(self, arm, q0=None, *, rows=None, symbolic=None, sym_arm=None,
                  singular_ratio=0.05, ellipse_scale=0.3, title=None, dims=None, render=True,
                  prismatic_range=(0.0, 1.0)):
-        from . import tasks
+        from .. import tasks
 
         self.render = bool(render)
         self.arm = arm
@@ -347,7 +347,7 @@ def arm_explorer(robot="planar_3r", lengths=None, q0=None, **kw):
     ``robot`` is a name in :mod:`course_lib.robots` ("planar_rr", "planar_3r", "elbow", ...);
     ``lengths`` the numbers passed to it (default: the chapter's 0.5, 0.5, 0.1 m style lengths).
     """
-    from . import robots
+    from .. import robots
 
     defaults = {"planar_rr": (0.5, 0.5), "planar_3r": (0.5, 0.5, 0.1), "elbow": (0.5, 0.5),
                 "rrp_spherical": ()}
@@ -400,8 +400,8 @@ class RepeatabilityExplorer(_PoseExplorer):
 
     def __init__(self, a=(0.5, 0.5, 0.1), x=0.5, y=0.7, phi=math.pi / 2, joint_errors_deg=0.1,
                  elbow="down", render=True):
-        from . import robots
-        from .repeatability import sign_combinations
+        from .. import robots
+        from ..repeatability import sign_combinations
 
         self.render = bool(render)
         self.a = _check_lengths(a)
@@ -470,12 +470,12 @@ class SingularityApproach(_Explorer):
     """The RR arm on Example 3.4's path (theta1 = -theta2/2, tool on the x0 axis) moving at
     tool velocity v; a slider (and a play button) moves theta2 toward 0 and the plot shows the
     demanded joint velocities growing like 1/sin(theta2). The curve is a table computed here
-    (:func:`course_lib.plotting.rr_singularity_path`); the point on it is recomputed live.
+    (:func:`course_lib.pictures.plotting.rr_singularity_path`); the point on it is recomputed live.
     """
 
     def __init__(self, a1=0.5, a2=0.5, v=(1.0, 0.0), theta2_deg=-90.0, closest_deg=-0.5,
                  render=True):
-        from . import robots
+        from .. import robots
 
         self.render = bool(render)
         self.a1, self.a2 = float(a1), float(a2)
@@ -493,7 +493,7 @@ class SingularityApproach(_Explorer):
 
     def _spec(self):
         from . import plotting
-        from .inverse import COND_LIMIT
+        from ..inverse import COND_LIMIT
 
         th2 = np.round(np.linspace(-90.0, self.closest_deg, 200), 4)  # the values the table holds
         _, qd = plotting.rr_singularity_path(np.radians(th2), self.a1, self.a2, self.v)
@@ -560,7 +560,7 @@ class NullspaceExplorer(_PoseExplorer):
 
     def __init__(self, a=(0.5, 0.4, 0.3), x=0.6, y=0.3, phi=0.0, elbow="down",
                  singular_ratio=0.05, render=True):
-        from . import robots
+        from .. import robots
 
         self.render = bool(render)
         self.a = _check_lengths(a)

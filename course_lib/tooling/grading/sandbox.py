@@ -38,11 +38,12 @@ from pathlib import Path
 
 import nbformat
 
+from ..course import PACKAGE_DIR
+
 __all__ = ["CellRecord", "RunResult", "run_notebook", "sandbox_problem", "kernel_argv",
            "kill_all_running", "register", "unregister", "kill_tree", "NO_SANDBOX_RISK"]
 
 HOOKS_FILE = Path(__file__).resolve().with_name("_nbval_hooks.py")
-PACKAGE_DIR = Path(__file__).resolve().parents[1]          # course_lib/
 MAX_LOG_BYTES = 32 * 1024 * 1024
 TMP_BYTES = 512 * 1024 * 1024        #: size of the kernel's private /tmp
 FILE_BYTES = 256 * 1024 * 1024       #: largest file the kernel may write

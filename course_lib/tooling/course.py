@@ -49,6 +49,10 @@ _EXERCISE_PREFIX = re.compile(r"^(ex\d{2,3})(?![0-9])", re.IGNORECASE)
 
 Need = Literal["notebooks", "solutions"]
 
+#: the installed ``course_lib`` package folder, and the data it ships (notes theme, widget front end)
+PACKAGE_DIR = Path(__file__).resolve().parents[1]
+DATA_DIR = PACKAGE_DIR / "data"
+
 
 class CourseNotFound(FileNotFoundError, ValueError):
     """No course folder where one was looked for (the message lists the places)."""
@@ -78,7 +82,7 @@ def find_course(start=None, need: Need = "notebooks") -> Path:
         candidates.append(Path(env).expanduser())
     cwd = Path.cwd().resolve()
     candidates += [cwd, *cwd.parents]
-    candidates.append(Path(__file__).resolve().parents[1])
+    candidates.append(PACKAGE_DIR.parent)
     looked = []
     for path in candidates:
         looked.append(str(path))

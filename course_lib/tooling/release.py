@@ -5,7 +5,7 @@ The release holds
 * ``notebooks/``: the chapter notebooks (the notes), as they are;
 * ``exercises/``: the student exercises, generated afresh from ``solutions/`` (solution code
   replaced by placeholders, hidden check cells and instructor cells dropped);
-* ``course_lib/``: the package, without the instructor's tools (``authoring``, ``grading``, ``release``;
+* ``course_lib/``: the package, without the instructor's tools (``tooling/authoring``, ``tooling/grading``, ``tooling/release``;
   the command line does not offer subcommands whose module is absent) and without bytecode;
 * ``pyproject.toml`` and a short ``README.md`` for students (install, open, work, submit).
 
@@ -24,7 +24,7 @@ from pathlib import Path
 __all__ = ["make_release", "add_arguments", "run", "INSTRUCTOR_MODULES"]
 
 #: parts of course_lib that only the instructor uses
-INSTRUCTOR_MODULES = ("authoring.py", "grading", "release.py")
+INSTRUCTOR_MODULES = ("tooling/authoring.py", "tooling/grading", "tooling/release.py")
 _SKIP = shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints", ".pytest_cache")
 
 STUDENT_README = """\

@@ -2,7 +2,7 @@
 
 In an exercise notebook, each part ends with a check cell::
 
-    from course_lib.checks import check
+    from . import check
     check("ex01.b", lambda: J)
 
 The lambda defers evaluation, so an answer that was never defined gets a message naming it (its
@@ -23,7 +23,7 @@ sympy symbols are matched by name (with or without assumptions; ``theta_1``, ``\
 ``θ1``, ``th1``, ``t1`` and ``q1`` all mean joint 1's variable, ``l2`` and ``L2`` the length
 ``a2``); a name a part does not know gets a message listing the names to use.
 
-Grading API (used by :mod:`course_lib.grading`):
+Grading API (used by :mod:`course_lib.tooling.grading`):
 
 - :data:`PARTS` (part id -> :class:`Part` with ``exercise``, ``points``, ``hidden``,
   ``title``) and :func:`parts_for`;

@@ -44,7 +44,7 @@ set -uo pipefail
 ROOT="${AUTOGRADER_ROOT:-/autograder}"
 PY="${ROBOCOURSE_PYTHON:-$ROOT/venv/bin/python}"
 export MPLBACKEND=Agg
-exec "$PY" -m course_lib.grading.autograder run --root "$ROOT" --course "$ROOT/source/course"
+exec "$PY" -m course_lib.tooling.grading.autograder run --root "$ROOT" --course "$ROOT/source/course"
 """
 
 #: what of the course goes into the bundle (relative to the course root)
@@ -189,8 +189,8 @@ def run(args):
 
 
 def _main(argv=None) -> int:
-    """``python -m course_lib.grading.autograder run --root R``: what run_autograder calls."""
-    p = argparse.ArgumentParser(prog="python -m course_lib.grading.autograder")
+    """``python -m course_lib.tooling.grading.autograder run --root R``: what run_autograder calls."""
+    p = argparse.ArgumentParser(prog="python -m course_lib.tooling.grading.autograder")
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run")
     r.add_argument("--root", default="/autograder")

@@ -1,0 +1,2 @@
+"""The pictures: arm drawings and plots (plotting) and the interactive explorers (widgets),
+built on the maths of course_lib. Students reach them as ``cl.plotting`` and ``cl.widgets``."""
