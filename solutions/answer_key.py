@@ -20,9 +20,9 @@ import numpy as np
 
 from course_lib.checks._compare import ChoiceCheck, MatrixCheck, Mistake, NullVectorCheck, SetCheck
 from course_lib.checks._ref import numeric
-from course_lib.checks.exercises import (DATA, DEG, PLANAR_NAMES, PLANAR_ROWS, RP_RANGES, RRP2_RANGES,
-                                         _ex01_num, _ex03_map_bound, _ex04_v, _ex07_vals, _J22,
-                                         _J_rp, _J_rr, _J_rrp2, _part, _rad, _rr_num, _vals,
+from course_lib.checks.exercises import (DATA, DEG, PLANAR_NAMES, PLANAR_ROWS, R3, RRP2_RANGES,
+                                         J3r_planar, _ex01_num, _ex03_map_bound, _ex04_v, _ex07_vals, _J22,
+                                         _J_flip, _J_rr, _J_rrp2, _part, _rad, _rr_num, _vals,
                                          ex06_theta2_roots)
 
 _E3, _E5, _E6, _E7, _E8 = (DATA[k] for k in ("ex03", "ex05", "ex06", "ex07", "ex08"))
@@ -114,9 +114,23 @@ _part("ex08.e", 1, "joint angles after two steps", lambda: MatrixCheck(
            "not allowed here.")
 
 # ============================================================================ ex09
-_part("ex09.d", 1, "det of the RP Jacobian", lambda: MatrixCheck(
-    _J_rp().det(), RP_RANGES, joint_vars=("theta1", "d2"), hidden=True,
-    what="determinant"), hidden=True, answer="a sympy expression in theta1, d2",
-    forbidden=("det_factors", "wrist_decoupling"),
-    policy="expand the determinant of your J from part (b): course_lib's det_factors is not "
-           "allowed here.")
+def _ex09_det(kind="ok"):
+    """det of ex09.a's J_flip (z1 = z2 = -z0): what it is, what the all-plus ω_z row gives, and
+    the ordinary planar 3R's (every axis out of the page)."""
+    if kind == "3r":
+        return J3r_planar().det()
+    return _J_flip(kind == "all-plus").det()
+
+
+_part("ex09.d", 1, "det of the flipped 3R's Jacobian", lambda: MatrixCheck(
+    _ex09_det(), R3, hidden=True, what="determinant",
+    mistakes=[Mistake("t_i sign (axis into the page)", "Your determinant comes from an ω_z row "
+                      "that treats joints 2 and 3 as turning about +z0; their axes point into "
+                      "the page (z1 = z2 = -z0).", _ex09_det("all-plus")),
+              Mistake("ordinary 3R's determinant", "That is det J of the planar 3R with every "
+                      "axis out of the page; expand the determinant of your own J_flip, whose "
+                      "linear rows and ω_z row both differ from that arm's.", _ex09_det("3r"))]),
+    hidden=True, answer="a sympy expression in theta1..3, a1..a3",
+    forbidden=("det_factors", "wrist_decoupling", "jacobian", "geometric_columns", "reduce"),
+    policy="expand the determinant of your J_flip from part (a): course_lib's det_factors, "
+           "jacobian and reduce are not allowed here.")

@@ -581,11 +581,16 @@ CORPUS["ex09"] = {
         bad("J_pos = rrp.jacobian(q_rrp + np.array([0.3, 0.0, 0.0]))[:3, :]", "entr"),
     ],
     "ex09.d": [
-        ok(JRP + "det_rp = sp.simplify(_Jrp.det())"),
-        ok("det_rp = -d2"),
-        ok(JRP + "det_rp = _Jrp.det()"),
-        bad("det_rp = d2"),
-        bad("det_rp = -d2*sp.sin(theta1)"),
+        ok(JF + "det_flip = sp.simplify(_Jv.col_join(sp.Matrix([[1, -1, -1]])).det())"),
+        ok("det_flip = -a1*a2*sp.sin(theta2)"),
+        ok(JF + "det_flip = _Jv.col_join(sp.Matrix([[1, -1, -1]])).det()"),
+        ok("det_flip = a1*a2*sp.sin(-theta2)"),
+        ok(JF + "_M = _Jv.col_join(sp.Matrix([[1, -1, -1]]))\n"
+           "det_flip = sum((-1)**j * _M[0, j] * _M.minor_submatrix(0, j).det() for j in range(3))"),
+        bad("det_flip = a1*a2*sp.sin(theta2)"),
+        bad(JF + "det_flip = sp.simplify(_Jv.col_join(sp.Matrix([[1, 1, 1]])).det())"),
+        bad("det_flip = -a1*a2*sp.cos(theta2)"),
+        bad("det_flip = -a1*a2*a3*sp.sin(theta2)"),
     ],
 }
 

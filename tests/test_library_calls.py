@@ -108,8 +108,12 @@ CALLS = {
     "ex09.b": ["J_rp = cl.SerialArm.from_dh([dict(joint='R', theta=theta1, d=0, a=0, alpha=-sp.pi/2), dict(joint='P', theta=0, d=d2, a=0, alpha=0)])"
                ".symbolic().jacobian()[:2, :]"],
     "ex09.c": ["J_pos = cl.reduce(rrp.jacobian(q_rrp), 'position')"],
-    "ex09.d": ["det_rp = cl.det_factors(cl.SerialArm.from_dh([dict(joint='R', theta=theta1, d=0, a=0, alpha=-sp.pi/2), "
-               "dict(joint='P', theta=0, d=d2, a=0, alpha=0)]).symbolic().jacobian()[:2, :])[0]"],
+    "ex09.d": ["det_flip = cl.det_factors(cl.reduce(cl.SerialArm.from_dh([dict(joint='R', theta=theta1, d=0, a=a1, alpha=sp.pi), "
+               "dict(joint='R', theta=theta2, d=0, a=a2, alpha=0), dict(joint='R', theta=theta3, d=0, a=a3, alpha=0)])"
+               ".symbolic().jacobian(), 'planar'))[0]",
+               "det_flip = cl.reduce(cl.SerialArm.from_dh([dict(joint='R', theta=theta1, d=0, a=a1, alpha=sp.pi), "
+               "dict(joint='R', theta=theta2, d=0, a=a2, alpha=0), dict(joint='R', theta=theta3, d=0, a=a3, alpha=0)])"
+               ".symbolic().jacobian(), 'planar').det()"],
 }
 #: parts that no single library call answers, and why
 NO_ONE_CALL = {
