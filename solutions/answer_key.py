@@ -22,7 +22,7 @@ from course_lib.checks._compare import ChoiceCheck, MatrixCheck, Mistake, NullVe
 from course_lib.checks._ref import numeric
 from course_lib.checks.exercises import (DATA, DEG, PLANAR_NAMES, PLANAR_ROWS, R3, RRP2_RANGES,
                                          J3r_planar, _ex01_num, _ex03_map_bound, _ex04_v, _ex07_vals, _J22,
-                                         _J_flip, _J_rr, _J_rrp2, _part, _rad, _rr_num, _vals,
+                                         _J_flip, _J_rl, _J_rrp2, _part, _rad, _rr_num, _vals,
                                          ex06_theta2_roots)
 
 _E3, _E5, _E6, _E7, _E8 = (DATA[k] for k in ("ex03", "ex05", "ex06", "ex07", "ex08"))
@@ -65,7 +65,7 @@ _part("ex04.d", 1, "tool velocity in the base frame", lambda: MatrixCheck(
 # ============================================================================ ex05
 def _ex05_manip():
     l1, l2 = _E5["a"]
-    J = numeric(_J_rr(l1, l2), _vals(["theta1", "theta2"], _rad(_E5["manip_q_deg"])))
+    J = numeric(_J_rl(l1, l2, _E5["b"]), _vals(["theta1", "theta2"], _rad(_E5["manip_q_deg"])))
     return math.sqrt(np.linalg.det(J @ J.T))
 
 

@@ -280,83 +280,93 @@ CORPUS["ex04"] = {
     ],
 }
 
-# ------------------------------------------------------------------ ex05 (RR)
-JRR = ("sp.Matrix([[-{a1}*sp.sin({t1}) - {a2}*sp.sin({t1}+{t2}), -{a2}*sp.sin({t1}+{t2})], "
-       "[{a1}*sp.cos({t1}) + {a2}*sp.cos({t1}+{t2}), {a2}*sp.cos({t1}+{t2})]])")
-S2 = dict(t1="theta1", t2="theta2", a1="a1", a2="a2")
+# ------------------------------------------------------------------ ex05 (RR arm, L-shaped link 2)
+JRL = ("sp.Matrix([[-{a1}*sp.sin({t1}) - {a2}*sp.sin({t1}+{t2}) - {b}*sp.cos({t1}+{t2}), -{a2}*sp.sin({t1}+{t2}) - {b}*sp.cos({t1}+{t2})], "
+       "[{a1}*sp.cos({t1}) + {a2}*sp.cos({t1}+{t2}) - {b}*sp.sin({t1}+{t2}), {a2}*sp.cos({t1}+{t2}) - {b}*sp.sin({t1}+{t2})]])")
+S2 = dict(t1="theta1", t2="theta2", a1="a1", a2="a2", b="b")
 
 
-def jrr(**kw):
-    return JRR.format(**(S2 | kw))
+def jrl(**kw):
+    return JRL.format(**(S2 | kw))
 
 
-RATES = ("_l1, _l2 = d['a']\n_v = np.array(d['v'])\n"
-         "def _Jn(t1, t2):\n    return np.array([[-_l1*np.sin(t1) - _l2*np.sin(t1+t2), -_l2*np.sin(t1+t2)],"
-         " [_l1*np.cos(t1) + _l2*np.cos(t1+t2), _l2*np.cos(t1+t2)]])\n"
+PRL = ("_p = sp.Matrix([a1*sp.cos(theta1) + a2*sp.cos(theta1+theta2) - b*sp.sin(theta1+theta2), "
+       "a1*sp.sin(theta1) + a2*sp.sin(theta1+theta2) + b*sp.cos(theta1+theta2)])\n")
+DHRL = ("_A = lambda th, aa: sp.Matrix([[sp.cos(th), -sp.sin(th), 0, aa*sp.cos(th)], [sp.sin(th), sp.cos(th), 0, aa*sp.sin(th)], "
+        "[0, 0, 1, 0], [0, 0, 0, 1]])\n_T2 = _A(theta1, a1) * _A(theta2, a2)\n")
+RATES = ("_l1, _l2 = d['a']\n_b = d['b']\n_v = np.array(d['v'])\n"
+         "def _Jn(t1, t2):\n    return np.array([[-_l1*np.sin(t1) - _l2*np.sin(t1+t2) - _b*np.cos(t1+t2), -_l2*np.sin(t1+t2) - _b*np.cos(t1+t2)],"
+         " [_l1*np.cos(t1) + _l2*np.cos(t1+t2) - _b*np.sin(t1+t2), _l2*np.cos(t1+t2) - _b*np.sin(t1+t2)]])\n"
          "_t1 = np.deg2rad(d['theta1_deg'])\n")
+TSTAR = "_ts = np.arctan2(-d['b'], d['a'][1])\n"
 CORPUS["ex05"] = {
     "ex05.a": [
-        ok(f"J = {jrr()}"),
-        ok(f"_t = sp.symbols('t1 t2')\nJ = {jrr(t1='_t[0]', t2='_t[1]')}"),
-        ok(f"_t = sp.symbols(r'\\theta_{{1}} \\theta_{{2}}')\nJ = {jrr(t1='_t[0]', t2='_t[1]')}"),
-        ok(f"_l = sp.symbols('L1 L2', positive=True)\nJ = {jrr(a1='_l[0]', a2='_l[1]')}"),
-        ok(f"J = sp.Array({jrr()}.tolist())"),
-        ok(f"_u = sp.Symbol('u')\nJ = {jrr(a1='_u')}.applyfunc(lambda e: sp.Subs(e, _u, a1))"),
-        ok("J = sp.Matrix([a1*sp.cos(theta1) + a2*sp.cos(theta1+theta2), "
-           "a1*sp.sin(theta1) + a2*sp.sin(theta1+theta2)]).jacobian([theta1, theta2])"),
-        ok("_t = sp.symbols('θ₁ θ₂')\n_p = sp.Matrix([a1*sp.cos(_t[0]) + a2*sp.cos(_t[0]+_t[1]), "
-           "a1*sp.sin(_t[0]) + a2*sp.sin(_t[0]+_t[1])])\nJ = _p.jacobian(_t)"),
-        bad(f"J = {jrr()}.T", "transpose"),
-        bad(f"J = {jrr()}[::-1, :]", "row 1 (v_x) and row 2 (v_y) are swapped"),
-        bad("J = sp.Matrix([a1*sp.cos(theta1) + a2*sp.cos(theta2), a1*sp.sin(theta1) + a2*sp.sin(theta2)]).jacobian([theta1, theta2])",
-            "absolute"),
-        bad(f"J = {jrr(a1='0')}", "a1"),
-        bad("_p = sp.Matrix([a1*sp.cos(theta1) + a2*sp.cos(theta1+theta2), a1*sp.sin(theta1) + a2*sp.sin(theta1+theta2)])\n"
-            "J = sp.Derivative(_p, theta1)", "unevaluated derivative", ".doit()"),
-        bad(f"J = {jrr()}\nJ[1, 1] = -J[1, 1]", "row 2 (v_y), column 2"),
-        bad(f"_x = sp.symbols('x y')\nJ = {jrr(t1='_x[0]', t2='_x[1]')}", "x, y", "theta1"),
+        ok(f"J = {jrl()}"),
+        ok(f"_t = sp.symbols('t1 t2')\nJ = {jrl(t1='_t[0]', t2='_t[1]')}"),
+        ok(f"_t = sp.symbols(r'\\theta_{{1}} \\theta_{{2}}')\nJ = {jrl(t1='_t[0]', t2='_t[1]')}"),
+        ok(f"_l = sp.symbols('L1 L2', positive=True)\nJ = {jrl(a1='_l[0]', a2='_l[1]')}"),
+        ok(f"J = sp.Array({jrl()}.tolist())"),
+        ok(PRL + "J = _p.jacobian([theta1, theta2])"),
+        ok(DHRL + "_p = (_T2[:3, 3] + b * _T2[:3, 1])[:2, :]\nJ = _p.jacobian([theta1, theta2])"),
+        ok(DHRL + "_p = (_T2 * sp.Matrix([0, b, 0, 1]))[:2, :]\nJ = sp.simplify(_p.jacobian([theta1, theta2]))"),
+        ok("_t = sp.symbols('θ₁ θ₂')\n_p = sp.Matrix([a1*sp.cos(_t[0]) + a2*sp.cos(_t[0]+_t[1]) - b*sp.sin(_t[0]+_t[1]), "
+           "a1*sp.sin(_t[0]) + a2*sp.sin(_t[0]+_t[1]) + b*sp.cos(_t[0]+_t[1])])\nJ = _p.jacobian(_t)"),
+        ok("_r, _be = sp.sqrt(a2**2 + b**2), sp.atan2(b, a2)\n"
+           "_p = sp.Matrix([a1*sp.cos(theta1) + _r*sp.cos(theta1+theta2+_be), a1*sp.sin(theta1) + _r*sp.sin(theta1+theta2+_be)])\n"
+           "J = _p.jacobian([theta1, theta2])"),
+        bad(f"J = {jrl()}.T", "transpose"),
+        bad(f"J = {jrl()}[::-1, :]", "row 1 (v_x) and row 2 (v_y) are swapped"),
+        bad("J = sp.Matrix([a1*sp.cos(theta1) + a2*sp.cos(theta2) - b*sp.sin(theta2), "
+            "a1*sp.sin(theta1) + a2*sp.sin(theta2) + b*sp.cos(theta2)]).jacobian([theta1, theta2])", "absolute"),
+        bad(f"J = {jrl(b='0')}", "origin of frame 2"),
+        bad(DHRL + "_p = (_T2[:3, 3] + b * _T2[:3, 0])[:2, :]\nJ = _p.jacobian([theta1, theta2])", "along x2"),
+        bad(DHRL + "_p = (_T2[:3, 3] - b * _T2[:3, 1])[:2, :]\nJ = _p.jacobian([theta1, theta2])", "-b along y2"),
+        bad(f"J = {jrl(a1='0')}", "a1"),
+        bad(PRL + "J = sp.Derivative(_p, theta1)", "unevaluated derivative", ".doit()"),
+        bad(f"J = {jrl()}\nJ[1, 1] = -J[1, 1]", "row 2 (v_y), column 2"),
+        bad(f"_x = sp.symbols('x y')\nJ = {jrl(t1='_x[0]', t2='_x[1]')}", "x, y", "theta1"),
     ],
     "ex05.b": [
-        ok("det_J = a1*a2*sp.sin(theta2)"),
-        ok(f"det_J = {jrr()}.det()"),
-        ok(f"det_J = sp.expand({jrr()}.det())"),
-        ok(f"det_J = sp.Poly(sp.expand({jrr()}.det()), a1)"),
-        ok(f"_M = {jrr()}\ndet_J = sp.trigsimp(_M[0, 0]*_M[1, 1] - _M[0, 1]*_M[1, 0])"),
-        ok("_t = sp.symbols('t1 t2')\ndet_J = a1*a2*sp.sin(_t[1])"),
-        ok("det_J = sp.Matrix([[a1*a2*sp.sin(theta2)]])"),
-        ok("det_J = a1*a2*sp.sin(theta2).rewrite(sp.exp)"),
+        ok("det_J = a1*(a2*sp.sin(theta2) + b*sp.cos(theta2))"),
+        ok(f"det_J = {jrl()}.det()"),
+        ok(f"det_J = sp.expand({jrl()}.det())"),
+        ok(f"det_J = sp.Poly(sp.expand({jrl()}.det()), a1)"),
+        ok(f"_M = {jrl()}\ndet_J = sp.trigsimp(_M[0, 0]*_M[1, 1] - _M[0, 1]*_M[1, 0])"),
+        ok("_t = sp.symbols('t1 t2')\ndet_J = a1*a2*sp.sin(_t[1]) + a1*b*sp.cos(_t[1])"),
+        ok("det_J = sp.Matrix([[a1*(a2*sp.sin(theta2) + b*sp.cos(theta2))]])"),
+        ok("det_J = a1*sp.sqrt(a2**2 + b**2)*sp.sin(theta2 + sp.atan2(b, a2))"),
+        ok("det_J = (a1*(a2*sp.sin(theta2) + b*sp.cos(theta2))).rewrite(sp.exp)"),
         bad("det_J = a1*a2*sp.exp(sp.I*theta2)", "real number", must_not=("does not depend",)),
-        bad("det_J = (a1*a2*sp.sin(theta2), [a1, a2, sp.sin(theta2)])", "first element",
+        bad("det_J = (a1*(a2*sp.sin(theta2) + b*sp.cos(theta2)), [a1, a2, b])", "first element",
             must_not=("different lengths",)),
-        bad("det_J = sp.Eq(sp.Symbol('D'), a1*a2*sp.sin(theta2))", "equation"),
-        bad("det_J = a1*sp.sin(theta2)", "a2"),
-        bad("det_J = -a1*a2*sp.sin(theta2)", "negative"),
-        bad(f"_J = {jrr()}\ndet_J = _J[0, 0]*_J[1, 1]", "j11 j22", must_not=("theta1, but",)),
-        bad(f"_J = {jrr()}\ndet_J = _J[0, 0]*_J[1, 1] + _J[0, 1]*_J[1, 0]", "minus"),
-        bad("det_J = a1*a2*sp.cos(theta2)", "For example at", must_not=("does not depend on theta1",)),
-        bad("det_J = a1*a2*sp.sin(theta1)", "theta2"),
+        bad("det_J = sp.Eq(sp.Symbol('D'), a1*(a2*sp.sin(theta2) + b*sp.cos(theta2)))", "equation"),
+        bad("det_J = a1*a2*sp.sin(theta2)", "straight RR arm"),
+        bad("det_J = -a1*(a2*sp.sin(theta2) + b*sp.cos(theta2))", "negative"),
+        bad(f"_J = {jrl()}\ndet_J = _J[0, 0]*_J[1, 1]", "j11 j22", must_not=("theta1, but",)),
+        bad(f"_J = {jrl()}\ndet_J = _J[0, 0]*_J[1, 1] + _J[0, 1]*_J[1, 0]", "minus"),
+        bad("det_J = a1*(a2*sp.cos(theta2) + b*sp.sin(theta2))", "For example at", must_not=("does not depend on theta1",)),
+        bad("det_J = a1*(a2*sp.sin(theta2) - b*sp.cos(theta2))", "For example at"),
     ],
     "ex05.c": [
-        ok("theta2_singular = [0.0, np.pi]"),
-        ok("theta2_singular = [0, 3.1416]"),
-        ok("theta2_singular = [np.float32(np.pi), 0]"),
-        ok("theta2_singular = [np.pi + 1e-8, 0.0]"),
-        ok("theta2_singular = sp.solveset(sp.sin(theta2), theta2, sp.Interval.Lopen(-sp.pi, sp.pi))"),
-        ok("theta2_singular = sp.solve(a1*a2*sp.sin(theta2), theta2)"),
-        ok("theta2_singular = np.array([0.0, np.pi])"),
-        ok("theta2_singular = {0.0, np.pi}"),
-        ok("theta2_singular = (0, sp.pi)"),
-        ok("theta2_singular = sp.Tuple(0, sp.pi)"),
-        ok("theta2_singular = [0, 3.14]"),
-        ok("theta2_singular = [0.0, np.pi, np.pi]"),
-        bad("theta2_singular = [0, -np.pi]", "Outside the range", "-3.142"),
-        bad("theta2_singular = [0, np.pi, 2*np.pi]", "Outside the range", "6.283"),
-        bad("theta2_singular = [0, 180]", "degrees"),
-        bad("theta2_singular = [0.0]", "missing"),
-        bad("theta2_singular = [0.0, np.pi / 2]", "1.571", must_not=("-3.142",)),
-        ok("theta2_singular = sp.solveset(sp.sin(theta2), theta2, sp.S.Reals)"),
+        ok(TSTAR + "theta2_singular = [_ts, _ts + np.pi]"),
+        ok("theta2_singular = [-0.3588, 2.7828]"),
+        ok("theta2_singular = [-0.359, 2.783]"),
+        ok("theta2_singular = [np.arctan(-l_b / l2), np.pi + np.arctan(-l_b / l2)]"),
+        ok("theta2_singular = sp.solveset(l2*sp.sin(theta2) + l_b*sp.cos(theta2), theta2, sp.Interval.Lopen(-sp.pi, sp.pi))"),
+        bad("theta2_singular = sp.solve(l1*(l2*sp.sin(theta2) + l_b*sp.cos(theta2)), theta2)", "missing"),
+        ok(TSTAR + "theta2_singular = np.array([_ts, _ts + np.pi])"),
+        ok(TSTAR + "theta2_singular = {_ts, _ts + np.pi}"),
+        ok("theta2_singular = (-sp.atan(sp.Rational(3, 8)), sp.pi - sp.atan(sp.Rational(3, 8)))"),
+        ok(TSTAR + "theta2_singular = [_ts, _ts + np.pi, _ts + np.pi]"),
+        ok("theta2_singular = sp.solveset(l2*sp.sin(theta2) + l_b*sp.cos(theta2), theta2, sp.S.Reals)"),
+        bad(TSTAR + "theta2_singular = [_ts, _ts - np.pi]", "Outside the range", "-3.5"),
+        bad(TSTAR + "theta2_singular = [_ts, _ts + np.pi, _ts + 2*np.pi]", "Outside the range", "5.924"),
+        bad(TSTAR + "theta2_singular = np.rad2deg([_ts, _ts + np.pi])", "degrees"),
+        bad(TSTAR + "theta2_singular = [_ts]", "missing"),
+        bad("theta2_singular = [0.0, np.pi]", "Not correct", "3.142"),
+        bad(TSTAR + "theta2_singular = [-_ts, np.pi - _ts]", "Not correct"),
         bad("theta2_singular = []", "empty"),
-        bad("theta2_singular = [np.pi]", "missing", must_not=("-3.142",)),
+        bad(TSTAR + "theta2_singular = [_ts + np.pi]", "missing", must_not=("-3.142",)),
     ],
     "ex05.d": [
         ok(RATES + "rates = np.array([np.linalg.solve(_Jn(_t1, np.deg2rad(t)), _v) for t in d['theta2_deg']])"),
@@ -629,8 +639,8 @@ CORPUS["ex04"]["ex04.e"] = [
 CORPUS["ex05"]["ex05.f"] = [
     ok('folded = "B"'),
     ok("folded = ' b'"),
-    bad('folded = "A"', "Example 3.4", "errata"),
-    bad('folded = "C"', "|a1 − a2|"),
+    bad('folded = "A"', "Example 3.4", "errata", "a1 = a2"),
+    bad('folded = "C"', "|a1 - r|"),
     bad('folded = "D"', "both sides"),
     bad('folded = "boundary"', "not one of the options"),
 ]

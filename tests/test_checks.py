@@ -55,6 +55,26 @@ def rr_J(L=(a1, a2)):
                       [L[0] * C(t1) + L[1] * C(t1 + t2), L[1] * C(t1 + t2)]])
 
 
+#: ex05's arm: the RR with an L-shaped link 2, its tool b along y2
+b = sp.Symbol("b")
+E5 = checks.DATA["ex05"]
+T5 = math.atan2(-E5["b"], E5["a"][1])          # its singular θ2: tan θ2 = -b/a2 (and T5 + π)
+SING5 = [T5, T5 + math.pi]
+T5S = -sp.atan(sp.Rational(3, 8))              # the same, exact (b/a2 = 0.15/0.40)
+DET5 = a1 * (a2 * S(t2) + b * C(t2))
+
+
+def f5(th):
+    """det J / a1 of ex05's arm at its numbers a2 = 0.40, b = 0.15."""
+    return sp.Rational(2, 5) * sp.sin(th) + sp.Rational(3, 20) * sp.cos(th)
+
+
+def rl_J(L=(a1, a2, b), th=(t1, t2)):
+    q1, q12 = th[0], th[0] + th[1]
+    p = sp.Matrix([L[0] * C(q1) + L[1] * C(q12) - L[2] * S(q12), L[0] * S(q1) + L[1] * S(q12) + L[2] * C(q12)])
+    return p.jacobian(list(th))
+
+
 def tool_J3():
     phi = t1 + t2                     # ex04 (a), (b): frame 2
     Jb = j3r()[[0, 1, 5], :]
@@ -148,20 +168,21 @@ def test_a_wrong_J_with_the_right_determinant_fails():
     # rotating J by an angle that depends on theta1 keeps det J but changes J: a check that
     # only looked at det J (or only varied theta2) would pass it
     R = sp.Matrix([[C(t1), -S(t1)], [S(t1), C(t1)]])
-    wrong = sp.simplify(R * rr_J())
-    assert sp.simplify(wrong.det() - rr_J().det()) == 0
+    wrong = sp.simplify(R * rl_J())
+    assert sp.simplify(wrong.det() - rl_J().det()) == 0
     assert score("ex05.a", wrong).status == "fail"
-    assert score("ex05.a", rr_J()).status == "pass"
+    assert score("ex05.a", rl_J()).status == "pass"
     # and a J that is right only at theta1 = 0
-    r = score("ex05.a", rr_J().subs(t1, 0))
+    r = score("ex05.a", rl_J().subs(t1, 0))
     assert r.status == "fail" and "theta1" in r.message
 
 
 def test_trig_identity_determinant():
-    det = a1 * a2 * (S(t1 + t2) * C(t1) - C(t1 + t2) * S(t1))     # = a1 a2 sin(theta2)
+    det = a1 * (a2 * (S(t1 + t2) * C(t1) - C(t1 + t2) * S(t1))
+                + b * (C(t1 + t2) * C(t1) + S(t1 + t2) * S(t1)))     # = a1 (a2 sin θ2 + b cos θ2)
     assert score("ex05.b", det).status == "pass"
-    assert score("ex05.b", a1 * a2 * S(t2)).status == "pass"
-    assert score("ex05.b", a1 * a2 * C(t2)).status == "fail"
+    assert score("ex05.b", DET5).status == "pass"
+    assert score("ex05.b", a1 * (a2 * C(t2) + b * S(t2))).status == "fail"
 
 
 # ------------------------------------------------------------------ numbers
@@ -302,7 +323,7 @@ def test_hint_rotated_only_linear_rows():
 def test_hint_degrees_for_radians():
     L, qd = checks.DATA["ex01"]["a"], checks.DATA["ex01"]["q_deg"]
     _mistake("ex01.c", num_3r(qd, L)[[0, 1, 5]], "degrees for radians")     # degrees plugged in
-    _mistake("ex05.c", [0, 180], "degrees for radians")
+    _mistake("ex05.c", np.rad2deg(SING5), "degrees for radians")
     _mistake("ex02.a", [[t1, 0, a1, -90], [t2, 0, 0, 90], [0, d3, 0, 0]], "degrees for radians")
     d = checks.DATA["ex08"]
     l1, l2 = d["a"]
@@ -361,16 +382,17 @@ def test_hint_elbow_branch_and_damping():
 
 def test_sets_labels_and_null_vectors():
     # compared on the circle; the stated range (-pi, pi] applies to the value as reported
-    for ok in ([0, 3.1416], [np.float32(np.pi), 0.0], [np.pi + 1e-8, -1e-9], [0.0, np.pi, np.pi]):
+    for ok in ([-0.3588, 2.7828], [np.float32(SING5[1]), np.float32(T5)], [SING5[1] + 1e-8, T5 - 1e-9],
+               [T5, SING5[1], SING5[1]]):
         assert score("ex05.c", ok).status == "pass", ok
-    for outside, shown in (([-np.pi, 0], "-3.142"), ([0.0, np.pi, 2 * np.pi], "6.283")):
+    for outside, shown in (([T5 - np.pi, T5], "-3.5"), ([T5, SING5[1], T5 + 2 * np.pi], "5.924")):
         r = score("ex05.c", outside)
         assert r.status == "fail" and "outside the range" in r.mistakes and shown in r.message
-    r = score("ex05.c", [0, 1.0])
-    assert "Not correct: 1." in r.message and "-3.142" not in r.message
-    r = score("ex05.c", [0.0])
+    r = score("ex05.c", [T5, 1.0])
+    assert "Not correct: 1." in r.message and "-3.5" not in r.message
+    r = score("ex05.c", [T5])
     assert r.status == "fail" and r.points == 0.5 and "missing value" in r.mistakes
-    assert "extra value" in score("ex05.c", [0, np.pi, 1.0]).mistakes
+    assert "extra value" in score("ex05.c", SING5 + [1.0]).mistakes
     labels = {"A": "boundary", "B": "boundary", "C": "interior", "D": "none"}
     assert score("ex06.d", labels).status == "pass"
     assert score("ex06.d", {**labels, "D": "not singular"}).status == "pass"
@@ -463,13 +485,13 @@ def test_check_raises_under_nbval(monkeypatch, capsys):
     with pytest.raises(AssertionError, match="not_attempted"):
         check("ex05.c", lambda: None)
     with pytest.raises(AssertionError, match="degrees"):
-        check("ex05.c", lambda: [0, 180])
-    check("ex05.c", lambda: [0, np.pi])          # a pass does not raise
+        check("ex05.c", lambda: np.rad2deg(SING5))
+    check("ex05.c", lambda: SING5)               # a pass does not raise
 
 
 def test_html_feedback_is_colour_blind_safe_with_text_markers():
-    ok = score("ex05.c", [0, np.pi])._repr_html_()
-    bad = score("ex05.c", [0, 180])._repr_html_()
+    ok = score("ex05.c", SING5)._repr_html_()
+    bad = score("ex05.c", np.rad2deg(SING5))._repr_html_()
     blank = score("ex05.c", None)._repr_html_()
     assert "✓" in ok and "#009E73" in ok and "Correct" in ok
     assert "✗" in bad and "#D55E00" in bad and "degrees" in bad
@@ -589,11 +611,11 @@ def test_lists_of_column_vectors_and_sympy_arrays():
     assert score("ex07.a", [c.T for c in cols]).status == "fail"        # rows: transposed
     assert "transposed" in score("ex07.a", [c.T for c in cols]).mistakes
     assert score("ex07.a", sp.Array(_wrist_axes().tolist())).status == "pass"
-    assert score("ex05.b", sp.Array([a1 * a2 * S(t2)])).status == "pass"
+    assert score("ex05.b", sp.Array([DET5])).status == "pass"
 
 
 def test_unexplained_symbolic_error_shows_values_at_a_sample():
-    J = rr_J()
+    J = rl_J()
     J[0, 1] = a2 * C(t1 + t2)
     r = score("ex05.a", J)
     assert r.status == "fail" and r.mistakes == []         # "wrong value" is not a mistake
@@ -626,8 +648,8 @@ def test_progress_summarises_this_sessions_checks(capsys, monkeypatch):
     monkeypatch.delenv("ROBOCOURSE_ANSWERS_DIR", raising=False)
     monkeypatch.delenv("ROBOCOURSE_CHECKS_RAISE", raising=False)
     monkeypatch.setattr(checks._core, "LAST_RESULTS", {})
-    check("ex05.c", lambda: [0, np.pi])
-    check("ex05.a", lambda: rr_J().T)
+    check("ex05.c", lambda: SING5)
+    check("ex05.a", lambda: rl_J().T)
     p = checks.progress("ex05")
     assert p.points == 1.0 and p.max_visible == sum(x.points for x in parts_for("ex05") if not x.hidden)
     text = str(p)
@@ -673,13 +695,13 @@ def test_every_declared_mistake_is_recognised():
 
 def test_sets_from_sympy_solvers():
     th = sp.Symbol("theta2", real=True)
-    sol = sp.solveset(sp.sin(th), th, sp.Interval.Lopen(-sp.pi, sp.pi))
+    sol = sp.solveset(f5(th), th, sp.Interval.Lopen(-sp.pi, sp.pi))
     assert score("ex05.c", sol).status == "pass"
-    assert score("ex05.c", sp.solve(sp.sin(th), th)).status == "pass"        # [0, pi]
-    # the whole solution set {2 n pi} U {2 n pi + pi}: its members in the stated range count
-    assert score("ex05.c", sp.solveset(sp.sin(th), th, sp.S.Reals)).status == "pass"
-    assert score("ex05.c", sp.solveset(sp.sin(sp.Symbol("theta2")), sp.Symbol("theta2"))).status == "pass"
-    r = score("ex05.c", sp.solveset(sp.cos(th), th, sp.S.Reals))            # the wrong family
+    r = score("ex05.c", sp.solve(f5(th), th))       # sympy's solve gives one root of the two
+    assert r.status == "fail" and r.points == 0.5 and "missing value" in r.mistakes
+    # the whole solution set {2 n pi + T5} U {2 n pi + T5 + pi}: its members in the stated range count
+    assert score("ex05.c", sp.solveset(f5(th), th, sp.S.Reals)).status == "pass"
+    r = score("ex05.c", sp.solveset(sp.sin(th), th, sp.S.Reals))            # the straight arm's family
     assert r.status == "fail" and "missing" in r.message
     # a set sympy can't list (a condition) is refused with a message, not a crash
     r = score("ex05.c", sp.ConditionSet(th, sp.Eq(sp.sin(th) + th**3, 0), sp.S.Reals))
@@ -691,7 +713,7 @@ def test_infinite_solution_sets_survive_the_trip_to_the_grader():
     from course_lib.checks._serial import decode, encode
 
     th = sp.Symbol("theta2")
-    for ans in (sp.solveset(sp.sin(th), th), sp.solveset(sp.sin(th), th, sp.S.Reals),
+    for ans in (sp.solveset(f5(th), th, sp.S.Reals), sp.solveset(sp.sin(th), th, sp.S.Reals),
                 sp.solveset(sp.cos(th), th, sp.S.Reals)):
         back = decode(encode(ans))
         assert (score("ex05.c", back).status, score("ex05.c", back).points) == \
@@ -728,20 +750,19 @@ TH = sp.symbols(r"\theta_{1} \theta_{2}")
 
 
 @pytest.mark.parametrize("answer", [
-    sp.Array(rr_J().tolist()), rr_J().subs(a1, sp.Symbol("L1")),
-    sp.Matrix([[-a1 * S(TH[0]) - a2 * S(TH[0] + TH[1]), -a2 * S(TH[0] + TH[1])],
-               [a1 * C(TH[0]) + a2 * C(TH[0] + TH[1]), a2 * C(TH[0] + TH[1])]]),
-    rr_J().subs({t1: sp.Symbol("t1"), t2: sp.Symbol("t2")}),
-    rr_J().applyfunc(lambda e: sp.Subs(e.subs(a1, sp.Symbol("u")), sp.Symbol("u"), a1)),
+    sp.Array(rl_J().tolist()), rl_J().subs(a1, sp.Symbol("L1")),
+    rl_J(th=TH),
+    rl_J().subs({t1: sp.Symbol("t1"), t2: sp.Symbol("t2")}),
+    rl_J().applyfunc(lambda e: sp.Subs(e.subs(a1, sp.Symbol("u")), sp.Symbol("u"), a1)),
 ], ids=["Array", "L1", "latex", "t1", "Subs"])
 def test_correct_forms_pass_in_the_notebook_and_the_grader(answer, tmp_path):
     assert _both("ex05.a", answer, tmp_path).status == "pass"
 
 
 @pytest.mark.parametrize("answer", [
-    sp.FiniteSet(0, sp.pi), sp.Tuple(0, sp.pi), (x for x in (0.0, np.pi)), [0, 3.1416],
-    [np.float32(np.pi), 0], [np.pi + 1e-8, 0.0], np.array([[0.0], [np.pi]]),
-], ids=["FiniteSet", "Tuple", "generator", "3.1416", "float32", "root", "column"])
+    sp.FiniteSet(T5S, sp.pi + T5S), sp.Tuple(T5S, sp.pi + T5S), (x for x in SING5), [-0.3588, 2.7828],
+    [np.float32(SING5[1]), np.float32(T5)], [SING5[1] + 1e-8, T5], np.array([[T5], [SING5[1]]]),
+], ids=["FiniteSet", "Tuple", "generator", "4 decimals", "float32", "root", "column"])
 def test_angle_sets_pass_both_ways(answer, tmp_path):
     assert _both("ex05.c", answer, tmp_path).status == "pass"
 
@@ -755,10 +776,10 @@ def test_a_2x1_np_matrix_is_a_vector_both_ways(tmp_path):
 
 
 @pytest.mark.parametrize("answer, words", [
-    (sp.Eq(sp.Symbol("D"), a1 * a2 * S(t2)), "equation"),
+    (sp.Eq(sp.Symbol("D"), DET5), "equation"),
     (sp.Derivative(a1 * C(t2), t2), "unevaluated derivative"),
     (lambda: 1, "function"),
-    ((a1 * a2 * S(t2), [S(t2)]), "cl.det_factors"),
+    ((DET5, [a2 * S(t2) + b * C(t2)]), "cl.det_factors"),
 ])
 def test_unscorable_answers_get_the_same_true_message_both_ways(answer, words, tmp_path):
     r = _both("ex05.b", answer, tmp_path)
@@ -767,7 +788,7 @@ def test_unscorable_answers_get_the_same_true_message_both_ways(answer, words, t
 
 
 def test_poly_is_its_expression(tmp_path):
-    assert _both("ex05.b", sp.Poly(a1 * a2 * S(t2), a1), tmp_path).status == "pass"
+    assert _both("ex05.b", sp.Poly(DET5, a1), tmp_path).status == "pass"
 
 
 def test_blank_means_blank_and_an_undefined_name_is_named():
@@ -781,9 +802,9 @@ def test_blank_means_blank_and_an_undefined_name_is_named():
 
 def test_dependence_is_judged_by_value_not_by_the_expression():
     # the unsimplified determinant contains theta1 but does not depend on it
-    r = score("ex05.b", a1 * a2 * C(t2))
+    r = score("ex05.b", a1 * (a2 * C(t2) + b * S(t2)))
     assert r.status == "fail" and "does not depend on theta1" not in r.message
-    r = score("ex05.b", a1 * a2 * S(t1))
+    r = score("ex05.b", a1 * (a2 * S(t1) + b * C(t1)))
     assert "does not depend on theta2" in r.message
 
 
@@ -805,20 +826,20 @@ def test_messages_name_the_right_things():
 
 
 def test_angles_outside_the_stated_range_are_named_as_typed():
-    r = score("ex05.c", [0, 2 * np.pi])
-    assert r.status == "fail" and "6.283" in r.message and "outside the range" in r.mistakes
+    r = score("ex05.c", [T5 + 2 * np.pi, SING5[1]])
+    assert r.status == "fail" and "5.924" in r.message and "outside the range" in r.mistakes
     r = score("ex07.c", [0.0, -np.pi])
     assert r.status == "fail" and "-3.142" in r.message
 
 
 def test_knock_on_note_in_the_notebook_and_from_the_grader_files(tmp_path):
-    wrong_J = rr_J().T
+    wrong_J = rl_J().T
     wrong_det = a1 * S(t2)
     nb = score("ex05.b", wrong_det, earlier={"ex05.a": score("ex05.a", wrong_J).status})
     dump_answer("ex05.a", wrong_J, tmp_path)
     gr = score("ex05.b", load_answer(dump_answer("ex05.b", wrong_det, tmp_path)))
     assert "part (a) is not right yet" in nb.message and nb.message == gr.message
-    dump_answer("ex05.a", rr_J(), tmp_path)
+    dump_answer("ex05.a", rl_J(), tmp_path)
     gr = score("ex05.b", load_answer(dump_answer("ex05.b", wrong_det, tmp_path)))
     assert "part (a)" not in gr.message
     assert "part (a)" not in score("ex05.b", wrong_det).message      # no context, no note
@@ -830,12 +851,12 @@ def test_solutions_that_name_the_variable():
 
     th1, th2 = sp.symbols("theta1 theta2")
     cases = {
-        "dicts": (sp.solve(sp.sin(th2), th2, dict=True), "pass"),
-        "dicts, two unknowns": (sp.solve(sp.sin(th2) * sp.cos(th1), [th1, th2], dict=True), "pass"),
-        "equations": ([sp.Eq(th2, 0), sp.Eq(th2, sp.pi)], "pass"),
-        "other spelling": ([{sp.Symbol("th2"): 0}, {sp.Symbol("th2"): sp.pi}], "pass"),
-        "the wrong angle": ([{th1: 0}, {th1: sp.pi}], "fail"),
-        "equations of the wrong angle": ([sp.Eq(th1, 0), sp.Eq(th1, sp.pi)], "fail"),
+        "dicts": ([{th2: T5S}, {th2: sp.pi + T5S}], "pass"),
+        "dicts, two unknowns": ([{th1: 0, th2: T5S}, {th1: 0, th2: sp.pi + T5S}, {th1: sp.pi / 2}], "pass"),
+        "equations": ([sp.Eq(th2, T5S), sp.Eq(th2, sp.pi + T5S)], "pass"),
+        "other spelling": ([{sp.Symbol("th2"): T5S}, {sp.Symbol("th2"): sp.pi + T5S}], "pass"),
+        "the wrong angle": ([{th1: T5S}, {th1: sp.pi + T5S}], "fail"),
+        "equations of the wrong angle": ([sp.Eq(th1, T5S), sp.Eq(th1, sp.pi + T5S)], "fail"),
     }
     for name, (ans, want) in cases.items():
         for a in (ans, decode(encode(ans))):
@@ -850,14 +871,14 @@ def test_solutions_that_name_the_variable():
 # ------------------------------------------------------------------ held-out forms (issue 10, second set)
 def test_indexed_joint_symbols_are_the_joint_variables(tmp_path):
     th = sp.IndexedBase("theta")
-    J = rr_J().subs({t1: th[1], t2: th[2]})
+    J = rl_J().subs({t1: th[1], t2: th[2]})
     assert _both("ex05.a", J, tmp_path).status == "pass"
-    assert _both("ex05.b", a1 * a2 * S(th[2]), tmp_path).status == "pass"
-    assert _both("ex05.b", a1 * a2 * S(th[1]), tmp_path).status == "fail"
+    assert _both("ex05.b", DET5.subs(t2, th[2]), tmp_path).status == "pass"
+    assert _both("ex05.b", DET5.subs(t2, th[1]), tmp_path).status == "fail"
 
 
 def test_complex_exponential_form_is_its_real_value(tmp_path):
-    assert _both("ex05.b", a1 * a2 * S(t2).rewrite(sp.exp), tmp_path).status == "pass"
+    assert _both("ex05.b", DET5.rewrite(sp.exp), tmp_path).status == "pass"
     r = _both("ex05.b", a1 * a2 * sp.exp(sp.I * t2), tmp_path)     # truly complex: wrong
     assert r.status == "fail" and "real number" in r.message
     assert "does not depend" not in r.message
@@ -881,7 +902,7 @@ def test_an_array_of_labels_is_read_as_its_labels(tmp_path):
 
 def test_rows_or_columns_in_another_order_are_named():
     from course_lib.checks._compare import MatrixCheck
-    J = rr_J()
+    J = rl_J()
     r = score("ex05.a", J[::-1, :])
     assert r.status == "fail" and "row 1 (v_x) and row 2 (v_y) are swapped" in r.message
     dh = sp.Matrix([[t1, 0, 0, -sp.pi / 2], [t2, 0, 0, sp.pi / 2], [0, d3, 0, 0]])

@@ -88,7 +88,7 @@ def test_review_and_merge_loop_with_the_real_notebooks(tmp_path):
     anonymous; the instructor's marks come back per student."""
     frs = _fr_by_exercise()
     stu = json.loads((ROOT / "exercises" / "ex05-rr-singularities.ipynb").read_text())
-    answers = {"ada": "The rates blow up because det J = a1 a2 sin θ2 goes to zero.",
+    answers = {"ada": "The rates blow up because det J = a1 (a2 sin θ2 + b cos θ2) goes to zero.",
                "bob": "They get large; the arm cannot move radially when it is stretched out.",
                "cy": None}
     subs = []
@@ -101,7 +101,7 @@ def test_review_and_merge_loop_with_the_real_notebooks(tmp_path):
     assert [(r.submission, r.blank) for r in responses] == [("ada", False), ("bob", False), ("cy", True)]
     index = write_review(tmp_path, responses, {fr.part: fr for v in frs.values() for fr in v})
     page = (tmp_path / "ex05-g.html").read_text()
-    assert index.exists() and "det J = a1 a2 sin θ2 goes to zero" in page
+    assert index.exists() and "det J = a1 (a2 sin θ2 + b cos θ2) goes to zero" in page
     assert all(n not in page for n in ("ada", "bob")), "the review page names a student"
     assert frs["ex05"][0].rubric[0][:40] in page
     rows = list(csv.DictReader(open(tmp_path / "scores.csv", encoding="utf-8")))

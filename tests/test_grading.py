@@ -83,7 +83,7 @@ def _blank():
 
 def _partial():
     nb = _solution()
-    _append(nb, "ex05-c-answer", "theta2_singular = [0.0]")          # half the set: 0.5 of 1
+    _append(nb, "ex05-c-answer", "theta2_singular = theta2_singular[:1]")   # half the set: 0.5 of 1
     _append(nb, "ex05-d-answer", "rates = rates.T")                   # transposed: 0 of 2
     _append(nb, "ex05-e-answer", "w = 2 * w")                         # hidden part wrong
     return nb
@@ -103,7 +103,7 @@ def _death():
 def _exception():
     nb = _solution()
     _set(nb, "ex05-b-answer", "raise RuntimeError('student bug in part b')")
-    _append(nb, "ex05-c-answer", "theta2_singular = [0, 180]")        # degrees for radians
+    _append(nb, "ex05-c-answer", "theta2_singular = list(np.rad2deg(theta2_singular))")  # degrees
     # a memory hog (3.2 GB, over the run's limit) gets a MemoryError, not the machine
     _insert_before(nb, "ex05-d-answer", "hog = np.ones(400_000_000)")
     return nb
@@ -652,10 +652,11 @@ def test_scorer_budget_and_part_name_are_enforced(tmp_path):
                                      score=lambda part, answer: 1 / 0)
         r = _score.score_one(fake, "ex05.c", str(tmp_path / "unused"))
         assert "too large to check" in r["error"]            # never handed to the checker
-    other = dump_answer("ex05.a", [0.0, 3.141592653589793], tmp_path / "other")
+    right = list(checks.PARTS["ex05.c"].checker().expected)
+    other = dump_answer("ex05.a", right, tmp_path / "other")
     r = _score.score_one(checks, "ex05.c", str(other))        # right answer, file of another part
     assert "for part ex05.a, not ex05.c" in r["error"]
-    ok = dump_answer("ex05.c", [0.0, 3.141592653589793], tmp_path / "ok")
+    ok = dump_answer("ex05.c", right, tmp_path / "ok")
     assert _score.score_one(checks, "ex05.c", str(ok))["status"] == "pass"
 
 

@@ -30,7 +30,12 @@ ROOT = Path(__file__).resolve().parents[1]
 load_key()
 MAX_SHARE = 0.15
 
-RR = "cl.robots.planar_rr()"
+#: ex05's arm (an L-shaped link 2: the tool b along y2) as the library can take it: link 2 as a
+#: straight link from joint 2 to the tool, r = sqrt(a2² + b²) long, turned by atan2(b, a2)
+RL = ("cl.SerialArm.from_dh([dict(joint='R', d=0, a=a1, alpha=0), "
+      "dict(joint='R', d=0, a=sp.sqrt(a2**2 + b**2), alpha=0, offset=sp.atan2(b, a2))])")
+RLN = ("cl.SerialArm.from_dh([dict(joint='R', d=0, a=l1, alpha=0), "
+       "dict(joint='R', d=0, a=float(np.hypot(l2, l_b)), alpha=0, offset=float(np.arctan2(l_b, l2)))])")
 #: ex02's arm (the RRP of in-class exercise 3.1 with a shoulder offset a1) from its DH rows
 R2ROWS = ("[dict(joint='R', theta=theta1, d=0, a=a1, alpha=-sp.pi/2), dict(joint='R', theta=theta2, d=0, a=0, alpha=sp.pi/2), "
           "dict(joint='P', theta=0, d=d3, a=0, alpha=0)]")
@@ -76,14 +81,14 @@ CALLS = {
                "J3_rrp = cl.change_frame(rrp.jacobian(q_rrp), rrp.fkine(q_rrp)[:3, :3].T)"],
     "ex04.d": ["v_base = cl.reduce(cl.robots.planar_3r(*lengths).jacobian(np.deg2rad(d['q_deg'])), 'planar') "
                "@ np.deg2rad(d['qdot_deg'])"],
-    "ex05.a": [f"J = {RR}.symbolic().jacobian()[:2, :]",
-               f"J = cl.reduce({RR}.symbolic().jacobian(), [0, 1])"],
-    "ex05.b": [f"det_J = cl.det_factors({RR}.symbolic().jacobian()[:2, :])[0]",
-               f"det_J = {RR}.symbolic().jacobian()[:2, :].det()",
-               f"from course_lib.singularities import det_factors as _df\ndet_J = _df({RR}.symbolic().jacobian()[:2, :])[0]"],
-    "ex05.d": ["rates = np.array([cl.joint_velocities(cl.robots.planar_rr(l1, l2).jacobian("
+    "ex05.a": [f"J = {RL}.symbolic().jacobian()[:2, :]",
+               f"J = cl.reduce({RL}.symbolic().jacobian(), [0, 1])"],
+    "ex05.b": [f"det_J = cl.det_factors({RL}.symbolic().jacobian()[:2, :])[0]",
+               f"det_J = {RL}.symbolic().jacobian()[:2, :].det()",
+               f"from course_lib.singularities import det_factors as _df\ndet_J = _df({RL}.symbolic().jacobian()[:2, :])[0]"],
+    "ex05.d": [f"rates = np.array([cl.joint_velocities({RLN}.jacobian("
                "np.deg2rad([d['theta1_deg'], t]))[:2], v) for t in d['theta2_deg']])"],
-    "ex05.e": ["w = cl.manipulability(cl.robots.planar_rr(*d['a']).jacobian(np.deg2rad(manip_q_deg))[:2])"],
+    "ex05.e": [f"w = cl.manipulability({RLN}.jacobian(np.deg2rad(manip_q_deg))[:2])"],
     "ex06.a": [f"p_c = {E6S}.symbolic().fkine()[:3, 3]",
                f"p_c = {E6S}.symbolic().position()"],
     "ex06.b": [f"J11 = {E6S}.symbolic().jacobian()[:3, :]"],

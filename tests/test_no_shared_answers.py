@@ -293,8 +293,6 @@ def test_the_comparison_sees_equivalent_forms():
 KNOWN_SHARED = {
     "ex01.a": "the planar 3R of Example 3.1, worked symbolically in notebook 01",
     "ex01.b": "the planar 3R of Example 3.1, worked symbolically in notebook 01",
-    "ex05.a": "the RR arm of Example 3.4, printed in notebooks 04 and 06",
-    "ex05.b": "det J = a1 a2 S2 of the RR arm, printed in notebooks 04 and 06",
 }
 
 

@@ -41,7 +41,7 @@ EXERCISES = {
     "ex02": "In-class exercise 3.1: the RRP spherical arm",
     "ex03": "Repeatability from joint errors",
     "ex04": "Jacobians in the tool frame",
-    "ex05": "The RR arm: determinant, singularities, joint rates",
+    "ex05": "An RR arm with an L-shaped link: determinant, singularities, joint rates",
     "ex06": "The elbow arm's singularities",
     "ex07": "A 6-DOF arm's wrist singularity, by decoupling",
     "ex08": "One step of resolved-rate control",
@@ -60,8 +60,8 @@ DATA = {
                             "D": (0.30, 0.65)}},
     "ex04": {"a": (0.60, 0.40, 0.15), "q_deg": (60.0, -30.0, 45.0),
              "qdot_deg": (45.0, -90.0, 30.0), "rrp_q": (40.0, 65.0, 0.8)},
-    "ex05": {"a": (0.70, 0.40), "a_equal": (0.50, 0.50), "theta1_deg": 40.0, "theta2_deg": (-60.0, -20.0, -5.0, -1.0),
-             "v": (0.0, 0.3), "manip_q_deg": (40.0, -20.0)},
+    "ex05": {"a": (0.70, 0.40), "b": 0.15, "fold_arm": (0.50, 0.40, 0.30), "theta1_deg": 40.0,
+             "theta2_deg": (20.0, 0.0, -15.0, -19.5), "v": (0.0, 0.3), "manip_q_deg": (40.0, 70.0)},
     "ex06": {"a1": 0.15, "a": (0.50, 0.35), "theta3_C_deg": 60.0,
              "configs_deg": {"A": (30.0, 20.0, 0.0), "B": (-45.0, 60.0, 0.0),
                              "C": (75.0, None, 60.0), "D": (10.0, 40.0, 100.0)}},
@@ -569,52 +569,87 @@ _part("ex04.c", 2, "tool-frame Jacobian of the RRP arm", lambda: MatrixCheck(
 
 # ============================================================================ ex05
 _E5 = DATA["ex05"]
-RR_ROWS = [(t1, 0, a1, 0), (t2, 0, a2, 0)]
+#: ex05's arm: the planar RR with an L-shaped link 2, its tool at a2 along x2 and then b along
+#: y2 (the notes work the straight RR, b = 0, and print its J and det J = a1 a2 S2; here
+#: det J = a1 (a2 S2 + b C2), singular where tan θ2 = -b/a2, not at θ2 = 0, π)
+bo = S("b")
 RR_RANGES = {"theta1": ANG, "theta2": ANG, "a1": LEN, "a2": LEN}
+RL_RANGES = RR_RANGES | {"b": (0.05, 0.6)}
 
 
 def _J_rr(l1=a1, l2=a2):
+    """The straight RR arm's 2×2 J (ex08's arm)."""
     return schilling([(t1, 0, l1, 0), (t2, 0, l2, 0)], [t1, t2], "RR")[:2, :]
 
 
-def _rr_abs():
-    p = sp.Matrix([a1 * sp.cos(t1) + a2 * sp.cos(t2), a1 * sp.sin(t1) + a2 * sp.sin(t2)])
-    return p.jacobian([t1, t2])
+def _rl_p(l1=a1, l2=a2, bb=bo, kind="ok"):
+    """The tool point of ex05's arm, o2 + b y2, and the points the usual mistakes give."""
+    T = chain([(t1, 0, l1, 0), (t2, 0, l2, 0)])[2]
+    if kind == "abs":                   # absolute angles: link 2 along θ2
+        return sp.Matrix([l1 * sp.cos(t1) + l2 * sp.cos(t2) - bb * sp.sin(t2),
+                          l1 * sp.sin(t1) + l2 * sp.sin(t2) + bb * sp.cos(t2)])
+    off = {"ok": bb * T[:3, 1], "x2": bb * T[:3, 0], "minus": -bb * T[:3, 1]}[kind]
+    return (T[:3, 3] + off)[:2, :]
 
 
-_part("ex05.a", 2, "the 2×2 Jacobian", lambda: MatrixCheck(
-    _J_rr(), RR_RANGES, row_names=["v_x", "v_y"], col_names=["θ1", "θ2"],
+def _J_rl(l1=a1, l2=a2, bb=bo, kind="ok"):
+    return _rl_p(l1, l2, bb, kind).jacobian([t1, t2])
+
+
+def _ex05_singular(l2=None, bb=None):
+    """The θ2 in (-π, π] where a2 S2 + b C2 = 0."""
+    l2 = _E5["a"][1] if l2 is None else l2
+    bb = _E5["b"] if bb is None else bb
+    t = math.atan2(-bb, l2)
+    return [t, math.remainder(t + math.pi, 2 * math.pi)]
+
+
+_part("ex05.a", 2, "the 2×2 Jacobian of the tool point", lambda: MatrixCheck(
+    _J_rl(), RL_RANGES, row_names=["v_x", "v_y"], col_names=["θ1", "θ2"],
     mistakes=[Mistake("absolute angles for relative", "Your Jacobian uses absolute link angles: "
-                      "the second link points along θ1 + θ2.", _rr_abs())]
-    + _forgot_lengths(_J_rr(), ["a1", "a2"]), what="Jacobian"),
-    answer="a 2×2 sympy Matrix in theta1, theta2, a1, a2")
+                      "link 2 (and its offset b) turns with θ1 + θ2.", _J_rl(kind="abs")),
+              Mistake("offset ignored", "This is the Jacobian of the origin of frame 2 (the "
+                      "straight RR arm): the tool is b further along y2, which adds terms in b.",
+                      _J_rl(bb=0)),
+              Mistake("offset along the link", "You put the offset b along x2, in line with "
+                      "a2; the tool is b along y2, at right angles to x2.", _J_rl(kind="x2")),
+              Mistake("offset sign", "You put the tool at -b along y2; it is at +b along y2 "
+                      "(y2 is x2 turned 90° counter-clockwise).", _J_rl(kind="minus"))]
+    + _forgot_lengths(_J_rl(), ["a1", "a2"]), what="Jacobian"),
+    answer="a 2×2 sympy Matrix in theta1, theta2, a1, a2, b")
 
 
 def _det_wrong(kind):
-    J = _J_rr()
+    J = _J_rl()
+    if kind == "straight":
+        return _J_rr().det()
     return J[0, 0] * J[1, 1] if kind == "diag" else J[0, 0] * J[1, 1] + J[0, 1] * J[1, 0]
 
 
 _part("ex05.b", 2, "det J", lambda: MatrixCheck(
-    _J_rr().det(), RR_RANGES,
+    _J_rl().det(), RL_RANGES,
     mistakes=[Mistake("forgot the off-diagonal product", "det of a 2×2 matrix is j11 j22 - j12 j21; "
                       "you have only j11 j22.", _det_wrong("diag")),
               Mistake("sign in the 2×2 determinant", "det is j11 j22 - j12 j21 (a minus, not a "
-                      "plus).", _det_wrong("plus"))], what="determinant"),
-    answer="a sympy expression in theta1, theta2, a1, a2")
+                      "plus).", _det_wrong("plus")),
+              Mistake("offset ignored", "That is det J of the straight RR arm (b = 0); the "
+                      "L-shaped link adds terms in b: expand the determinant of your own J.",
+                      _det_wrong("straight"))], what="determinant"),
+    answer="a sympy expression in theta1, theta2, a1, a2, b")
 
 _part("ex05.c", 1, "singular values of θ2", lambda: SetCheck(
-    [0.0, math.pi], periodic=2 * math.pi, what="singular values of θ2", variable="theta2"),
+    _ex05_singular(), periodic=2 * math.pi, what="singular values of θ2", variable="theta2"),
     answer="a list of the values of θ2 in (-π, π], in radians, each to within 0.002 rad")
 
 
 def _ex05_rates(kind="inv", q_in_degrees=False):
     l1, l2 = _E5["a"]
     v = np.array(_E5["v"])
+    Jsym = _J_rl(l1, l2, _E5["b"])
     out = []
     for th2 in _E5["theta2_deg"]:
         q = (_E5["theta1_deg"], th2) if q_in_degrees else _rad((_E5["theta1_deg"], th2))
-        J = numeric(_J_rr(l1, l2), _vals(["theta1", "theta2"], q))
+        J = numeric(Jsym, _vals(["theta1", "theta2"], q))
         out.append({"inv": lambda: np.linalg.solve(J, v), "J": lambda: J @ v,
                     "JT": lambda: J.T @ v}[kind]())
     return np.array(out)
@@ -985,30 +1020,32 @@ _part("ex04.e", 1, "which row is the same in both frames?", lambda: ChoiceCheck(
     answer="one of the letters 'A' (v_x), 'B' (v_y), 'C' (ω_z), 'D' (none)")
 
 
-def _fold_class(l1, l2):
-    """The folded RR arm (θ2 = π) puts the tool at |a1 - a2| from the base: on the inner circle
-    of the annular workspace when a1 ≠ a2 (a boundary singularity), at the base itself, inside
-    the workspace disk, when a1 = a2 (an interior one)."""
-    return "boundary" if abs(l1 - l2) > 1e-9 else "interior"
+def _fold_class(l1, l2, bb):
+    """ex05's arm folded (the singular θ2 where the tool point is turned back towards joint 1)
+    puts the tool at |a1 - r| from the base, r = sqrt(a2² + b²) the distance from joint 2 to the
+    tool: on the inner circle of the annular workspace when a1 ≠ r (a boundary singularity),
+    at the base itself, inside the workspace disk, when a1 = r (an interior one)."""
+    return "boundary" if abs(l1 - math.hypot(l2, bb)) > 1e-9 else "interior"
 
 
 def _ex05_fold():
-    combo = (_fold_class(*_E5["a"]), _fold_class(*_E5["a_equal"]))
+    combo = (_fold_class(*_E5["a"], _E5["b"]), _fold_class(*_E5["fold_arm"]))
     return {("boundary", "boundary"): "A", ("boundary", "interior"): "B",
             ("interior", "interior"): "C", ("interior", "boundary"): "D"}[combo]
 
 
 _part("ex05.f", 2, "folded: boundary or interior?", lambda: ChoiceCheck(
     _ex05_fold(), ["A", "B", "C", "D"], mistakes={
-        "A": ("chapter's boundary claim for a1 = a2", "With a1 = a2 the folded arm puts the tool "
-              "at the base: is that point on the edge of the reachable region, or inside it? "
-              "(The chapter's Example 3.4 calls it a boundary singularity; see the errata in "
-              "the notes.)"),
-        "C": ("folded always interior", "For a1 ≠ a2 the folded arm puts the tool at |a1 − a2| "
-              "from the base, and no configuration brings it closer: where is that on the "
-              "workspace?"),
+        "A": ("a1 = a2 rule for an L-shaped link", "Neither arm has a1 = a2, but that is the "
+              "condition for the straight RR arm (the chapter's Example 3.4; see the errata in "
+              "the notes). Folded, this arm puts the tool at |a1 - r| from the base, with r the "
+              "distance from joint 2 to the tool: work out r for each arm."),
+        "C": ("folded always interior", "For this exercise's arm the folded tool is at |a1 - r| "
+              "from the base (r the distance from joint 2 to the tool), and no configuration "
+              "brings it closer: where is that on the workspace?"),
         "D": ("swapped", "Work out where the tool is in each case (its distance from the base "
-              "is |a1 − a2|) and whether the arm can reach points on both sides of it.")}),
+              "is |a1 - r|, with r the distance from joint 2 to the tool) and whether the arm "
+              "can reach points on both sides of it.")}),
     answer="one of the letters 'A', 'B', 'C', 'D'")
 
 
