@@ -271,11 +271,13 @@ def _nbval(path, tmp_path):
 def test_nbval_lax_shows_each_check_as_a_test_item(tmp_path):
     cells = [nbformat.v4.new_code_cell("import numpy as np"),
              nbformat.v4.new_code_cell('from course_lib.checks import check\n'
-                                       'check("ex05.c", lambda: [np.arctan2(-0.15, 0.4), np.arctan2(-0.15, 0.4) + np.pi])'),
+                                       't = np.arctan2(-0.15, 0.4)\n'
+                                       'check("ex05.c", lambda: [t, t + np.pi])'),
              nbformat.v4.new_code_cell('from course_lib.checks import check\n'
                                        'check("ex05.c", lambda: None)'),
              nbformat.v4.new_code_cell('from course_lib.checks import check\n'
-                                       'check("ex05.c", lambda: np.rad2deg([np.arctan2(-0.15, 0.4), np.arctan2(-0.15, 0.4) + np.pi]))'),
+                                       't = np.arctan2(-0.15, 0.4)\n'
+                                       'check("ex05.c", lambda: np.rad2deg([t, t + np.pi]))'),
              nbformat.v4.new_code_cell("x = 1")]
     nb = nbformat.v4.new_notebook(cells=cells)
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
