@@ -31,18 +31,17 @@ def bad(code, *must, must_not=()):
     return A(False, code, tuple(must), tuple(must_not))
 
 
-# ------------------------------------------------------------------ ex01 (planar 3R)
-P3 = ("sp.Matrix([{a1}*sp.cos({t1}) + {a2}*sp.cos({t1}+{t2}) + {a3}*sp.cos({t1}+{t2}+{t3}), "
-      "{a1}*sp.sin({t1}) + {a2}*sp.sin({t1}+{t2}) + {a3}*sp.sin({t1}+{t2}+{t3}), 0])")
-STD = dict(t1="theta1", t2="theta2", t3="theta3", a1="a1", a2="a2", a3="a3")
+# ------------------------------------------------------------------ ex01 (planar RRP)
+P3 = "sp.Matrix([{a1}*sp.cos({t1}) + {d3}*sp.sin({t1}+{t2}), {a1}*sp.sin({t1}) - {d3}*sp.cos({t1}+{t2}), 0])"
+STD = dict(t1="theta1", t2="theta2", d3="d3", a1="a1")
 
 
 def p3(**kw):
     return P3.format(**(STD | kw))
 
 
-J3 = ("_p = {p}\n_q = [{t1}, {t2}, {t3}]\n"
-      "J = _p.jacobian(_q).col_join(sp.Matrix([[0, 0, 0], [0, 0, 0], [1, 1, 1]]))")
+J3 = ("_p = {p}\n_q = [{t1}, {t2}, {d3}]\n"
+      "J = _p.jacobian(_q).col_join(sp.Matrix([[0, 0, 0], [0, 0, 0], [1, 1, 0]]))")
 
 
 def j3(**kw):
@@ -50,47 +49,64 @@ def j3(**kw):
     return J3.format(p=p3(**kw), **names)
 
 
-EX01_NUM = ("_a = DATA['ex01']['a']; _q = np.deg2rad(DATA['ex01']['q_deg'])\n"
-            "_arm = cl.robots.planar_3r(*_a)\n")
+DHA = ("_A = lambda th, dd, aa, al: sp.Matrix([[sp.cos(th), -sp.sin(th)*sp.cos(al), sp.sin(th)*sp.sin(al), aa*sp.cos(th)], "
+       "[sp.sin(th), sp.cos(th)*sp.cos(al), -sp.cos(th)*sp.sin(al), aa*sp.sin(th)], [0, sp.sin(al), sp.cos(al), dd], [0, 0, 0, 1]])\n"
+       "_T1 = _A(theta1, 0, a1, 0)\n_T2 = _T1 * _A(theta2, 0, 0, sp.pi/2)\n_T3 = _T2 * _A(0, d3, 0, 0)\n")
+RRPROWS = ("[dict(joint='R', d=0, a={a}, alpha=0), dict(joint='R', d=0, a=0, alpha={pi}/2), "
+           "dict(joint='P', theta=0, a=0, alpha=0)]")
+EX01_NUM = ("_a1, _d3 = DATA['ex01']['a1'], DATA['ex01']['d3']\n_q = np.r_[np.deg2rad(DATA['ex01']['q_deg']), _d3]\n"
+            f"_arm = cl.SerialArm.from_dh({RRPROWS.format(a='_a1', pi='np.pi')})\n")
+EX01_SYM = f"_arm = cl.SerialArm.from_dh({RRPROWS.format(a='a1', pi='sp.pi')}).symbolic(); _T = _arm.fkine()\n"
 
 CORPUS = {}
 CORPUS["ex01"] = {
     "ex01.a": [
         ok(f"p = {p3()}"),
-        ok(f"_t = sp.symbols('t1 t2 t3')\np = {p3(t1='_t[0]', t2='_t[1]', t3='_t[2]')}"),
-        ok(f"_t = sp.symbols(r'\\theta_{{1}} \\theta_{{2}} \\theta_{{3}}')\n"
-           f"p = {p3(t1='_t[0]', t2='_t[1]', t3='_t[2]')}"),
-        ok(f"_l = sp.symbols('l1 l2 l3')\np = {p3(a1='_l[0]', a2='_l[1]', a3='_l[2]')}"),
+        ok(f"_t = sp.symbols('t1 t2')\np = {p3(t1='_t[0]', t2='_t[1]')}"),
+        ok(f"_t = sp.symbols(r'\\theta_{{1}} \\theta_{{2}} d_{{3}}')\n"
+           f"p = {p3(t1='_t[0]', t2='_t[1]', d3='_t[2]')}"),
+        ok(f"_l = sp.Symbol('l1')\np = {p3(a1='_l')}"),
+        ok(f"_q = sp.symbols('q1:4')\np = {p3(t1='_q[0]', t2='_q[1]', d3='_q[2]')}"),
         ok(f"p = list({p3()})"),
         ok(f"p = sp.Array(list({p3()}))"),
         ok(f"p = np.array(list({p3()}), dtype=object)"),
         ok(f"p = {p3()}.T"),
-        ok("_A = lambda th, aa: sp.Matrix([[sp.cos(th), -sp.sin(th), 0, aa*sp.cos(th)], [sp.sin(th), sp.cos(th), 0, aa*sp.sin(th)], [0, 0, 1, 0], [0, 0, 0, 1]])\n"
-           "p = (_A(theta1, a1)*_A(theta2, a2)*_A(theta3, a3))[:3, 3]"),
+        ok(DHA + "p = _T3[:3, 3]"),
+        ok(DHA + "p = sp.simplify(_T3 * sp.Matrix([0, 0, 0, 1]))[:3, :]"),
         ok(f"p = sp.simplify(sp.expand_trig({p3()}))"),
-        bad(f"p = {p3(a3='0')}", "a3", must_not=("a3*cos",)),
-        bad("p = sp.Matrix([a1*sp.cos(theta1) + a2*sp.cos(theta2) + a3*sp.cos(theta3), "
-            "a1*sp.sin(theta1) + a2*sp.sin(theta2) + a3*sp.sin(theta3), 0])", "absolute angles"),
+        bad(f"p = {p3(a1='0')}", "a1"),
+        bad("p = sp.Matrix([a1*sp.cos(theta1) + d3*sp.sin(theta2), a1*sp.sin(theta1) - d3*sp.cos(theta2), 0])",
+            "θ1 + θ2"),
+        bad("p = sp.Matrix([a1*sp.cos(theta1) + d3*sp.cos(theta1+theta2), a1*sp.sin(theta1) + d3*sp.sin(theta1+theta2), 0])",
+            "z2", "α2 = π/2"),
+        bad(DHA.replace("sp.pi/2", "-sp.pi/2") + "p = _T3[:3, 3]", "α2"),
         bad(f"p = {p3()}[:2, :]", "Wrong shape"),
         bad(f"_p = {p3()}\np = sp.Matrix([_p[0], -_p[1], 0])", "entry 2"),
         bad(f"_x = sp.Symbol('x')\np = {p3()} * _x", "x"),
     ],
     "ex01.b": [
         ok(j3()),
-        ok("_t = sp.symbols('t1:4')\n" + j3(t1="_t[0]", t2="_t[1]", t3="_t[2]")),
-        ok("_t = sp.symbols('q1:4')\n" + j3(t1="_t[0]", t2="_t[1]", t3="_t[2]")),
+        ok("_t = sp.symbols('t1 t2')\n" + j3(t1="_t[0]", t2="_t[1]")),
+        ok("_t = sp.symbols('q1:4')\n" + j3(t1="_t[0]", t2="_t[1]", d3="_t[2]")),
         ok(j3() + "\nJ = sp.Array(J.tolist())"),
         ok(j3() + "\nJ = J.tolist()"),
         ok(j3() + "\nJ = sp.simplify(J)"),
-        ok("_th = sp.IndexedBase('theta')\n_t = [_th[1], _th[2], _th[3]]\n" + j3(t1="_t[0]", t2="_t[1]", t3="_t[2]")),
-        ok("_A = lambda th, aa: sp.Matrix([[sp.cos(th), -sp.sin(th), 0, aa*sp.cos(th)], [sp.sin(th), sp.cos(th), 0, aa*sp.sin(th)], [0, 0, 1, 0], [0, 0, 0, 1]])\n"
-           "_T = [_A(theta1, a1), _A(theta1, a1)*_A(theta2, a2), _A(theta1, a1)*_A(theta2, a2)*_A(theta3, a3)]\n"
-           "J = _T[2][:3, 3].jacobian([theta1, theta2, theta3]).col_join(sp.Matrix.hstack(*[sp.Matrix([0, 0, 1])]*3))"),
+        ok("_th = sp.IndexedBase('theta')\n_t = [_th[1], _th[2]]\n" + j3(t1="_t[0]", t2="_t[1]")),
+        ok(DHA + "_z = [sp.Matrix([0, 0, 1]), _T1[:3, 2], _T2[:3, 2]]\n_pp = _T3[:3, 3]\n"
+           "J = sp.Matrix.hstack(*[_pp.diff(v).col_join(k * z) for v, k, z in zip([theta1, theta2, d3], [1, 1, 0], _z)])"),
+        ok(DHA + "_pp = _T3[:3, 3]\n"
+           "J = sp.Matrix.hstack(sp.Matrix([0, 0, 1]).cross(_pp).col_join(sp.Matrix([0, 0, 1])), "
+           "_T1[:3, 2].cross(_pp - _T1[:3, 3]).col_join(_T1[:3, 2]), _T2[:3, 2].col_join(sp.zeros(3, 1)))"),
         bad(j3() + "\nJ = J.T", "transpose"),
         bad(j3() + "\nJ = J[[0, 1, 5], :]", "Wrong shape"),
         bad(j3() + "\nJ = J[[3, 4, 5, 0, 1, 2], :]", "[ω; v]"),
-        bad(j3(a2="0"), "a2"),
-        bad(j3() + "\nJ = J.subs(theta3, 0)", "theta3"),
+        bad(DHA + "_pp = _T3[:3, 3]\nJ = _pp.jacobian([theta1, theta2, d3]).col_join("
+            "sp.Matrix.hstack(sp.Matrix([0, 0, 1]), _T1[:3, 2], _T2[:3, 2]))", "prismatic", "ζ3 = 0"),
+        bad(j3() + "\nJ[5, 2] = 1", "ζ3 = 0", "not z0"),
+        bad(DHA + "_pp = _T3[:3, 3]\nJ = sp.Matrix.hstack(*[z.cross(_pp - o).col_join(sp.Matrix([0, 0, 1]) * k) for z, o, k in "
+            "[(sp.Matrix([0, 0, 1]), sp.zeros(3, 1), 1), (_T1[:3, 2], _T1[:3, 3], 1), (_T2[:3, 2], _T2[:3, 3], 0)]])",
+            "z2 itself"),
+        bad(j3(a1="0"), "a1"),
         bad(j3() + "\nJ[0, 0] = -J[0, 0]", "row 1 (v_x), column 1"),
     ],
     "ex01.c": [
@@ -102,6 +118,9 @@ CORPUS["ex01"] = {
         ok(EX01_NUM + "J_planar = sp.Matrix(cl.reduce(_arm.jacobian(_q), 'planar'))"),
         bad(EX01_NUM + "J_planar = _arm.jacobian(_q)[:3]", "v_z"),
         bad(EX01_NUM + "J_planar = np.round(cl.reduce(_arm.jacobian(_q), 'planar'), 1)", "tolerance"),
+        bad(j3().replace("J = ", "_J = ") + "\n_d = DATA['ex01']\n"
+            "J_planar = np.array(_J.subs({theta1: _d['q_deg'][0], theta2: _d['q_deg'][1], d3: _d['d3'], a1: _d['a1']}), "
+            "dtype=float)[[0, 1, 5], :]", "degrees"),
     ],
     "ex01.d": [
         ok(EX01_NUM + "v_tool = cl.reduce(_arm.jacobian(_q), 'planar') @ np.array(DATA['ex01']['qdot'])"),
@@ -109,17 +128,19 @@ CORPUS["ex01"] = {
         bad(EX01_NUM + "v_tool = cl.reduce(_arm.jacobian(_q), 'planar') @ np.rad2deg(DATA['ex01']['qdot'])"),
     ],
     "ex01.e": [
-        ok("_arm = cl.robots.planar_3r().symbolic(); _T = _arm.fkine()\n_pp = _T[:3, 3] + b * _T[:3, 1]\n"
-           "J_pen = _pp.jacobian(_arm.q)[:2, :].col_join(sp.Matrix([[1, 1, 1]]))"),
-        ok("_bb = sp.Symbol('b')\n_arm = cl.robots.planar_3r().symbolic(); _T = _arm.fkine()\n"
-           "_pp = _T[:3, 3] + _bb * _T[:3, 1]\n"
-           "J_pen = _pp.jacobian(_arm.q)[:2, :].col_join(sp.Matrix([[1, 1, 1]]))"),
-        bad("_arm = cl.robots.planar_3r().symbolic(); _T = _arm.fkine()\n_pp = _T[:3, 3] + b * _T[:3, 0]\n"
-            "J_pen = _pp.jacobian(_arm.q)[:2, :].col_join(sp.Matrix([[1, 1, 1]]))",
-            "x3"),
-        bad("_arm = cl.robots.planar_3r().symbolic(); _T = _arm.fkine()\n_pp = _T[:3, 3]\n"
-            "J_pen = _pp.jacobian(_arm.q)[:2, :].col_join(sp.Matrix([[1, 1, 1]]))",
-            "origin of frame 3"),
+        ok(EX01_SYM + "_pp = _T[:3, 3] + b * _T[:3, 0]\n"
+           "J_pen = _pp.jacobian(_arm.q)[:2, :].col_join(sp.Matrix([[1, 1, 0]]))"),
+        ok("_bb = sp.Symbol('b')\n" + EX01_SYM + "_pp = _T[:3, 3] + _bb * _T[:3, 0]\n"
+           "J_pen = _pp.jacobian(_arm.q)[:2, :].col_join(sp.Matrix([[1, 1, 0]]))"),
+        ok("_pp = sp.Matrix([a1*sp.cos(theta1) + d3*sp.sin(theta1+theta2) + b*sp.cos(theta1+theta2), "
+           "a1*sp.sin(theta1) - d3*sp.cos(theta1+theta2) + b*sp.sin(theta1+theta2)])\n"
+           "J_pen = _pp.jacobian([theta1, theta2, d3]).col_join(sp.Matrix([[1, 1, 0]]))"),
+        bad(EX01_SYM + "_pp = _T[:3, 3] + b * _T[:3, 2]\n"
+            "J_pen = _pp.jacobian(_arm.q)[:2, :].col_join(sp.Matrix([[1, 1, 0]]))", "z3"),
+        bad(EX01_SYM + "_pp = _T[:3, 3]\n"
+            "J_pen = _pp.jacobian(_arm.q)[:2, :].col_join(sp.Matrix([[1, 1, 0]]))", "origin of frame 3"),
+        bad(EX01_SYM + "_pp = _T[:3, 3] + b * _T[:3, 0]\n"
+            "J_pen = _pp.jacobian(_arm.q)[:2, :].col_join(sp.Matrix([[1, 1, 1]]))", "ζ3 = 0"),
     ],
 }
 
@@ -609,8 +630,8 @@ CORPUS["ex01"]["ex01.f"] = [
     ok('fastest_joint = "A"'),
     ok('fastest_joint = " a "'),
     ok("fastest_joint = ['A']"),
-    bad('fastest_joint = "C"', "nearest the tool"),
-    bad('fastest_joint = "B"', "distance from axis i"),
+    bad('fastest_joint = "B"', "nearer the tool"),
+    bad('fastest_joint = "C"', "not the same"),
     bad("fastest_joint = 1", "as a string"),
     bad('fastest_joint = "joint 1"', "not one of the options"),
 ]

@@ -35,6 +35,21 @@ def j3r(th=(t1, t2, t3), L=(a1, a2, a3)):
     return lin.col_join(sp.Matrix([[0, 0, 0], [0, 0, 0], [1, 1, 1]]))
 
 
+def jrp(th=(t1, t2, d3), L=a1):
+    """ex01's planar RRP arm (DH rows (θ1, 0, a1, 0), (θ2, 0, 0, π/2), (0, d3, 0, 0)): 6×3 J."""
+    x, y, d = th
+    lin = sp.Matrix([L * C(x) + d * S(x + y), L * S(x) - d * C(x + y), 0]).jacobian([x, y, d])
+    return lin.col_join(sp.Matrix([[0, 0, 0], [0, 0, 0], [1, 1, 0]]))
+
+
+def num_rp(q=None, L=None, d=None):
+    """ex01's planar J [v_x, v_y, ω_z] at the given numbers (default: DATA, angles in radians)."""
+    E1 = checks.DATA["ex01"]
+    q = np.deg2rad(E1["q_deg"]) if q is None else q
+    vals = {t1: q[0], t2: q[1], d3: E1["d3"] if d is None else d, a1: E1["a1"] if L is None else L}
+    return np.array(jrp().subs(vals), dtype=float)[[0, 1, 5]]
+
+
 def rrp_J():
     # ex02's RRP arm: in-class exercise 3.1 with the shoulder offset a1
     p = sp.Matrix([(a1 + d3 * S(t2)) * C(t1), (a1 + d3 * S(t2)) * S(t1), d3 * C(t2)])
@@ -134,7 +149,7 @@ def test_reference_kinematics_agree_with_the_core_library(name):
 
 # ------------------------------------------------------------------ equivalence
 def test_equivalent_forms_pass():
-    J = j3r()
+    J = jrp()
     for form in (J, sp.expand_trig(J), sp.simplify(J), J.applyfunc(sp.expand),
                  np.array(J), J.tolist(), np.array(J.tolist(), dtype=object)):
         r = score("ex01.b", form)
@@ -144,15 +159,15 @@ def test_equivalent_forms_pass():
 @pytest.mark.parametrize("assumptions", [{}, {"real": True}, {"positive": True},
                                          {"real": True, "nonzero": True}])
 def test_student_symbols_with_any_assumptions(assumptions):
-    th = sp.symbols("theta1:4", **assumptions)
-    L = sp.symbols("a1:4", **assumptions)
-    assert score("ex01.b", j3r(th, L)).status == "pass"
+    th = sp.symbols("theta1 theta2 d3", **assumptions)
+    L = sp.Symbol("a1", **assumptions)
+    assert score("ex01.b", jrp(th, L)).status == "pass"
 
 
 def test_symbol_aliases_by_name():
-    for names in (["theta_1", "theta_2", "theta_3"], ["θ1", "θ2", "θ3"], ["q1", "q2", "q3"],
-                  ["th1", "th2", "th3"]):
-        assert score("ex01.b", j3r(sp.symbols(names))).status == "pass", names
+    for names in (["theta_1", "theta_2", "d_3"], ["θ1", "θ2", "d3"], ["q1", "q2", "q3"],
+                  ["th1", "th2", "d3"], ["t1", "t2", "q3"]):
+        assert score("ex01.b", jrp(sp.symbols(names))).status == "pass", names
     # q3 is d3 for the RRP arm
     q1, q2, q3 = sp.symbols("q1:4")
     assert score("ex02.c", rrp_J().subs({t1: q1, t2: q2, d3: q3})).status == "pass"
@@ -160,7 +175,7 @@ def test_symbol_aliases_by_name():
 
 def test_unknown_symbol_is_named():
     x = sp.Symbol("x")
-    r = score("ex01.b", j3r().subs(a1, x))
+    r = score("ex01.b", jrp().subs(a1, x))
     assert r.status == "fail" and "unknown symbol" in r.mistakes and " x" in r.message
 
 
@@ -200,7 +215,7 @@ def test_numeric_scalar_answers_in_any_type(wrap):
 
 
 def test_score_points_are_plain_floats_even_for_partial_credit():
-    Jw = j3r()
+    Jw = jrp()
     Jw[5, :] = sp.Matrix([[0, 0, 0]])
     r = score("ex01.b", Jw)
     assert r.status == "fail" and r.points == 2.0 and type(r.points) is float
@@ -208,8 +223,7 @@ def test_score_points_are_plain_floats_even_for_partial_credit():
 
 
 def test_numbers_within_tolerance():
-    L, q = checks.DATA["ex01"]["a"], np.deg2rad(checks.DATA["ex01"]["q_deg"])
-    Jp = num_3r(q, L)[[0, 1, 5]]
+    Jp = num_rp()
     assert score("ex01.c", Jp.round(4)).status == "pass"        # rounded to 4 decimals
     assert score("ex01.c", Jp + 0.01).status == "fail"
 
@@ -226,7 +240,7 @@ def _mistake(part, answer, tag, where=None):
 
 
 def test_hint_transposed():
-    _mistake("ex01.b", j3r().T, "transposed")
+    _mistake("ex01.b", jrp().T, "transposed")
     _mistake("ex06.b", sp.Matrix([[1, 2, 3], [4, 5, 6], [7, 8, 9]]) * 0 + _j11().T, "transposed")
 
 
@@ -237,9 +251,9 @@ def _j11():
 
 
 def test_hint_wrong_shape_and_missing_row():
-    r = _mistake("ex01.b", j3r()[:5, :], "missing row", "row 6 (ω_z)")
+    r = _mistake("ex01.b", jrp()[:5, :], "missing row", "row 6 (ω_z)")
     assert "Wrong shape" in r.message
-    _mistake("ex01.b", j3r()[[0, 1, 5], :], "reduced instead of full", "row 3 (v_z)")
+    _mistake("ex01.b", jrp()[[0, 1, 5], :], "reduced instead of full", "row 3 (v_z)")
     _mistake("ex02.c", rrp_J().row_join(sp.zeros(6, 1)), "wrong shape")
     _mistake("ex03.b", np.zeros((7, 3)), "wrong shape")
 
@@ -256,9 +270,9 @@ def test_hint_missing_row_of_the_sign_table():
 
 
 def test_hint_sign_of_one_entry_names_the_entry():
-    J = j3r()
+    J = jrp()
     J[1, 2] = -J[1, 2]
-    r = _mistake("ex01.b", J, "sign of one entry", "row 2 (v_y), column 3 (θ3)")
+    r = _mistake("ex01.b", J, "sign of one entry", "row 2 (v_y), column 3 (d3)")
     assert r.points == 2.0          # the angular block is still right
     T = rrp_T03()
     T[0, 3] = -T[0, 3]
@@ -321,8 +335,7 @@ def test_hint_rotated_only_linear_rows():
 
 
 def test_hint_degrees_for_radians():
-    L, qd = checks.DATA["ex01"]["a"], checks.DATA["ex01"]["q_deg"]
-    _mistake("ex01.c", num_3r(qd, L)[[0, 1, 5]], "degrees for radians")     # degrees plugged in
+    _mistake("ex01.c", num_rp(q=checks.DATA["ex01"]["q_deg"]), "degrees for radians")   # degrees plugged in
     _mistake("ex05.c", np.rad2deg(SING5), "degrees for radians")
     _mistake("ex02.a", [[t1, 0, a1, -90], [t2, 0, 0, 90], [0, d3, 0, 0]], "degrees for radians")
     d = checks.DATA["ex08"]
@@ -337,10 +350,9 @@ def test_hint_degrees_for_radians():
 
 
 def test_hint_forgot_a_link_length():
-    r = _mistake("ex01.b", j3r().subs(a3, 0), "forgot a link length", "a3 = 0")
-    assert "all of row 1 (v_x)" in r.message
-    _mistake("ex01.a", sp.Matrix([a1 * C(t1) + a2 * C(t1 + t2), a1 * S(t1) + a2 * S(t1 + t2), 0]),
-             "forgot a link length")
+    r = _mistake("ex01.b", jrp().subs(a1, 0), "forgot a link length", "a1 = 0")
+    assert "row 1 (v_x)" in r.message
+    _mistake("ex01.a", sp.Matrix([d3 * S(t1 + t2), -d3 * C(t1 + t2), 0]), "forgot a link length")
 
 
 def test_hint_chapter_errata():
@@ -354,10 +366,30 @@ def test_hint_chapter_errata():
 
 
 def test_hint_angular_rows_first_and_absolute_angles():
-    J = j3r()
+    J = jrp()
     _mistake("ex01.b", J[3:, :].col_join(J[:3, :]), "angular rows first")
-    p_abs = sp.Matrix([a1 * C(t1) + a2 * C(t2) + a3 * C(t3), a1 * S(t1) + a2 * S(t2) + a3 * S(t3), 0])
+    p_abs = sp.Matrix([a1 * C(t1) + d3 * S(t2), a1 * S(t1) - d3 * C(t2), 0])
     _mistake("ex01.a", p_abs, "absolute angles for relative")
+
+
+def test_hint_prismatic_joint_of_ex01():
+    """The mistakes of a planar arm with a slide: ζ3 = 1, the slide along x2, the revolute
+    formula for a prismatic column, the sign of α2."""
+    J = jrp()
+    Jz = J.copy()
+    Jz[3:, 2] = sp.Matrix([S(t1 + t2), -C(t1 + t2), 0])            # ζ3 z2 with ζ3 = 1
+    r = _mistake("ex01.b", Jz, "prismatic angular part not zero")
+    assert r.points == 2.0                                          # the linear rows are right
+    Jz[3:, 2] = sp.Matrix([0, 0, 1])
+    _mistake("ex01.b", Jz, "prismatic angular part not zero")
+    Jr = J.copy()
+    Jr[:3, 2] = sp.zeros(3, 1)                                      # z2 × (p - o2) = 0
+    _mistake("ex01.b", Jr, "revolute formula for the prismatic column")
+    p_x2 = sp.Matrix([a1 * C(t1) + d3 * C(t1 + t2), a1 * S(t1) + d3 * S(t1 + t2), 0])
+    r = _mistake("ex01.a", p_x2, "slide along x2")
+    assert "z2" in r.message
+    _mistake("ex01.b", p_x2.jacobian([t1, t2, d3]).col_join(J[3:, :]), "slide along x2")
+    _mistake("ex01.a", sp.Matrix([a1 * C(t1) - d3 * S(t1 + t2), a1 * S(t1) + d3 * C(t1 + t2), 0]), "sign of α2")
 
 
 def test_hint_elbow_branch_and_damping():
@@ -459,7 +491,7 @@ def test_answer_that_raised_is_reported_without_traceback():
 def test_check_prints_text_and_writes_the_answer(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("ROBOCOURSE_ANSWERS_DIR", str(tmp_path))
     monkeypatch.delenv("ROBOCOURSE_CHECKS_RAISE", raising=False)
-    J = j3r(sp.symbols("theta1:4", real=True))
+    J = jrp(sp.symbols("theta1 theta2 d3", real=True))
     assert check("ex01.b", lambda: J) is None
     out = capsys.readouterr().out
     assert out.startswith("✓ ex01.b") and "4/4 points" in out
@@ -529,7 +561,7 @@ def test_answers_round_trip_through_json(answer, tmp_path):
 
 
 def test_score_of_loaded_answer_equals_score_of_live_answer(tmp_path):
-    for pid, ans in (("ex01.b", j3r(sp.symbols("theta1:4", real=True))), ("ex02.c", rrp_J()),
+    for pid, ans in (("ex01.b", jrp(sp.symbols("theta1 theta2 d3", real=True))), ("ex02.c", rrp_J()),
                      ("ex05.c", [0, 180]), ("ex06.d", {"A": "boundary"})):
         live = score(pid, ans)
         loaded = score(pid, load_answer(dump_answer(pid, ans, tmp_path)))
@@ -635,13 +667,17 @@ def test_dh_angles_compare_modulo_two_pi_and_symbol_pi():
 
 def test_hint_pen_offset():
     b = sp.Symbol("b")
-    px = a1 * C(t1) + a2 * C(t1 + t2) + a3 * C(t1 + t2 + t3) - b * S(t1 + t2 + t3)
-    py = a1 * S(t1) + a2 * S(t1 + t2) + a3 * S(t1 + t2 + t3) + b * C(t1 + t2 + t3)
-    J = sp.Matrix([px, py]).jacobian([t1, t2, t3]).col_join(sp.Matrix([[1, 1, 1]]))
+    px = a1 * C(t1) + d3 * S(t1 + t2) + b * C(t1 + t2)            # p + b x3, x3 = (C12, S12, 0)
+    py = a1 * S(t1) - d3 * C(t1 + t2) + b * S(t1 + t2)
+    J = sp.Matrix([px, py]).jacobian([t1, t2, d3]).col_join(sp.Matrix([[1, 1, 0]]))
     assert score("ex01.e", J).status == "pass"
-    _mistake("ex01.e", j3r()[[0, 1, 5], :], "offset ignored", "row 1 (v_x)")
-    r = _mistake("ex01.e", J.subs(b, 0).subs(a3, a3 + b), "offset along the wrong axis")
+    _mistake("ex01.e", jrp()[[0, 1, 5], :], "offset ignored", "row 1 (v_x)")
+    r = _mistake("ex01.e", J.subs(b, 0).subs(d3, d3 + b), "offset along the wrong axis")
     assert r.points == 0.5           # the ω_z row is right
+    Jw = J.copy()
+    Jw[2, 2] = 1
+    r = _mistake("ex01.e", Jw, "prismatic angular part not zero")
+    assert r.points == 1.5
 
 
 def test_progress_summarises_this_sessions_checks(capsys, monkeypatch):
@@ -660,8 +696,8 @@ def test_progress_summarises_this_sessions_checks(capsys, monkeypatch):
 
 def test_functions_of_time_stand_for_joint_symbols():
     t = sp.Symbol("t")
-    th = [sp.Function(f"theta{i}")(t) for i in (1, 2, 3)]
-    J = j3r(th)
+    th = [sp.Function(f"theta{i}")(t) for i in (1, 2)] + [sp.Function("d3")(t)]
+    J = jrp(th)
     assert score("ex01.b", J).status == "pass"
 
 
@@ -724,11 +760,12 @@ def test_any_single_wrong_entry_is_located():
     names = ["v_x", "v_y", "v_z", "ω_x", "ω_y", "ω_z"]
     for i in range(6):
         for j in range(3):
-            J = j3r()
-            J[i, j] += a1 * S(t3) * C(t1)
+            J = jrp()
+            J[i, j] += a1 * S(t2) * C(t1)
             r = score("ex01.b", J)
             assert r.status == "fail"
-            assert f"Wrong entries (1 of 18): row {i + 1} ({names[i]}), column {j + 1} (θ{j + 1})." in r.message
+            col = ("θ1", "θ2", "d3")[j]
+            assert f"Wrong entries (1 of 18): row {i + 1} ({names[i]}), column {j + 1} ({col})." in r.message
             assert r.points == 2.0          # the other block (linear or angular) still earns its half
 
 
@@ -915,7 +952,7 @@ def test_rows_or_columns_in_another_order_are_named():
     assert "your column 4 is column 1 (θ)" in text
     assert "row 1 (link 1) and row 3 (link 3) are swapped" in "\n".join(c.grade(dh[::-1, :]).lines)
     # a matrix with repeated (zero) rows and one real swap: the zeros stay put
-    r = score("ex01.b", j3r()[[0, 1, 2, 5, 4, 3], :])
+    r = score("ex01.b", jrp()[[0, 1, 2, 5, 4, 3], :])
     assert "row 4 (ω_x) and row 6 (ω_z) are swapped" in r.message
     # not a permutation: no such claim
     bad = J.copy()

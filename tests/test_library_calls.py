@@ -30,6 +30,11 @@ ROOT = Path(__file__).resolve().parents[1]
 load_key()
 MAX_SHARE = 0.15
 
+#: ex01's arm (a planar RRP: no ready-made arm of the library) from its DH rows
+RPROWS = ("[dict(joint='R', d=0, a={a}, alpha=0), dict(joint='R', d=0, a=0, alpha=sp.pi/2), "
+          "dict(joint='P', theta=0, a=0, alpha=0)]")
+RP = f"cl.SerialArm.from_dh({RPROWS.format(a='a1')})"
+RPN = f"cl.SerialArm.from_dh({RPROWS.format(a='a1_value')})"
 #: ex05's arm (an L-shaped link 2: the tool b along y2) as the library can take it: link 2 as a
 #: straight link from joint 2 to the tool, r = sqrt(a2² + b²) long, turned by atan2(b, a2)
 RL = ("cl.SerialArm.from_dh([dict(joint='R', d=0, a=a1, alpha=0), "
@@ -50,14 +55,14 @@ W6 = ("cl.SerialArm.from_dh([dict(joint='R', theta=q[0], d=0, a=0, alpha=sp.pi/2
       "dict(joint='R', theta=q[2], d=0, a=a3, alpha=0), dict(joint='R', theta=q[3], d=0, a=0, alpha=sp.pi/2), "
       "dict(joint='R', theta=q[4], d=0, a=0, alpha=sp.pi/2), dict(joint='R', theta=q[5], d=d6, a=0, alpha=0)], wrist_centre=3)")
 CALLS = {
-    "ex01.a": ["p = cl.robots.planar_3r().symbolic().fkine()[:3, 3]",
-               "p = cl.robots.planar_3r().symbolic().position()",
-               "from course_lib.robots import planar_3r as _P\np = _P().symbolic().transforms()[-1][:3, 3]"],
-    "ex01.b": ["J = cl.robots.planar_3r().symbolic().jacobian()",
-               "_arm = cl.robots.planar_3r().symbolic()\nJ = getattr(_arm, 'jacobian')()",
-               "from course_lib import robots as _r\nJ = type(_r.planar_3r().symbolic()).jacobian(_r.planar_3r().symbolic())"],
-    "ex01.c": ["J_planar = cl.reduce(cl.robots.planar_3r(*lengths).jacobian(np.deg2rad(q_deg)), 'planar')"],
-    "ex01.d": ["v_tool = cl.reduce(cl.robots.planar_3r(*lengths).jacobian(np.deg2rad(q_deg)), 'planar') @ qdot"],
+    "ex01.a": [f"p = {RP}.symbolic().fkine()[:3, 3]",
+               f"p = {RP}.symbolic().position()",
+               f"from course_lib import SerialArm as _S\np = _S.from_dh({RPROWS.format(a='a1')}).symbolic().transforms()[-1][:3, 3]"],
+    "ex01.b": [f"J = {RP}.symbolic().jacobian()",
+               f"_arm = {RP}.symbolic()\nJ = getattr(_arm, 'jacobian')()",
+               f"from course_lib import SerialArm as _S\n_a = _S.from_dh({RPROWS.format(a='a1')}).symbolic()\nJ = type(_a).jacobian(_a)"],
+    "ex01.c": [f"J_planar = cl.reduce({RPN}.jacobian(np.r_[np.deg2rad(q_deg), d3_value]), 'planar')"],
+    "ex01.d": [f"v_tool = cl.reduce({RPN}.jacobian(np.r_[np.deg2rad(q_deg), d3_value]), 'planar') @ qdot"],
     "ex02.a": [f"dh_table = [[r['theta'], r['d'], r['a'], r['alpha']] for r in {R2}.dh_table()]"],
     "ex02.b": [f"T03 = {R2}.symbolic().fkine()",
                f"from course_lib import SerialArm as _S\nT03 = _S.from_dh({R2ROWS}).symbolic().transforms()[-1]"],
@@ -277,10 +282,10 @@ def test_using_the_library_where_allowed_does_not_cost_a_later_part():
     nb = copy.deepcopy(sol)
     cell = next(c for c in nb["cells"] if c.get("id") == "ex01-c-answer")
     src = "".join(cell["source"])
-    cell["source"] = src + "\n_arm = cl.robots.planar_3r(*lengths)\nJ_planar = cl.reduce(_arm.jacobian(np.deg2rad(q_deg)), 'planar')"
+    cell["source"] = src + f"\n_arm = {RPN}\nJ_planar = cl.reduce(_arm.jacobian(np.r_[np.deg2rad(q_deg), d3_value]), 'planar')"
     assert notebook_policy_violations(nb) == {}
     # ... but a forbidden result computed early and used later is found
-    cell["source"] += "\n_Jsym = cl.robots.planar_3r().symbolic().jacobian()"
+    cell["source"] += f"\n_Jsym = {RP}.symbolic().jacobian()"
     pen = next(c for c in nb["cells"] if c.get("id") == "ex01-e-answer")
     pen["source"] = "".join(pen["source"]).replace("### END SOLUTION", "J_pen = _Jsym[[0, 1, 5], :]\n### END SOLUTION")
     found = notebook_policy_violations(nb)

@@ -288,17 +288,7 @@ def test_the_comparison_sees_equivalent_forms():
     assert not same_numbers([0.0, math.pi], _numbers("3.1416 0.0"))
 
 
-#: answers still shared with the notes (not fixed yet): each is a strict expected failure, so
-#: the day one is fixed the test says so and the entry must go
-KNOWN_SHARED = {
-    "ex01.a": "the planar 3R of Example 3.1, worked symbolically in notebook 01",
-    "ex01.b": "the planar 3R of Example 3.1, worked symbolically in notebook 01",
-}
-
-
-@pytest.mark.parametrize("pid", [pytest.param(p, marks=pytest.mark.xfail(
-    reason=f"known shared answer: {KNOWN_SHARED[p]}", strict=True)) if p in KNOWN_SHARED else p
-    for p in sorted(EXPECTED)])
+@pytest.mark.parametrize("pid", sorted(EXPECTED))
 def test_no_exercise_answer_is_printed_in_the_notes(pid):
     kind, value = EXPECTED[pid]
     if kind == "sym":
