@@ -51,7 +51,7 @@ EXERCISES = {
 #: the numbers each exercise gives the student (the notebooks print them from here, so the
 #: question and the check can never disagree)
 DATA = {
-    "ex01": {"a1": 0.40, "q_deg": (20.0, 75.0), "d3": 0.30, "qdot": (0.2, -0.4, 0.05)},
+    "ex01": {"a1": 0.40, "q_deg": (20.0, 75.0), "d3": 0.30, "qdot": (0.2, -0.55, 0.05)},
     "ex02": {"a1": 0.2, "q_dir": (90.0, 45.0, 0.5)},
     "ex03": {"a": (0.45, 0.40, 0.12), "q_deg": (15.0, 100.0, -40.0),
              "e_deg": (0.05, 0.05, 0.10), "q_new_deg": (-30.0, 120.0, 120.0),
@@ -1009,10 +1009,9 @@ def _ex01_fastest_msgs():
     out = {o: ("wrong joint", "Not this joint. " + why) for o in ("A", "B") if o != exp}
     if exp != "C":
         out["C"] = ("same speed", "The two speeds are not the same here. " + why)
-    if "B" in out:
-        out["B"] = ("closest joint", "Joint 2 is nearer the tool, so turning it alone moves the "
-                    "tool less than turning joint 1, whose axis is further away, unless the tool "
-                    "is closer to the base than to joint 2.")
+    if exp == "A":
+        out["B"] = ("closest joint", "Joint 2's axis is nearer the tool than joint 1's in this "
+                    "configuration. " + why)
     return out
 
 
