@@ -35,6 +35,21 @@ def j3r(th=(t1, t2, t3), L=(a1, a2, a3)):
     return lin.col_join(sp.Matrix([[0, 0, 0], [0, 0, 0], [1, 1, 1]]))
 
 
+def jrp(th=(t1, t2, d3), L=a1):
+    """ex01's planar RRP arm (DH rows (θ1, 0, a1, 0), (θ2, 0, 0, π/2), (0, d3, 0, 0)): 6×3 J."""
+    x, y, d = th
+    lin = sp.Matrix([L * C(x) + d * S(x + y), L * S(x) - d * C(x + y), 0]).jacobian([x, y, d])
+    return lin.col_join(sp.Matrix([[0, 0, 0], [0, 0, 0], [1, 1, 0]]))
+
+
+def num_rp(q=None, L=None, d=None):
+    """ex01's planar J [v_x, v_y, ω_z] at the given numbers (default: DATA, angles in radians)."""
+    E1 = checks.DATA["ex01"]
+    q = np.deg2rad(E1["q_deg"]) if q is None else q
+    vals = {t1: q[0], t2: q[1], d3: E1["d3"] if d is None else d, a1: E1["a1"] if L is None else L}
+    return np.array(jrp().subs(vals), dtype=float)[[0, 1, 5]]
+
+
 def rrp_J():
     # ex02's RRP arm: in-class exercise 3.1 with the shoulder offset a1
     p = sp.Matrix([(a1 + d3 * S(t2)) * C(t1), (a1 + d3 * S(t2)) * S(t1), d3 * C(t2)])
@@ -53,6 +68,26 @@ def rrp_T03():
 def rr_J(L=(a1, a2)):
     return sp.Matrix([[-L[0] * S(t1) - L[1] * S(t1 + t2), -L[1] * S(t1 + t2)],
                       [L[0] * C(t1) + L[1] * C(t1 + t2), L[1] * C(t1 + t2)]])
+
+
+#: ex05's arm: the RR with an L-shaped link 2, its tool b along y2
+b = sp.Symbol("b")
+E5 = checks.DATA["ex05"]
+T5 = math.atan2(-E5["b"], E5["a"][1])          # its singular θ2: tan θ2 = -b/a2 (and T5 + π)
+SING5 = [T5, T5 + math.pi]
+T5S = -sp.atan(sp.Rational(3, 8))              # the same, exact (b/a2 = 0.15/0.40)
+DET5 = a1 * (a2 * S(t2) + b * C(t2))
+
+
+def f5(th):
+    """det J / a1 of ex05's arm at its numbers a2 = 0.40, b = 0.15."""
+    return sp.Rational(2, 5) * sp.sin(th) + sp.Rational(3, 20) * sp.cos(th)
+
+
+def rl_J(L=(a1, a2, b), th=(t1, t2)):
+    q1, q12 = th[0], th[0] + th[1]
+    p = sp.Matrix([L[0] * C(q1) + L[1] * C(q12) - L[2] * S(q12), L[0] * S(q1) + L[1] * S(q12) + L[2] * C(q12)])
+    return p.jacobian(list(th))
 
 
 def tool_J3():
@@ -114,7 +149,7 @@ def test_reference_kinematics_agree_with_the_core_library(name):
 
 # ------------------------------------------------------------------ equivalence
 def test_equivalent_forms_pass():
-    J = j3r()
+    J = jrp()
     for form in (J, sp.expand_trig(J), sp.simplify(J), J.applyfunc(sp.expand),
                  np.array(J), J.tolist(), np.array(J.tolist(), dtype=object)):
         r = score("ex01.b", form)
@@ -124,15 +159,15 @@ def test_equivalent_forms_pass():
 @pytest.mark.parametrize("assumptions", [{}, {"real": True}, {"positive": True},
                                          {"real": True, "nonzero": True}])
 def test_student_symbols_with_any_assumptions(assumptions):
-    th = sp.symbols("theta1:4", **assumptions)
-    L = sp.symbols("a1:4", **assumptions)
-    assert score("ex01.b", j3r(th, L)).status == "pass"
+    th = sp.symbols("theta1 theta2 d3", **assumptions)
+    L = sp.Symbol("a1", **assumptions)
+    assert score("ex01.b", jrp(th, L)).status == "pass"
 
 
 def test_symbol_aliases_by_name():
-    for names in (["theta_1", "theta_2", "theta_3"], ["θ1", "θ2", "θ3"], ["q1", "q2", "q3"],
-                  ["th1", "th2", "th3"]):
-        assert score("ex01.b", j3r(sp.symbols(names))).status == "pass", names
+    for names in (["theta_1", "theta_2", "d_3"], ["θ1", "θ2", "d3"], ["q1", "q2", "q3"],
+                  ["th1", "th2", "d3"], ["t1", "t2", "q3"]):
+        assert score("ex01.b", jrp(sp.symbols(names))).status == "pass", names
     # q3 is d3 for the RRP arm
     q1, q2, q3 = sp.symbols("q1:4")
     assert score("ex02.c", rrp_J().subs({t1: q1, t2: q2, d3: q3})).status == "pass"
@@ -140,7 +175,7 @@ def test_symbol_aliases_by_name():
 
 def test_unknown_symbol_is_named():
     x = sp.Symbol("x")
-    r = score("ex01.b", j3r().subs(a1, x))
+    r = score("ex01.b", jrp().subs(a1, x))
     assert r.status == "fail" and "unknown symbol" in r.mistakes and " x" in r.message
 
 
@@ -148,20 +183,21 @@ def test_a_wrong_J_with_the_right_determinant_fails():
     # rotating J by an angle that depends on theta1 keeps det J but changes J: a check that
     # only looked at det J (or only varied theta2) would pass it
     R = sp.Matrix([[C(t1), -S(t1)], [S(t1), C(t1)]])
-    wrong = sp.simplify(R * rr_J())
-    assert sp.simplify(wrong.det() - rr_J().det()) == 0
+    wrong = sp.simplify(R * rl_J())
+    assert sp.simplify(wrong.det() - rl_J().det()) == 0
     assert score("ex05.a", wrong).status == "fail"
-    assert score("ex05.a", rr_J()).status == "pass"
+    assert score("ex05.a", rl_J()).status == "pass"
     # and a J that is right only at theta1 = 0
-    r = score("ex05.a", rr_J().subs(t1, 0))
+    r = score("ex05.a", rl_J().subs(t1, 0))
     assert r.status == "fail" and "theta1" in r.message
 
 
 def test_trig_identity_determinant():
-    det = a1 * a2 * (S(t1 + t2) * C(t1) - C(t1 + t2) * S(t1))     # = a1 a2 sin(theta2)
+    det = a1 * (a2 * (S(t1 + t2) * C(t1) - C(t1 + t2) * S(t1))
+                + b * (C(t1 + t2) * C(t1) + S(t1 + t2) * S(t1)))     # = a1 (a2 sin θ2 + b cos θ2)
     assert score("ex05.b", det).status == "pass"
-    assert score("ex05.b", a1 * a2 * S(t2)).status == "pass"
-    assert score("ex05.b", a1 * a2 * C(t2)).status == "fail"
+    assert score("ex05.b", DET5).status == "pass"
+    assert score("ex05.b", a1 * (a2 * C(t2) + b * S(t2))).status == "fail"
 
 
 # ------------------------------------------------------------------ numbers
@@ -179,7 +215,7 @@ def test_numeric_scalar_answers_in_any_type(wrap):
 
 
 def test_score_points_are_plain_floats_even_for_partial_credit():
-    Jw = j3r()
+    Jw = jrp()
     Jw[5, :] = sp.Matrix([[0, 0, 0]])
     r = score("ex01.b", Jw)
     assert r.status == "fail" and r.points == 2.0 and type(r.points) is float
@@ -187,8 +223,7 @@ def test_score_points_are_plain_floats_even_for_partial_credit():
 
 
 def test_numbers_within_tolerance():
-    L, q = checks.DATA["ex01"]["a"], np.deg2rad(checks.DATA["ex01"]["q_deg"])
-    Jp = num_3r(q, L)[[0, 1, 5]]
+    Jp = num_rp()
     assert score("ex01.c", Jp.round(4)).status == "pass"        # rounded to 4 decimals
     assert score("ex01.c", Jp + 0.01).status == "fail"
 
@@ -205,7 +240,7 @@ def _mistake(part, answer, tag, where=None):
 
 
 def test_hint_transposed():
-    _mistake("ex01.b", j3r().T, "transposed")
+    _mistake("ex01.b", jrp().T, "transposed")
     _mistake("ex06.b", sp.Matrix([[1, 2, 3], [4, 5, 6], [7, 8, 9]]) * 0 + _j11().T, "transposed")
 
 
@@ -216,9 +251,9 @@ def _j11():
 
 
 def test_hint_wrong_shape_and_missing_row():
-    r = _mistake("ex01.b", j3r()[:5, :], "missing row", "row 6 (ω_z)")
+    r = _mistake("ex01.b", jrp()[:5, :], "missing row", "row 6 (ω_z)")
     assert "Wrong shape" in r.message
-    _mistake("ex01.b", j3r()[[0, 1, 5], :], "reduced instead of full", "row 3 (v_z)")
+    _mistake("ex01.b", jrp()[[0, 1, 5], :], "reduced instead of full", "row 3 (v_z)")
     _mistake("ex02.c", rrp_J().row_join(sp.zeros(6, 1)), "wrong shape")
     _mistake("ex03.b", np.zeros((7, 3)), "wrong shape")
 
@@ -235,9 +270,9 @@ def test_hint_missing_row_of_the_sign_table():
 
 
 def test_hint_sign_of_one_entry_names_the_entry():
-    J = j3r()
+    J = jrp()
     J[1, 2] = -J[1, 2]
-    r = _mistake("ex01.b", J, "sign of one entry", "row 2 (v_y), column 3 (θ3)")
+    r = _mistake("ex01.b", J, "sign of one entry", "row 2 (v_y), column 3 (d3)")
     assert r.points == 2.0          # the angular block is still right
     T = rrp_T03()
     T[0, 3] = -T[0, 3]
@@ -300,9 +335,8 @@ def test_hint_rotated_only_linear_rows():
 
 
 def test_hint_degrees_for_radians():
-    L, qd = checks.DATA["ex01"]["a"], checks.DATA["ex01"]["q_deg"]
-    _mistake("ex01.c", num_3r(qd, L)[[0, 1, 5]], "degrees for radians")     # degrees plugged in
-    _mistake("ex05.c", [0, 180], "degrees for radians")
+    _mistake("ex01.c", num_rp(q=checks.DATA["ex01"]["q_deg"]), "degrees for radians")   # degrees plugged in
+    _mistake("ex05.c", np.rad2deg(SING5), "degrees for radians")
     _mistake("ex02.a", [[t1, 0, a1, -90], [t2, 0, 0, 90], [0, d3, 0, 0]], "degrees for radians")
     d = checks.DATA["ex08"]
     l1, l2 = d["a"]
@@ -316,10 +350,9 @@ def test_hint_degrees_for_radians():
 
 
 def test_hint_forgot_a_link_length():
-    r = _mistake("ex01.b", j3r().subs(a3, 0), "forgot a link length", "a3 = 0")
-    assert "all of row 1 (v_x)" in r.message
-    _mistake("ex01.a", sp.Matrix([a1 * C(t1) + a2 * C(t1 + t2), a1 * S(t1) + a2 * S(t1 + t2), 0]),
-             "forgot a link length")
+    r = _mistake("ex01.b", jrp().subs(a1, 0), "forgot a link length", "a1 = 0")
+    assert "row 1 (v_x)" in r.message
+    _mistake("ex01.a", sp.Matrix([d3 * S(t1 + t2), -d3 * C(t1 + t2), 0]), "forgot a link length")
 
 
 def test_hint_chapter_errata():
@@ -333,10 +366,30 @@ def test_hint_chapter_errata():
 
 
 def test_hint_angular_rows_first_and_absolute_angles():
-    J = j3r()
+    J = jrp()
     _mistake("ex01.b", J[3:, :].col_join(J[:3, :]), "angular rows first")
-    p_abs = sp.Matrix([a1 * C(t1) + a2 * C(t2) + a3 * C(t3), a1 * S(t1) + a2 * S(t2) + a3 * S(t3), 0])
+    p_abs = sp.Matrix([a1 * C(t1) + d3 * S(t2), a1 * S(t1) - d3 * C(t2), 0])
     _mistake("ex01.a", p_abs, "absolute angles for relative")
+
+
+def test_hint_prismatic_joint_of_ex01():
+    """The mistakes of a planar arm with a slide: ζ3 = 1, the slide along x2, the revolute
+    formula for a prismatic column, the sign of α2."""
+    J = jrp()
+    Jz = J.copy()
+    Jz[3:, 2] = sp.Matrix([S(t1 + t2), -C(t1 + t2), 0])            # ζ3 z2 with ζ3 = 1
+    r = _mistake("ex01.b", Jz, "prismatic angular part not zero")
+    assert r.points == 2.0                                          # the linear rows are right
+    Jz[3:, 2] = sp.Matrix([0, 0, 1])
+    _mistake("ex01.b", Jz, "prismatic angular part not zero")
+    Jr = J.copy()
+    Jr[:3, 2] = sp.zeros(3, 1)                                      # z2 × (p - o2) = 0
+    _mistake("ex01.b", Jr, "revolute formula for the prismatic column")
+    p_x2 = sp.Matrix([a1 * C(t1) + d3 * C(t1 + t2), a1 * S(t1) + d3 * S(t1 + t2), 0])
+    r = _mistake("ex01.a", p_x2, "slide along x2")
+    assert "z2" in r.message
+    _mistake("ex01.b", p_x2.jacobian([t1, t2, d3]).col_join(J[3:, :]), "slide along x2")
+    _mistake("ex01.a", sp.Matrix([a1 * C(t1) - d3 * S(t1 + t2), a1 * S(t1) + d3 * C(t1 + t2), 0]), "sign of α2")
 
 
 def test_hint_elbow_branch_and_damping():
@@ -361,16 +414,17 @@ def test_hint_elbow_branch_and_damping():
 
 def test_sets_labels_and_null_vectors():
     # compared on the circle; the stated range (-pi, pi] applies to the value as reported
-    for ok in ([0, 3.1416], [np.float32(np.pi), 0.0], [np.pi + 1e-8, -1e-9], [0.0, np.pi, np.pi]):
+    for ok in ([-0.3588, 2.7828], [np.float32(SING5[1]), np.float32(T5)], [SING5[1] + 1e-8, T5 - 1e-9],
+               [T5, SING5[1], SING5[1]]):
         assert score("ex05.c", ok).status == "pass", ok
-    for outside, shown in (([-np.pi, 0], "-3.142"), ([0.0, np.pi, 2 * np.pi], "6.283")):
+    for outside, shown in (([T5 - np.pi, T5], "-3.5"), ([T5, SING5[1], T5 + 2 * np.pi], "5.924")):
         r = score("ex05.c", outside)
         assert r.status == "fail" and "outside the range" in r.mistakes and shown in r.message
-    r = score("ex05.c", [0, 1.0])
-    assert "Not correct: 1." in r.message and "-3.142" not in r.message
-    r = score("ex05.c", [0.0])
+    r = score("ex05.c", [T5, 1.0])
+    assert "Not correct: 1." in r.message and "-3.5" not in r.message
+    r = score("ex05.c", [T5])
     assert r.status == "fail" and r.points == 0.5 and "missing value" in r.mistakes
-    assert "extra value" in score("ex05.c", [0, np.pi, 1.0]).mistakes
+    assert "extra value" in score("ex05.c", SING5 + [1.0]).mistakes
     labels = {"A": "boundary", "B": "boundary", "C": "interior", "D": "none"}
     assert score("ex06.d", labels).status == "pass"
     assert score("ex06.d", {**labels, "D": "not singular"}).status == "pass"
@@ -437,7 +491,7 @@ def test_answer_that_raised_is_reported_without_traceback():
 def test_check_prints_text_and_writes_the_answer(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("ROBOCOURSE_ANSWERS_DIR", str(tmp_path))
     monkeypatch.delenv("ROBOCOURSE_CHECKS_RAISE", raising=False)
-    J = j3r(sp.symbols("theta1:4", real=True))
+    J = jrp(sp.symbols("theta1 theta2 d3", real=True))
     assert check("ex01.b", lambda: J) is None
     out = capsys.readouterr().out
     assert out.startswith("✓ ex01.b") and "4/4 points" in out
@@ -463,13 +517,13 @@ def test_check_raises_under_nbval(monkeypatch, capsys):
     with pytest.raises(AssertionError, match="not_attempted"):
         check("ex05.c", lambda: None)
     with pytest.raises(AssertionError, match="degrees"):
-        check("ex05.c", lambda: [0, 180])
-    check("ex05.c", lambda: [0, np.pi])          # a pass does not raise
+        check("ex05.c", lambda: np.rad2deg(SING5))
+    check("ex05.c", lambda: SING5)               # a pass does not raise
 
 
 def test_html_feedback_is_colour_blind_safe_with_text_markers():
-    ok = score("ex05.c", [0, np.pi])._repr_html_()
-    bad = score("ex05.c", [0, 180])._repr_html_()
+    ok = score("ex05.c", SING5)._repr_html_()
+    bad = score("ex05.c", np.rad2deg(SING5))._repr_html_()
     blank = score("ex05.c", None)._repr_html_()
     assert "✓" in ok and "#009E73" in ok and "Correct" in ok
     assert "✗" in bad and "#D55E00" in bad and "degrees" in bad
@@ -507,7 +561,7 @@ def test_answers_round_trip_through_json(answer, tmp_path):
 
 
 def test_score_of_loaded_answer_equals_score_of_live_answer(tmp_path):
-    for pid, ans in (("ex01.b", j3r(sp.symbols("theta1:4", real=True))), ("ex02.c", rrp_J()),
+    for pid, ans in (("ex01.b", jrp(sp.symbols("theta1 theta2 d3", real=True))), ("ex02.c", rrp_J()),
                      ("ex05.c", [0, 180]), ("ex06.d", {"A": "boundary"})):
         live = score(pid, ans)
         loaded = score(pid, load_answer(dump_answer(pid, ans, tmp_path)))
@@ -589,11 +643,11 @@ def test_lists_of_column_vectors_and_sympy_arrays():
     assert score("ex07.a", [c.T for c in cols]).status == "fail"        # rows: transposed
     assert "transposed" in score("ex07.a", [c.T for c in cols]).mistakes
     assert score("ex07.a", sp.Array(_wrist_axes().tolist())).status == "pass"
-    assert score("ex05.b", sp.Array([a1 * a2 * S(t2)])).status == "pass"
+    assert score("ex05.b", sp.Array([DET5])).status == "pass"
 
 
 def test_unexplained_symbolic_error_shows_values_at_a_sample():
-    J = rr_J()
+    J = rl_J()
     J[0, 1] = a2 * C(t1 + t2)
     r = score("ex05.a", J)
     assert r.status == "fail" and r.mistakes == []         # "wrong value" is not a mistake
@@ -613,21 +667,25 @@ def test_dh_angles_compare_modulo_two_pi_and_symbol_pi():
 
 def test_hint_pen_offset():
     b = sp.Symbol("b")
-    px = a1 * C(t1) + a2 * C(t1 + t2) + a3 * C(t1 + t2 + t3) - b * S(t1 + t2 + t3)
-    py = a1 * S(t1) + a2 * S(t1 + t2) + a3 * S(t1 + t2 + t3) + b * C(t1 + t2 + t3)
-    J = sp.Matrix([px, py]).jacobian([t1, t2, t3]).col_join(sp.Matrix([[1, 1, 1]]))
+    px = a1 * C(t1) + d3 * S(t1 + t2) + b * C(t1 + t2)            # p + b x3, x3 = (C12, S12, 0)
+    py = a1 * S(t1) - d3 * C(t1 + t2) + b * S(t1 + t2)
+    J = sp.Matrix([px, py]).jacobian([t1, t2, d3]).col_join(sp.Matrix([[1, 1, 0]]))
     assert score("ex01.e", J).status == "pass"
-    _mistake("ex01.e", j3r()[[0, 1, 5], :], "offset ignored", "row 1 (v_x)")
-    r = _mistake("ex01.e", J.subs(b, 0).subs(a3, a3 + b), "offset along the wrong axis")
+    _mistake("ex01.e", jrp()[[0, 1, 5], :], "offset ignored", "row 1 (v_x)")
+    r = _mistake("ex01.e", J.subs(b, 0).subs(d3, d3 + b), "offset along the wrong axis")
     assert r.points == 0.5           # the ω_z row is right
+    Jw = J.copy()
+    Jw[2, 2] = 1
+    r = _mistake("ex01.e", Jw, "prismatic angular part not zero")
+    assert r.points == 1.5
 
 
 def test_progress_summarises_this_sessions_checks(capsys, monkeypatch):
     monkeypatch.delenv("ROBOCOURSE_ANSWERS_DIR", raising=False)
     monkeypatch.delenv("ROBOCOURSE_CHECKS_RAISE", raising=False)
     monkeypatch.setattr(checks._core, "LAST_RESULTS", {})
-    check("ex05.c", lambda: [0, np.pi])
-    check("ex05.a", lambda: rr_J().T)
+    check("ex05.c", lambda: SING5)
+    check("ex05.a", lambda: rl_J().T)
     p = checks.progress("ex05")
     assert p.points == 1.0 and p.max_visible == sum(x.points for x in parts_for("ex05") if not x.hidden)
     text = str(p)
@@ -638,8 +696,8 @@ def test_progress_summarises_this_sessions_checks(capsys, monkeypatch):
 
 def test_functions_of_time_stand_for_joint_symbols():
     t = sp.Symbol("t")
-    th = [sp.Function(f"theta{i}")(t) for i in (1, 2, 3)]
-    J = j3r(th)
+    th = [sp.Function(f"theta{i}")(t) for i in (1, 2)] + [sp.Function("d3")(t)]
+    J = jrp(th)
     assert score("ex01.b", J).status == "pass"
 
 
@@ -673,13 +731,13 @@ def test_every_declared_mistake_is_recognised():
 
 def test_sets_from_sympy_solvers():
     th = sp.Symbol("theta2", real=True)
-    sol = sp.solveset(sp.sin(th), th, sp.Interval.Lopen(-sp.pi, sp.pi))
+    sol = sp.solveset(f5(th), th, sp.Interval.Lopen(-sp.pi, sp.pi))
     assert score("ex05.c", sol).status == "pass"
-    assert score("ex05.c", sp.solve(sp.sin(th), th)).status == "pass"        # [0, pi]
-    # the whole solution set {2 n pi} U {2 n pi + pi}: its members in the stated range count
-    assert score("ex05.c", sp.solveset(sp.sin(th), th, sp.S.Reals)).status == "pass"
-    assert score("ex05.c", sp.solveset(sp.sin(sp.Symbol("theta2")), sp.Symbol("theta2"))).status == "pass"
-    r = score("ex05.c", sp.solveset(sp.cos(th), th, sp.S.Reals))            # the wrong family
+    r = score("ex05.c", sp.solve(f5(th), th))       # sympy's solve gives one root of the two
+    assert r.status == "fail" and r.points == 0.5 and "missing value" in r.mistakes
+    # the whole solution set {2 n pi + T5} U {2 n pi + T5 + pi}: its members in the stated range count
+    assert score("ex05.c", sp.solveset(f5(th), th, sp.S.Reals)).status == "pass"
+    r = score("ex05.c", sp.solveset(sp.sin(th), th, sp.S.Reals))            # the straight arm's family
     assert r.status == "fail" and "missing" in r.message
     # a set sympy can't list (a condition) is refused with a message, not a crash
     r = score("ex05.c", sp.ConditionSet(th, sp.Eq(sp.sin(th) + th**3, 0), sp.S.Reals))
@@ -691,7 +749,7 @@ def test_infinite_solution_sets_survive_the_trip_to_the_grader():
     from course_lib.tooling.checks._serial import decode, encode
 
     th = sp.Symbol("theta2")
-    for ans in (sp.solveset(sp.sin(th), th), sp.solveset(sp.sin(th), th, sp.S.Reals),
+    for ans in (sp.solveset(f5(th), th, sp.S.Reals), sp.solveset(sp.sin(th), th, sp.S.Reals),
                 sp.solveset(sp.cos(th), th, sp.S.Reals)):
         back = decode(encode(ans))
         assert (score("ex05.c", back).status, score("ex05.c", back).points) == \
@@ -702,11 +760,12 @@ def test_any_single_wrong_entry_is_located():
     names = ["v_x", "v_y", "v_z", "ω_x", "ω_y", "ω_z"]
     for i in range(6):
         for j in range(3):
-            J = j3r()
-            J[i, j] += a1 * S(t3) * C(t1)
+            J = jrp()
+            J[i, j] += a1 * S(t2) * C(t1)
             r = score("ex01.b", J)
             assert r.status == "fail"
-            assert f"Wrong entries (1 of 18): row {i + 1} ({names[i]}), column {j + 1} (θ{j + 1})." in r.message
+            col = ("θ1", "θ2", "d3")[j]
+            assert f"Wrong entries (1 of 18): row {i + 1} ({names[i]}), column {j + 1} ({col})." in r.message
             assert r.points == 2.0          # the other block (linear or angular) still earns its half
 
 
@@ -728,20 +787,19 @@ TH = sp.symbols(r"\theta_{1} \theta_{2}")
 
 
 @pytest.mark.parametrize("answer", [
-    sp.Array(rr_J().tolist()), rr_J().subs(a1, sp.Symbol("L1")),
-    sp.Matrix([[-a1 * S(TH[0]) - a2 * S(TH[0] + TH[1]), -a2 * S(TH[0] + TH[1])],
-               [a1 * C(TH[0]) + a2 * C(TH[0] + TH[1]), a2 * C(TH[0] + TH[1])]]),
-    rr_J().subs({t1: sp.Symbol("t1"), t2: sp.Symbol("t2")}),
-    rr_J().applyfunc(lambda e: sp.Subs(e.subs(a1, sp.Symbol("u")), sp.Symbol("u"), a1)),
+    sp.Array(rl_J().tolist()), rl_J().subs(a1, sp.Symbol("L1")),
+    rl_J(th=TH),
+    rl_J().subs({t1: sp.Symbol("t1"), t2: sp.Symbol("t2")}),
+    rl_J().applyfunc(lambda e: sp.Subs(e.subs(a1, sp.Symbol("u")), sp.Symbol("u"), a1)),
 ], ids=["Array", "L1", "latex", "t1", "Subs"])
 def test_correct_forms_pass_in_the_notebook_and_the_grader(answer, tmp_path):
     assert _both("ex05.a", answer, tmp_path).status == "pass"
 
 
 @pytest.mark.parametrize("answer", [
-    sp.FiniteSet(0, sp.pi), sp.Tuple(0, sp.pi), (x for x in (0.0, np.pi)), [0, 3.1416],
-    [np.float32(np.pi), 0], [np.pi + 1e-8, 0.0], np.array([[0.0], [np.pi]]),
-], ids=["FiniteSet", "Tuple", "generator", "3.1416", "float32", "root", "column"])
+    sp.FiniteSet(T5S, sp.pi + T5S), sp.Tuple(T5S, sp.pi + T5S), (x for x in SING5), [-0.3588, 2.7828],
+    [np.float32(SING5[1]), np.float32(T5)], [SING5[1] + 1e-8, T5], np.array([[T5], [SING5[1]]]),
+], ids=["FiniteSet", "Tuple", "generator", "4 decimals", "float32", "root", "column"])
 def test_angle_sets_pass_both_ways(answer, tmp_path):
     assert _both("ex05.c", answer, tmp_path).status == "pass"
 
@@ -755,10 +813,10 @@ def test_a_2x1_np_matrix_is_a_vector_both_ways(tmp_path):
 
 
 @pytest.mark.parametrize("answer, words", [
-    (sp.Eq(sp.Symbol("D"), a1 * a2 * S(t2)), "equation"),
+    (sp.Eq(sp.Symbol("D"), DET5), "equation"),
     (sp.Derivative(a1 * C(t2), t2), "unevaluated derivative"),
     (lambda: 1, "function"),
-    ((a1 * a2 * S(t2), [S(t2)]), "cl.det_factors"),
+    ((DET5, [a2 * S(t2) + b * C(t2)]), "cl.det_factors"),
 ])
 def test_unscorable_answers_get_the_same_true_message_both_ways(answer, words, tmp_path):
     r = _both("ex05.b", answer, tmp_path)
@@ -767,7 +825,7 @@ def test_unscorable_answers_get_the_same_true_message_both_ways(answer, words, t
 
 
 def test_poly_is_its_expression(tmp_path):
-    assert _both("ex05.b", sp.Poly(a1 * a2 * S(t2), a1), tmp_path).status == "pass"
+    assert _both("ex05.b", sp.Poly(DET5, a1), tmp_path).status == "pass"
 
 
 def test_blank_means_blank_and_an_undefined_name_is_named():
@@ -781,9 +839,9 @@ def test_blank_means_blank_and_an_undefined_name_is_named():
 
 def test_dependence_is_judged_by_value_not_by_the_expression():
     # the unsimplified determinant contains theta1 but does not depend on it
-    r = score("ex05.b", a1 * a2 * C(t2))
+    r = score("ex05.b", a1 * (a2 * C(t2) + b * S(t2)))
     assert r.status == "fail" and "does not depend on theta1" not in r.message
-    r = score("ex05.b", a1 * a2 * S(t1))
+    r = score("ex05.b", a1 * (a2 * S(t1) + b * C(t1)))
     assert "does not depend on theta2" in r.message
 
 
@@ -805,20 +863,20 @@ def test_messages_name_the_right_things():
 
 
 def test_angles_outside_the_stated_range_are_named_as_typed():
-    r = score("ex05.c", [0, 2 * np.pi])
-    assert r.status == "fail" and "6.283" in r.message and "outside the range" in r.mistakes
+    r = score("ex05.c", [T5 + 2 * np.pi, SING5[1]])
+    assert r.status == "fail" and "5.924" in r.message and "outside the range" in r.mistakes
     r = score("ex07.c", [0.0, -np.pi])
     assert r.status == "fail" and "-3.142" in r.message
 
 
 def test_knock_on_note_in_the_notebook_and_from_the_grader_files(tmp_path):
-    wrong_J = rr_J().T
+    wrong_J = rl_J().T
     wrong_det = a1 * S(t2)
     nb = score("ex05.b", wrong_det, earlier={"ex05.a": score("ex05.a", wrong_J).status})
     dump_answer("ex05.a", wrong_J, tmp_path)
     gr = score("ex05.b", load_answer(dump_answer("ex05.b", wrong_det, tmp_path)))
     assert "part (a) is not right yet" in nb.message and nb.message == gr.message
-    dump_answer("ex05.a", rr_J(), tmp_path)
+    dump_answer("ex05.a", rl_J(), tmp_path)
     gr = score("ex05.b", load_answer(dump_answer("ex05.b", wrong_det, tmp_path)))
     assert "part (a)" not in gr.message
     assert "part (a)" not in score("ex05.b", wrong_det).message      # no context, no note
@@ -830,12 +888,12 @@ def test_solutions_that_name_the_variable():
 
     th1, th2 = sp.symbols("theta1 theta2")
     cases = {
-        "dicts": (sp.solve(sp.sin(th2), th2, dict=True), "pass"),
-        "dicts, two unknowns": (sp.solve(sp.sin(th2) * sp.cos(th1), [th1, th2], dict=True), "pass"),
-        "equations": ([sp.Eq(th2, 0), sp.Eq(th2, sp.pi)], "pass"),
-        "other spelling": ([{sp.Symbol("th2"): 0}, {sp.Symbol("th2"): sp.pi}], "pass"),
-        "the wrong angle": ([{th1: 0}, {th1: sp.pi}], "fail"),
-        "equations of the wrong angle": ([sp.Eq(th1, 0), sp.Eq(th1, sp.pi)], "fail"),
+        "dicts": ([{th2: T5S}, {th2: sp.pi + T5S}], "pass"),
+        "dicts, two unknowns": ([{th1: 0, th2: T5S}, {th1: 0, th2: sp.pi + T5S}, {th1: sp.pi / 2}], "pass"),
+        "equations": ([sp.Eq(th2, T5S), sp.Eq(th2, sp.pi + T5S)], "pass"),
+        "other spelling": ([{sp.Symbol("th2"): T5S}, {sp.Symbol("th2"): sp.pi + T5S}], "pass"),
+        "the wrong angle": ([{th1: T5S}, {th1: sp.pi + T5S}], "fail"),
+        "equations of the wrong angle": ([sp.Eq(th1, T5S), sp.Eq(th1, sp.pi + T5S)], "fail"),
     }
     for name, (ans, want) in cases.items():
         for a in (ans, decode(encode(ans))):
@@ -850,14 +908,14 @@ def test_solutions_that_name_the_variable():
 # ------------------------------------------------------------------ held-out forms (issue 10, second set)
 def test_indexed_joint_symbols_are_the_joint_variables(tmp_path):
     th = sp.IndexedBase("theta")
-    J = rr_J().subs({t1: th[1], t2: th[2]})
+    J = rl_J().subs({t1: th[1], t2: th[2]})
     assert _both("ex05.a", J, tmp_path).status == "pass"
-    assert _both("ex05.b", a1 * a2 * S(th[2]), tmp_path).status == "pass"
-    assert _both("ex05.b", a1 * a2 * S(th[1]), tmp_path).status == "fail"
+    assert _both("ex05.b", DET5.subs(t2, th[2]), tmp_path).status == "pass"
+    assert _both("ex05.b", DET5.subs(t2, th[1]), tmp_path).status == "fail"
 
 
 def test_complex_exponential_form_is_its_real_value(tmp_path):
-    assert _both("ex05.b", a1 * a2 * S(t2).rewrite(sp.exp), tmp_path).status == "pass"
+    assert _both("ex05.b", DET5.rewrite(sp.exp), tmp_path).status == "pass"
     r = _both("ex05.b", a1 * a2 * sp.exp(sp.I * t2), tmp_path)     # truly complex: wrong
     assert r.status == "fail" and "real number" in r.message
     assert "does not depend" not in r.message
@@ -881,7 +939,7 @@ def test_an_array_of_labels_is_read_as_its_labels(tmp_path):
 
 def test_rows_or_columns_in_another_order_are_named():
     from course_lib.tooling.checks._compare import MatrixCheck
-    J = rr_J()
+    J = rl_J()
     r = score("ex05.a", J[::-1, :])
     assert r.status == "fail" and "row 1 (v_x) and row 2 (v_y) are swapped" in r.message
     dh = sp.Matrix([[t1, 0, 0, -sp.pi / 2], [t2, 0, 0, sp.pi / 2], [0, d3, 0, 0]])
@@ -894,7 +952,7 @@ def test_rows_or_columns_in_another_order_are_named():
     assert "your column 4 is column 1 (θ)" in text
     assert "row 1 (link 1) and row 3 (link 3) are swapped" in "\n".join(c.grade(dh[::-1, :]).lines)
     # a matrix with repeated (zero) rows and one real swap: the zeros stay put
-    r = score("ex01.b", j3r()[[0, 1, 2, 5, 4, 3], :])
+    r = score("ex01.b", jrp()[[0, 1, 2, 5, 4, 3], :])
     assert "row 4 (ω_x) and row 6 (ω_z) are swapped" in r.message
     # not a permutation: no such claim
     bad = J.copy()

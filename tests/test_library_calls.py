@@ -30,7 +30,17 @@ ROOT = Path(__file__).resolve().parents[1]
 load_key()
 MAX_SHARE = 0.15
 
-RR = "cl.robots.planar_rr()"
+#: ex01's arm (a planar RRP: no ready-made arm of the library) from its DH rows
+RPROWS = ("[dict(joint='R', d=0, a={a}, alpha=0), dict(joint='R', d=0, a=0, alpha=sp.pi/2), "
+          "dict(joint='P', theta=0, a=0, alpha=0)]")
+RP = f"cl.SerialArm.from_dh({RPROWS.format(a='a1')})"
+RPN = f"cl.SerialArm.from_dh({RPROWS.format(a='a1_value')})"
+#: ex05's arm (an L-shaped link 2: the tool b along y2) as the library can take it: link 2 as a
+#: straight link from joint 2 to the tool, r = sqrt(a2² + b²) long, turned by atan2(b, a2)
+RL = ("cl.SerialArm.from_dh([dict(joint='R', d=0, a=a1, alpha=0), "
+      "dict(joint='R', d=0, a=sp.sqrt(a2**2 + b**2), alpha=0, offset=sp.atan2(b, a2))])")
+RLN = ("cl.SerialArm.from_dh([dict(joint='R', d=0, a=l1, alpha=0), "
+       "dict(joint='R', d=0, a=float(np.hypot(l2, l_b)), alpha=0, offset=float(np.arctan2(l_b, l2)))])")
 #: ex02's arm (the RRP of in-class exercise 3.1 with a shoulder offset a1) from its DH rows
 R2ROWS = ("[dict(joint='R', theta=theta1, d=0, a=a1, alpha=-sp.pi/2), dict(joint='R', theta=theta2, d=0, a=0, alpha=sp.pi/2), "
           "dict(joint='P', theta=0, d=d3, a=0, alpha=0)]")
@@ -45,14 +55,14 @@ W6 = ("cl.SerialArm.from_dh([dict(joint='R', theta=q[0], d=0, a=0, alpha=sp.pi/2
       "dict(joint='R', theta=q[2], d=0, a=a3, alpha=0), dict(joint='R', theta=q[3], d=0, a=0, alpha=sp.pi/2), "
       "dict(joint='R', theta=q[4], d=0, a=0, alpha=sp.pi/2), dict(joint='R', theta=q[5], d=d6, a=0, alpha=0)], wrist_centre=3)")
 CALLS = {
-    "ex01.a": ["p = cl.robots.planar_3r().symbolic().fkine()[:3, 3]",
-               "p = cl.robots.planar_3r().symbolic().position()",
-               "from course_lib.robots import planar_3r as _P\np = _P().symbolic().transforms()[-1][:3, 3]"],
-    "ex01.b": ["J = cl.robots.planar_3r().symbolic().jacobian()",
-               "_arm = cl.robots.planar_3r().symbolic()\nJ = getattr(_arm, 'jacobian')()",
-               "from course_lib import robots as _r\nJ = type(_r.planar_3r().symbolic()).jacobian(_r.planar_3r().symbolic())"],
-    "ex01.c": ["J_planar = cl.reduce(cl.robots.planar_3r(*lengths).jacobian(np.deg2rad(q_deg)), 'planar')"],
-    "ex01.d": ["v_tool = cl.reduce(cl.robots.planar_3r(*lengths).jacobian(np.deg2rad(q_deg)), 'planar') @ qdot"],
+    "ex01.a": [f"p = {RP}.symbolic().fkine()[:3, 3]",
+               f"p = {RP}.symbolic().position()",
+               f"from course_lib import SerialArm as _S\np = _S.from_dh({RPROWS.format(a='a1')}).symbolic().transforms()[-1][:3, 3]"],
+    "ex01.b": [f"J = {RP}.symbolic().jacobian()",
+               f"_arm = {RP}.symbolic()\nJ = getattr(_arm, 'jacobian')()",
+               f"from course_lib import SerialArm as _S\n_a = _S.from_dh({RPROWS.format(a='a1')}).symbolic()\nJ = type(_a).jacobian(_a)"],
+    "ex01.c": [f"J_planar = cl.reduce({RPN}.jacobian(np.r_[np.deg2rad(q_deg), d3_value]), 'planar')"],
+    "ex01.d": [f"v_tool = cl.reduce({RPN}.jacobian(np.r_[np.deg2rad(q_deg), d3_value]), 'planar') @ qdot"],
     "ex02.a": [f"dh_table = [[r['theta'], r['d'], r['a'], r['alpha']] for r in {R2}.dh_table()]"],
     "ex02.b": [f"T03 = {R2}.symbolic().fkine()",
                f"from course_lib import SerialArm as _S\nT03 = _S.from_dh({R2ROWS}).symbolic().transforms()[-1]"],
@@ -76,14 +86,14 @@ CALLS = {
                "J3_rrp = cl.change_frame(rrp.jacobian(q_rrp), rrp.fkine(q_rrp)[:3, :3].T)"],
     "ex04.d": ["v_base = cl.reduce(cl.robots.planar_3r(*lengths).jacobian(np.deg2rad(d['q_deg'])), 'planar') "
                "@ np.deg2rad(d['qdot_deg'])"],
-    "ex05.a": [f"J = {RR}.symbolic().jacobian()[:2, :]",
-               f"J = cl.reduce({RR}.symbolic().jacobian(), [0, 1])"],
-    "ex05.b": [f"det_J = cl.det_factors({RR}.symbolic().jacobian()[:2, :])[0]",
-               f"det_J = {RR}.symbolic().jacobian()[:2, :].det()",
-               f"from course_lib.singularities import det_factors as _df\ndet_J = _df({RR}.symbolic().jacobian()[:2, :])[0]"],
-    "ex05.d": ["rates = np.array([cl.joint_velocities(cl.robots.planar_rr(l1, l2).jacobian("
+    "ex05.a": [f"J = {RL}.symbolic().jacobian()[:2, :]",
+               f"J = cl.reduce({RL}.symbolic().jacobian(), [0, 1])"],
+    "ex05.b": [f"det_J = cl.det_factors({RL}.symbolic().jacobian()[:2, :])[0]",
+               f"det_J = {RL}.symbolic().jacobian()[:2, :].det()",
+               f"from course_lib.singularities import det_factors as _df\ndet_J = _df({RL}.symbolic().jacobian()[:2, :])[0]"],
+    "ex05.d": [f"rates = np.array([cl.joint_velocities({RLN}.jacobian("
                "np.deg2rad([d['theta1_deg'], t]))[:2], v) for t in d['theta2_deg']])"],
-    "ex05.e": ["w = cl.manipulability(cl.robots.planar_rr(*d['a']).jacobian(np.deg2rad(manip_q_deg))[:2])"],
+    "ex05.e": [f"w = cl.manipulability({RLN}.jacobian(np.deg2rad(manip_q_deg))[:2])"],
     "ex06.a": [f"p_c = {E6S}.symbolic().fkine()[:3, 3]",
                f"p_c = {E6S}.symbolic().position()"],
     "ex06.b": [f"J11 = {E6S}.symbolic().jacobian()[:3, :]"],
@@ -108,8 +118,12 @@ CALLS = {
     "ex09.b": ["J_rp = cl.SerialArm.from_dh([dict(joint='R', theta=theta1, d=0, a=0, alpha=-sp.pi/2), dict(joint='P', theta=0, d=d2, a=0, alpha=0)])"
                ".symbolic().jacobian()[:2, :]"],
     "ex09.c": ["J_pos = cl.reduce(rrp.jacobian(q_rrp), 'position')"],
-    "ex09.d": ["det_rp = cl.det_factors(cl.SerialArm.from_dh([dict(joint='R', theta=theta1, d=0, a=0, alpha=-sp.pi/2), "
-               "dict(joint='P', theta=0, d=d2, a=0, alpha=0)]).symbolic().jacobian()[:2, :])[0]"],
+    "ex09.d": ["det_flip = cl.det_factors(cl.reduce(cl.SerialArm.from_dh([dict(joint='R', theta=theta1, d=0, a=a1, alpha=sp.pi), "
+               "dict(joint='R', theta=theta2, d=0, a=a2, alpha=0), dict(joint='R', theta=theta3, d=0, a=a3, alpha=0)])"
+               ".symbolic().jacobian(), 'planar'))[0]",
+               "det_flip = cl.reduce(cl.SerialArm.from_dh([dict(joint='R', theta=theta1, d=0, a=a1, alpha=sp.pi), "
+               "dict(joint='R', theta=theta2, d=0, a=a2, alpha=0), dict(joint='R', theta=theta3, d=0, a=a3, alpha=0)])"
+               ".symbolic().jacobian(), 'planar').det()"],
 }
 #: parts that no single library call answers, and why
 NO_ONE_CALL = {
@@ -268,10 +282,10 @@ def test_using_the_library_where_allowed_does_not_cost_a_later_part():
     nb = copy.deepcopy(sol)
     cell = next(c for c in nb["cells"] if c.get("id") == "ex01-c-answer")
     src = "".join(cell["source"])
-    cell["source"] = src + "\n_arm = cl.robots.planar_3r(*lengths)\nJ_planar = cl.reduce(_arm.jacobian(np.deg2rad(q_deg)), 'planar')"
+    cell["source"] = src + f"\n_arm = {RPN}\nJ_planar = cl.reduce(_arm.jacobian(np.r_[np.deg2rad(q_deg), d3_value]), 'planar')"
     assert notebook_policy_violations(nb) == {}
     # ... but a forbidden result computed early and used later is found
-    cell["source"] += "\n_Jsym = cl.robots.planar_3r().symbolic().jacobian()"
+    cell["source"] += f"\n_Jsym = {RP}.symbolic().jacobian()"
     pen = next(c for c in nb["cells"] if c.get("id") == "ex01-e-answer")
     pen["source"] = "".join(pen["source"]).replace("### END SOLUTION", "J_pen = _Jsym[[0, 1, 5], :]\n### END SOLUTION")
     found = notebook_policy_violations(nb)

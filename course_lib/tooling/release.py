@@ -5,8 +5,9 @@ The release holds
 * ``notebooks/``: the chapter notebooks (the notes), as they are;
 * ``exercises/``: the student exercises, generated afresh from ``solutions/`` (solution code
   replaced by placeholders, hidden check cells and instructor cells dropped);
-* ``course_lib/``: the package, without the instructor's tools (``tooling/authoring``, ``tooling/grading``, ``tooling/release``;
-  the command line does not offer subcommands whose module is absent) and without bytecode;
+* ``course_lib/``: the package, without the instructor's tools (``tooling/authoring``,
+  ``tooling/grading``, ``tooling/release``; the command line does not offer subcommands whose
+  module is absent) and without bytecode;
 * ``pyproject.toml`` and a short ``README.md`` for students (install, open, work, submit).
 
 It never holds ``solutions/``, the answer key (``solutions/answer_key.py``), tests, benchmarks

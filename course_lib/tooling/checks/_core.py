@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import html
+import re
 import math
 import os
 import types
@@ -448,8 +449,6 @@ def notebook_policy_violations(nb):
     of that cell in ``nb["cells"]``."""
     import dataclasses
 
-    import re
-
     from ..course import check_part_of
 
     cells = nb["cells"] if isinstance(nb, dict) else nb.cells
@@ -511,7 +510,7 @@ def _kernel_sources():
     for k, src in enumerate(hist[1:], start=1):
         if not isinstance(src, str):
             continue
-        if "from course_lib.tooling.checks import" in src and ("check(" in src or "progress(" in src) \
+        if re.search(r"from course_lib(\.tooling)?\.checks import", src) and ("check(" in src or "progress(" in src) \
                 and len(src.strip().splitlines()) <= 3:
             out.append((k, None))   # a check or progress cell: a window boundary
             continue

@@ -37,11 +37,11 @@ JOINTS3 = {"theta1": ANG, "theta2": ANG, "theta3": ANG}
 
 #: exercise id -> title (notebook order)
 EXERCISES = {
-    "ex01": "The planar 3R Jacobian by Schilling's method",
+    "ex01": "A planar RRP arm's Jacobian by Schilling's method",
     "ex02": "In-class exercise 3.1: the RRP spherical arm",
     "ex03": "Repeatability from joint errors",
     "ex04": "Jacobians in the tool frame",
-    "ex05": "The RR arm: determinant, singularities, joint rates",
+    "ex05": "An RR arm with an L-shaped link: determinant, singularities, joint rates",
     "ex06": "The elbow arm's singularities",
     "ex07": "A 6-DOF arm's wrist singularity, by decoupling",
     "ex08": "One step of resolved-rate control",
@@ -51,7 +51,7 @@ EXERCISES = {
 #: the numbers each exercise gives the student (the notebooks print them from here, so the
 #: question and the check can never disagree)
 DATA = {
-    "ex01": {"a": (0.40, 0.35, 0.15), "q_deg": (20.0, 75.0, -40.0), "qdot": (0.2, -0.4, 0.6)},
+    "ex01": {"a1": 0.40, "q_deg": (20.0, 75.0), "d3": 0.30, "qdot": (0.2, -0.55, 0.05)},
     "ex02": {"a1": 0.2, "q_dir": (90.0, 45.0, 0.5)},
     "ex03": {"a": (0.45, 0.40, 0.12), "q_deg": (15.0, 100.0, -40.0),
              "e_deg": (0.05, 0.05, 0.10), "q_new_deg": (-30.0, 120.0, 120.0),
@@ -60,8 +60,8 @@ DATA = {
                             "D": (0.30, 0.65)}},
     "ex04": {"a": (0.60, 0.40, 0.15), "q_deg": (60.0, -30.0, 45.0),
              "qdot_deg": (45.0, -90.0, 30.0), "rrp_q": (40.0, 65.0, 0.8)},
-    "ex05": {"a": (0.70, 0.40), "a_equal": (0.50, 0.50), "theta1_deg": 40.0, "theta2_deg": (-60.0, -20.0, -5.0, -1.0),
-             "v": (0.0, 0.3), "manip_q_deg": (40.0, -20.0)},
+    "ex05": {"a": (0.70, 0.40), "b": 0.15, "fold_arm": (0.50, 0.40, 0.30), "theta1_deg": 40.0,
+             "theta2_deg": (20.0, 0.0, -15.0, -19.5), "v": (0.0, 0.3), "manip_q_deg": (40.0, 70.0)},
     "ex06": {"a1": 0.15, "a": (0.50, 0.35), "theta3_C_deg": 60.0,
              "configs_deg": {"A": (30.0, 20.0, 0.0), "B": (-45.0, 60.0, 0.0),
                              "C": (75.0, None, 60.0), "D": (10.0, 40.0, 100.0)}},
@@ -215,14 +215,6 @@ def J3r_planar(l1=a1, l2=a2, l3=a3):
     return J3r(l1, l2, l3)[PLANAR_ROWS, :]
 
 
-def _abs_angle_J():
-    """The planar 3R J a student gets with absolute angles (C2 for C12, ...)."""
-    p = sp.Matrix([a1 * sp.cos(t1) + a2 * sp.cos(t2) + a3 * sp.cos(t3),
-                   a1 * sp.sin(t1) + a2 * sp.sin(t2) + a3 * sp.sin(t3), 0])
-    lin = p.jacobian([t1, t2, t3])
-    return lin.col_join(sp.Matrix([[0, 0, 0], [0, 0, 0], [1, 1, 1]])), p
-
-
 def _forgot_lengths(M, lengths):
     return [Mistake("forgot a link length", f"Your answer matches the correct one with {L} = 0: "
                     f"a term with the link length {L} is missing.", M.subs(S(L), 0))
@@ -232,58 +224,129 @@ def _forgot_lengths(M, lengths):
 R3 = {**JOINTS3, "a1": LEN, "a2": LEN, "a3": LEN}
 
 # ============================================================================ ex01
+#: ex01's arm: a planar RRP, two revolute joints and a telescoping last link. DH rows
+#: (θ1, 0, a1, 0), (θ2, 0, 0, π/2), (0, d3, 0, 0): α2 = π/2 turns z2 into the plane, at right
+#: angles to x2, and joint 3 slides along it (the notes work the chapter's planar 3R and an RPR;
+#: this arm's p, J and ζ3 = 0 column are in neither)
+RRP_PL_ROWS = [(t1, 0, a1, 0), (t2, 0, 0, pi / 2), (0, d3, 0, 0)]
+RRP_PL_Q = [t1, t2, d3]
+RRP_PL_VARS = ("theta1", "theta2", "d3")
+RRP_PL_RANGES = {"theta1": ANG, "theta2": ANG, "d3": (0.2, 1.5), "a1": LEN}
+
+
+def _rrp_pl_p(kind="ok"):
+    """The tool position of ex01's arm, and what the usual mistakes make of it."""
+    if kind == "ok":
+        return chain(RRP_PL_ROWS)[3][:3, 3]
+    if kind == "abs":                     # the slide's direction from θ2 alone
+        return sp.Matrix([a1 * sp.cos(t1) + d3 * sp.sin(t2), a1 * sp.sin(t1) - d3 * sp.cos(t2), 0])
+    if kind == "x2":                      # slid along x2, as if the last link were an RR link
+        return sp.Matrix([a1 * sp.cos(t1) + d3 * sp.cos(t1 + t2),
+                          a1 * sp.sin(t1) + d3 * sp.sin(t1 + t2), 0])
+    if kind == "alpha-minus":             # α2 = -π/2: the slide along -z2
+        return chain([RRP_PL_ROWS[0], (t2, 0, 0, -pi / 2), RRP_PL_ROWS[2]])[3][:3, 3]
+    raise ValueError(kind)
+
+
+def _J_rrp_pl(kind="ok"):
+    """ex01's 6×3 J (Schilling: [∂p/∂q_i; ζ_i z_{i-1}]), and the usual mistakes."""
+    if kind == "ok":
+        return schilling(RRP_PL_ROWS, RRP_PL_Q, "RRP")
+    J = schilling(RRP_PL_ROWS, RRP_PL_Q, "RRP").copy()
+    z2 = chain(RRP_PL_ROWS)[2][:3, 2]
+    if kind == "zeta3":                   # ζ3 = 1: z2 in the angular part of column 3
+        J[3:, 2] = z2
+    elif kind == "z0":                    # every angular column z0, as for the 3R
+        J[3:, 2] = sp.Matrix([0, 0, 1])
+    elif kind == "revolute-col3":         # z2 × (p - o2) for the slide: a zero linear column
+        J[:3, 2] = z2.cross(chain(RRP_PL_ROWS)[3][:3, 3] - chain(RRP_PL_ROWS)[2][:3, 3])
+    elif kind in ("abs", "x2"):
+        J[:3, :] = _rrp_pl_p(kind).jacobian(RRP_PL_Q)
+    else:
+        raise ValueError(kind)
+    return J
+
+
 _part("ex01.a", 2, "tool position p of 0T3", lambda: MatrixCheck(
-    chain(planar3r_rows())[3][:3, 3], R3, row_names=["p_x", "p_y", "p_z"], vector=True,
-    mistakes=_forgot_lengths(chain(planar3r_rows())[3][:3, 3], ["a1", "a2", "a3"])
-    + [Mistake("absolute angles for relative", "You used absolute angles: the second link's "
-               "direction is θ1 + θ2 (C_12), the third's θ1 + θ2 + θ3 (C_123).", _abs_angle_J()[1])],
+    _rrp_pl_p(), RRP_PL_RANGES, joint_vars=RRP_PL_VARS, row_names=["p_x", "p_y", "p_z"],
+    vector=True, mistakes=_forgot_lengths(_rrp_pl_p(), ["a1"]) + [
+        Mistake("absolute angles for relative", "The slide's direction turns with both revolute "
+                "joints: it depends on θ1 + θ2, not on θ2 alone.", _rrp_pl_p("abs")),
+        Mistake("slide along x2", "You slid the last link along x2, as if it were an ordinary "
+                "link of length d3; a prismatic joint slides along its own axis z2, and "
+                "α2 = π/2 turns z2 to lie in the plane at right angles to x2.", _rrp_pl_p("x2")),
+        Mistake("sign of α2", "Your slide points the opposite way: build A2 with α2 = +π/2 "
+                "(sin α2 = +1) and read z2 off 0T2.", _rrp_pl_p("alpha-minus"))],
     what="position vector"),
-    answer="a 3-vector [p_x, p_y, p_z] of sympy expressions in theta1..theta3, a1..a3")
+    answer="a 3-vector [p_x, p_y, p_z] of sympy expressions in theta1, theta2, d3, a1")
 
 _part("ex01.b", 4, "the 6×3 Jacobian", lambda: MatrixCheck(
-    J3r(), R3, row_names=ROW_NAMES_6, col_names=["θ1", "θ2", "θ3"],
+    _J_rrp_pl(), RRP_PL_RANGES, joint_vars=RRP_PL_VARS, row_names=ROW_NAMES_6,
+    col_names=["θ1", "θ2", "d3"],
     blocks=[("linear", slice(0, 3), 2), ("angular", slice(3, 6), 2)],
-    mistakes=_forgot_lengths(J3r(), ["a1", "a2", "a3"])
-    + [Mistake("absolute angles for relative", "Your Jacobian comes from absolute link angles: "
-               "p_x has a2 C_12 and a3 C_123, not a2 C_2 and a3 C_3.", _abs_angle_J()[0])],
+    mistakes=[Mistake("prismatic angular part not zero", "Joint 3 is prismatic (ζ3 = 0): "
+                      "sliding does not rotate the tool, so the angular part of column 3 is zero.",
+                      _J_rrp_pl("zeta3"), rows=slice(3, 6)),
+              Mistake("prismatic angular part not zero", "The angular part of column 3 is "
+                      "ζ3 z2 with ζ3 = 0 (joint 3 slides): it is zero, not z0.",
+                      _J_rrp_pl("z0"), rows=slice(3, 6)),
+              Mistake("revolute formula for the prismatic column", "Column 3's linear part is "
+                      "zero in your J: for a prismatic joint it is z2 itself (∂p/∂d3, the "
+                      "slide's direction), not z2 × (p - o2).", _J_rrp_pl("revolute-col3"),
+                      rows=slice(0, 3)),
+              Mistake("slide along x2", "Your linear rows are those of an arm whose last link "
+                      "slides along x2; joint 3 slides along z2, which α2 = π/2 turns to lie in "
+                      "the plane at right angles to x2.", _J_rrp_pl("x2"), rows=slice(0, 3)),
+              Mistake("absolute angles for relative", "Your linear rows come from a slide "
+                      "direction that depends on θ2 alone; it turns with θ1 + θ2.",
+                      _J_rrp_pl("abs"), rows=slice(0, 3))]
+    + _forgot_lengths(_J_rrp_pl(), ["a1"]),
     what="Jacobian"),
-    answer="a 6×3 sympy Matrix, rows [v_x, v_y, v_z, ω_x, ω_y, ω_z], columns θ1, θ2, θ3")
+    answer="a 6×3 sympy Matrix, rows [v_x, v_y, v_z, ω_x, ω_y, ω_z], columns θ1, θ2, d3")
 
 
 def _ex01_num(q_deg=None):
+    """ex01's planar J [v_x, v_y, ω_z] at the configuration given (q_deg: the two angles as
+    numbers to plug in, default the given degrees in radians)."""
     d = DATA["ex01"]
     q = _rad(d["q_deg"]) if q_deg is None else tuple(q_deg)
-    return numeric(J3r(*d["a"]), _vals(["theta1", "theta2", "theta3"], q))
+    return numeric(_J_rrp_pl(), {"theta1": q[0], "theta2": q[1], "d3": d["d3"], "a1": d["a1"]})
 
 
 _part("ex01.c", 1, "reduced Jacobian at a configuration", lambda: MatrixCheck(
-    _ex01_num()[PLANAR_ROWS], row_names=PLANAR_NAMES, col_names=["θ1", "θ2", "θ3"],
+    _ex01_num()[PLANAR_ROWS], row_names=PLANAR_NAMES, col_names=["θ1", "θ2", "d3"],
     mistakes=[Mistake("degrees for radians", "Your matrix is J evaluated with the angles in "
                       "degrees: convert them to radians first (np.deg2rad).",
                       _ex01_num(DATA["ex01"]["q_deg"])[PLANAR_ROWS]),
               Mistake("wrong rows kept", "You kept the rows [v_x, v_y, v_z]; the planar "
                       "Jacobian keeps [v_x, v_y, ω_z].", _ex01_num()[[0, 1, 2]])],
     rtol=2e-3, atol=1e-3),
-    answer="a 3×3 array of numbers, rows [v_x, v_y, ω_z]")
+    answer="a 3×3 array of numbers, rows [v_x, v_y, ω_z], columns θ1, θ2, d3")
 
 
-def _pen_J(offset_axis=1, with_offset=True):
-    """Planar Jacobian of a point at b along y3 (offset_axis=1) or x3 (0) of the 3R arm."""
-    T = chain(planar3r_rows())[3]
+def _pen_J(offset_axis=0, with_offset=True, omega=(1, 1, 0)):
+    """Planar Jacobian of a pen b along x3 (offset_axis=0; z3 = 2 is along the slide) of
+    ex01's arm."""
+    T = chain(RRP_PL_ROWS)[3]
     b = S("b")
     p = T[:3, 3] + (b * T[:3, offset_axis] if with_offset else sp.zeros(3, 1))
-    return p.jacobian([t1, t2, t3])[:2, :].col_join(sp.Matrix([[1, 1, 1]]))
+    return p.jacobian(RRP_PL_Q)[:2, :].col_join(sp.Matrix([list(omega)]))
 
 
 _part("ex01.e", 2, "Jacobian of a pen held off the link", lambda: MatrixCheck(
-    _pen_J(), R3 | {"b": (-0.6, 0.6)}, row_names=PLANAR_NAMES, col_names=["θ1", "θ2", "θ3"],
+    _pen_J(), RRP_PL_RANGES | {"b": (-0.6, 0.6)}, joint_vars=RRP_PL_VARS, row_names=PLANAR_NAMES,
+    col_names=["θ1", "θ2", "d3"],
     blocks=[("linear", slice(0, 2), 3), ("angular", slice(2, 3), 1)],
     mistakes=[Mistake("offset ignored", "This is the Jacobian of the origin of frame 3: the pen "
-                      "tip is b further along y3, which adds terms in b.", _pen_J(with_offset=False)),
-              Mistake("offset along the wrong axis", "You put the offset along x3 (the link); "
-                      "the pen is offset along y3, at right angles to it.", _pen_J(0))],
+                      "tip is b further along x3, which adds terms in b.", _pen_J(with_offset=False)),
+              Mistake("offset along the wrong axis", "You put the offset along z3, the direction "
+                      "the last link slides; the pen is offset along x3, at right angles to it.",
+                      _pen_J(2)),
+              Mistake("prismatic angular part not zero", "Sliding joint 3 does not turn the "
+                      "pen: the d3 entry of the ω_z row is zero (ζ3 = 0).",
+                      _pen_J(omega=(1, 1, 1)), rows=slice(2, 3))],
     what="Jacobian"),
-    answer="a 3×3 sympy Matrix in theta1..3, a1..a3 and b, rows [v_x, v_y, ω_z]")
+    answer="a 3×3 sympy Matrix in theta1, theta2, d3, a1 and b, rows [v_x, v_y, ω_z]")
 
 # ============================================================================ ex02
 RRP_RANGES = {"theta1": ANG, "theta2": ANG, "d3": (0.2, 1.5)}
@@ -569,52 +632,87 @@ _part("ex04.c", 2, "tool-frame Jacobian of the RRP arm", lambda: MatrixCheck(
 
 # ============================================================================ ex05
 _E5 = DATA["ex05"]
-RR_ROWS = [(t1, 0, a1, 0), (t2, 0, a2, 0)]
+#: ex05's arm: the planar RR with an L-shaped link 2, its tool at a2 along x2 and then b along
+#: y2 (the notes work the straight RR, b = 0, and print its J and det J = a1 a2 S2; here
+#: det J = a1 (a2 S2 + b C2), singular where tan θ2 = -b/a2, not at θ2 = 0, π)
+bo = S("b")
 RR_RANGES = {"theta1": ANG, "theta2": ANG, "a1": LEN, "a2": LEN}
+RL_RANGES = RR_RANGES | {"b": (0.05, 0.6)}
 
 
 def _J_rr(l1=a1, l2=a2):
+    """The straight RR arm's 2×2 J (ex08's arm)."""
     return schilling([(t1, 0, l1, 0), (t2, 0, l2, 0)], [t1, t2], "RR")[:2, :]
 
 
-def _rr_abs():
-    p = sp.Matrix([a1 * sp.cos(t1) + a2 * sp.cos(t2), a1 * sp.sin(t1) + a2 * sp.sin(t2)])
-    return p.jacobian([t1, t2])
+def _rl_p(l1=a1, l2=a2, bb=bo, kind="ok"):
+    """The tool point of ex05's arm, o2 + b y2, and the points the usual mistakes give."""
+    T = chain([(t1, 0, l1, 0), (t2, 0, l2, 0)])[2]
+    if kind == "abs":                   # absolute angles: link 2 along θ2
+        return sp.Matrix([l1 * sp.cos(t1) + l2 * sp.cos(t2) - bb * sp.sin(t2),
+                          l1 * sp.sin(t1) + l2 * sp.sin(t2) + bb * sp.cos(t2)])
+    off = {"ok": bb * T[:3, 1], "x2": bb * T[:3, 0], "minus": -bb * T[:3, 1]}[kind]
+    return (T[:3, 3] + off)[:2, :]
 
 
-_part("ex05.a", 2, "the 2×2 Jacobian", lambda: MatrixCheck(
-    _J_rr(), RR_RANGES, row_names=["v_x", "v_y"], col_names=["θ1", "θ2"],
+def _J_rl(l1=a1, l2=a2, bb=bo, kind="ok"):
+    return _rl_p(l1, l2, bb, kind).jacobian([t1, t2])
+
+
+def _ex05_singular(l2=None, bb=None):
+    """The θ2 in (-π, π] where a2 S2 + b C2 = 0."""
+    l2 = _E5["a"][1] if l2 is None else l2
+    bb = _E5["b"] if bb is None else bb
+    t = math.atan2(-bb, l2)
+    return [t, math.remainder(t + math.pi, 2 * math.pi)]
+
+
+_part("ex05.a", 2, "the 2×2 Jacobian of the tool point", lambda: MatrixCheck(
+    _J_rl(), RL_RANGES, row_names=["v_x", "v_y"], col_names=["θ1", "θ2"],
     mistakes=[Mistake("absolute angles for relative", "Your Jacobian uses absolute link angles: "
-                      "the second link points along θ1 + θ2.", _rr_abs())]
-    + _forgot_lengths(_J_rr(), ["a1", "a2"]), what="Jacobian"),
-    answer="a 2×2 sympy Matrix in theta1, theta2, a1, a2")
+                      "link 2 (and its offset b) turns with θ1 + θ2.", _J_rl(kind="abs")),
+              Mistake("offset ignored", "This is the Jacobian of the origin of frame 2 (the "
+                      "straight RR arm): the tool is b further along y2, which adds terms in b.",
+                      _J_rl(bb=0)),
+              Mistake("offset along the link", "You put the offset b along x2, in line with "
+                      "a2; the tool is b along y2, at right angles to x2.", _J_rl(kind="x2")),
+              Mistake("offset sign", "You put the tool at -b along y2; it is at +b along y2 "
+                      "(y2 is x2 turned 90° counter-clockwise).", _J_rl(kind="minus"))]
+    + _forgot_lengths(_J_rl(), ["a1", "a2"]), what="Jacobian"),
+    answer="a 2×2 sympy Matrix in theta1, theta2, a1, a2, b")
 
 
 def _det_wrong(kind):
-    J = _J_rr()
+    J = _J_rl()
+    if kind == "straight":
+        return _J_rr().det()
     return J[0, 0] * J[1, 1] if kind == "diag" else J[0, 0] * J[1, 1] + J[0, 1] * J[1, 0]
 
 
 _part("ex05.b", 2, "det J", lambda: MatrixCheck(
-    _J_rr().det(), RR_RANGES,
+    _J_rl().det(), RL_RANGES,
     mistakes=[Mistake("forgot the off-diagonal product", "det of a 2×2 matrix is j11 j22 - j12 j21; "
                       "you have only j11 j22.", _det_wrong("diag")),
               Mistake("sign in the 2×2 determinant", "det is j11 j22 - j12 j21 (a minus, not a "
-                      "plus).", _det_wrong("plus"))], what="determinant"),
-    answer="a sympy expression in theta1, theta2, a1, a2")
+                      "plus).", _det_wrong("plus")),
+              Mistake("offset ignored", "That is det J of the straight RR arm (b = 0); the "
+                      "L-shaped link adds terms in b: expand the determinant of your own J.",
+                      _det_wrong("straight"))], what="determinant"),
+    answer="a sympy expression in theta1, theta2, a1, a2, b")
 
 _part("ex05.c", 1, "singular values of θ2", lambda: SetCheck(
-    [0.0, math.pi], periodic=2 * math.pi, what="singular values of θ2", variable="theta2"),
+    _ex05_singular(), periodic=2 * math.pi, what="singular values of θ2", variable="theta2"),
     answer="a list of the values of θ2 in (-π, π], in radians, each to within 0.002 rad")
 
 
 def _ex05_rates(kind="inv", q_in_degrees=False):
     l1, l2 = _E5["a"]
     v = np.array(_E5["v"])
+    Jsym = _J_rl(l1, l2, _E5["b"])
     out = []
     for th2 in _E5["theta2_deg"]:
         q = (_E5["theta1_deg"], th2) if q_in_degrees else _rad((_E5["theta1_deg"], th2))
-        J = numeric(_J_rr(l1, l2), _vals(["theta1", "theta2"], q))
+        J = numeric(Jsym, _vals(["theta1", "theta2"], q))
         out.append({"inv": lambda: np.linalg.solve(J, v), "J": lambda: J @ v,
                     "JT": lambda: J.T @ v}[kind]())
     return np.array(out)
@@ -888,23 +986,38 @@ def _letter(i):
     return "ABCDEF"[i]
 
 
-def _ex01_fastest():
-    J = _ex01_num()[PLANAR_ROWS][:2]
-    return _letter(int(np.argmax(np.linalg.norm(J, axis=0))))
-
-
 def _joint_msgs(expected, why):
     return {o: ("wrong joint", why) for o in _JOINT_OPTIONS if o != expected}
 
 
-_part("ex01.f", 1, "which joint moves the tool fastest?", lambda: ChoiceCheck(
-    _ex01_fastest(), _JOINT_OPTIONS, mistakes=_joint_msgs(_ex01_fastest(), (
-        "Not this joint. Turned alone at 1 rad/s, joint i moves the tool point at a speed equal "
-        "to its distance from axis i (the length of the linear part of column i of J): compare "
-        "those three distances in this configuration.")) | {
-        "C": ("closest joint", "Joint 3 is the one nearest the tool: its axis is only a3 away, so "
-              "turning it alone moves the tool the least of the three, not the most.")}),
-    answer="one of the letters 'A' (joint 1), 'B' (joint 2), 'C' (joint 3)")
+def _ex01_fastest():
+    """Which revolute joint of ex01's arm, turned alone at 1 rad/s, moves the tool faster: the
+    lengths of the linear parts of columns 1 and 2 of J (the tool's distances from axes 1
+    and 2). 'C' when they are the same."""
+    J = _ex01_num()[PLANAR_ROWS][:2]
+    s1, s2 = np.linalg.norm(J[:, 0]), np.linalg.norm(J[:, 1])
+    if abs(s1 - s2) < 1e-3 * max(s1, s2):
+        return "C"
+    return "A" if s1 > s2 else "B"
+
+
+def _ex01_fastest_msgs():
+    exp = _ex01_fastest()
+    why = ("Turned alone at 1 rad/s, a revolute joint moves the tool at a speed equal to the "
+           "tool's distance from its axis (the length of the linear part of its column of J): "
+           "compare the tool's distance from joint 1 with its distance from joint 2 here.")
+    out = {o: ("wrong joint", "Not this joint. " + why) for o in ("A", "B") if o != exp}
+    if exp != "C":
+        out["C"] = ("same speed", "The two speeds are not the same here. " + why)
+    if exp == "A":
+        out["B"] = ("closest joint", "Joint 2's axis is nearer the tool than joint 1's in this "
+                    "configuration. " + why)
+    return out
+
+
+_part("ex01.f", 1, "which revolute joint moves the tool faster?", lambda: ChoiceCheck(
+    _ex01_fastest(), _JOINT_OPTIONS, mistakes=_ex01_fastest_msgs()),
+    answer="one of the letters 'A' (joint 1), 'B' (joint 2), 'C' (the same speed)")
 
 _DIRS = ["+x0", "-x0", "+y0", "-y0", "+z0", "-z0"]
 
@@ -985,30 +1098,32 @@ _part("ex04.e", 1, "which row is the same in both frames?", lambda: ChoiceCheck(
     answer="one of the letters 'A' (v_x), 'B' (v_y), 'C' (ω_z), 'D' (none)")
 
 
-def _fold_class(l1, l2):
-    """The folded RR arm (θ2 = π) puts the tool at |a1 - a2| from the base: on the inner circle
-    of the annular workspace when a1 ≠ a2 (a boundary singularity), at the base itself, inside
-    the workspace disk, when a1 = a2 (an interior one)."""
-    return "boundary" if abs(l1 - l2) > 1e-9 else "interior"
+def _fold_class(l1, l2, bb):
+    """ex05's arm folded (the singular θ2 where the tool point is turned back towards joint 1)
+    puts the tool at |a1 - r| from the base, r = sqrt(a2² + b²) the distance from joint 2 to the
+    tool: on the inner circle of the annular workspace when a1 ≠ r (a boundary singularity),
+    at the base itself, inside the workspace disk, when a1 = r (an interior one)."""
+    return "boundary" if abs(l1 - math.hypot(l2, bb)) > 1e-9 else "interior"
 
 
 def _ex05_fold():
-    combo = (_fold_class(*_E5["a"]), _fold_class(*_E5["a_equal"]))
+    combo = (_fold_class(*_E5["a"], _E5["b"]), _fold_class(*_E5["fold_arm"]))
     return {("boundary", "boundary"): "A", ("boundary", "interior"): "B",
             ("interior", "interior"): "C", ("interior", "boundary"): "D"}[combo]
 
 
 _part("ex05.f", 2, "folded: boundary or interior?", lambda: ChoiceCheck(
     _ex05_fold(), ["A", "B", "C", "D"], mistakes={
-        "A": ("chapter's boundary claim for a1 = a2", "With a1 = a2 the folded arm puts the tool "
-              "at the base: is that point on the edge of the reachable region, or inside it? "
-              "(The chapter's Example 3.4 calls it a boundary singularity; see the errata in "
-              "the notes.)"),
-        "C": ("folded always interior", "For a1 ≠ a2 the folded arm puts the tool at |a1 − a2| "
-              "from the base, and no configuration brings it closer: where is that on the "
-              "workspace?"),
+        "A": ("a1 = a2 rule for an L-shaped link", "Neither arm has a1 = a2, but that is the "
+              "condition for the straight RR arm (the chapter's Example 3.4; see the errata in "
+              "the notes). Folded, this arm puts the tool at |a1 - r| from the base, with r the "
+              "distance from joint 2 to the tool: work out r for each arm."),
+        "C": ("folded always interior", "For this exercise's arm the folded tool is at |a1 - r| "
+              "from the base (r the distance from joint 2 to the tool), and no configuration "
+              "brings it closer: where is that on the workspace?"),
         "D": ("swapped", "Work out where the tool is in each case (its distance from the base "
-              "is |a1 − a2|) and whether the arm can reach points on both sides of it.")}),
+              "is |a1 - r|, with r the distance from joint 2 to the tool) and whether the arm "
+              "can reach points on both sides of it.")}),
     answer="one of the letters 'A', 'B', 'C', 'D'")
 
 
@@ -1112,7 +1227,7 @@ USES = {
     "ex06.b": ("ex06.a",), "ex06.c": ("ex06.b",),
     "ex07.b": ("ex07.a",), "ex07.c": ("ex07.b",), "ex07.e": ("ex07.a",),
     "ex08.b": ("ex08.a",), "ex08.c": ("ex08.b",), "ex08.d": ("ex08.a",), "ex08.e": ("ex08.b",),
-    "ex09.d": ("ex09.b",),
+    "ex09.d": ("ex09.a",),
 }
 
 
