@@ -14,6 +14,7 @@ import contextlib
 import csv
 import hashlib
 import io
+import os
 import re
 import sys
 import tempfile
@@ -190,7 +191,23 @@ def _edited_moved():
     return _moved(_edited())
 
 
+def _surrogate():
+    """A cell that sends the kernel's error message itself, with a lone surrogate in it."""
+    return _set(_solution(), "ex05-a-answer",
+                'k = get_ipython().kernel\n'
+                'content = b\'{"ename": "RuntimeError", "evalue": "boom \\\\udcff", '
+                '"traceback": ["RuntimeError: boom \\\\udcff"]}\'\n'
+                'k.session.send(k.iopub_socket, "error", content, parent=k.get_parent("shell"), '
+                'ident=b"error")\n'
+                'import time; time.sleep(0.5)\n'
+                'J = None')
+
+
+FORMULA_NAME = '=HYPERLINK("x",1)+ex05.ipynb'
+NON_UTF8_DIR = b"pat\xffrick"
+
 NOTEBOOKS = {
+    "quinn/ex05-surrogate.ipynb": _surrogate,
     "alice/ex05-solved.ipynb": _solution,
     "bob/ex05-blank.ipynb": _blank,
     "carol/ex05-partial.ipynb": _partial,
@@ -216,6 +233,15 @@ def _write_cases(folder):
     (folder / "olga" / "ex05-truncated.ipynb").write_text(text[:1000], encoding="utf-8")
     (folder / "olga" / "ex05-picture.ipynb").write_bytes(b"\x89PNG\r\n\x1a\n" + bytes(range(256)))
     (folder / "olga" / "notes.txt").write_text("not a submission", encoding="utf-8")
+    # file names and links chosen by students: a formula for a spreadsheet, a name that is not
+    # UTF-8, a link to another student's notebook and one to the solutions
+    nbformat.write(_blank(), str(folder / FORMULA_NAME))
+    os.makedirs(os.fsencode(folder) + b"/" + NON_UTF8_DIR)
+    nbformat.write(_blank(), os.fsdecode(os.fsencode(folder) + b"/" + NON_UTF8_DIR + b"/ex05.ipynb"))
+    (folder / "mallory").mkdir()
+    (folder / "mallory" / "ex05.ipynb").symlink_to(Path("..") / "alice" / "ex05-solved.ipynb")
+    (folder / "eve").mkdir()
+    (folder / "eve" / "ex05.ipynb").symlink_to(SOLUTION)
     (folder / "olga" / ".ipynb_checkpoints").mkdir()
     (folder / "olga" / ".ipynb_checkpoints" / "ex05-checkpoint.ipynb").write_text(
         "{}", encoding="utf-8")
@@ -680,3 +706,34 @@ def test_binds_below_tmp_sit_in_a_read_only_tmpfs():
     assert out[-2:] == ["--remount-ro", "/tmp/clone"]
     assert out.index("--tmpfs") < out.index("/tmp/clone/.venv")
     assert _under_tmp(["--ro-bind", "/opt/py", "/opt/py"]) == ["--ro-bind", "/opt/py", "/opt/py"]
+
+
+# ------------------------------------------------------------------ names and links students choose
+def test_a_link_is_graded_invalid_and_costs_its_target_nothing(graded):
+    """A symbolic link in the submissions folder (to another student's notebook, or to the
+    solutions) gets rows of its own, invalid, with the reason; what it points at keeps its marks."""
+    for name in ("mallory/ex05.ipynb", "eve/ex05.ipynb"):
+        rows = [r for r in graded.rows if r["submission"] == name]
+        assert rows and all(r["status"] == "invalid" and r["points"] == 0 for r in rows), rows
+        assert all("symbolic link" in r["reason"] for r in rows)
+    assert all(r["status"] == "pass" for r in _rows(graded, "alice/ex05-solved.ipynb").values())
+
+
+def test_a_formula_name_is_text_in_every_csv(graded):
+    """A file name that a spreadsheet would run as a formula is written with a leading ', and read
+    back as the name it is."""
+    raw = graded.out.read_text(encoding="utf-8")
+    assert "\n=HYPERLINK" not in raw and '\n"=HYPERLINK' not in raw
+    assert """'=HYPERLINK""" in raw
+    assert _rows(graded, FORMULA_NAME)
+    assert all(not r["submission"].startswith("'") for r in graded.rows)
+
+
+def test_odd_bytes_never_stop_the_run(graded):
+    """A file name that is not UTF-8 and a lone surrogate in a kernel message: the run finishes,
+    both submissions get their rows, the others are unaffected."""
+    assert graded.rc == 0
+    odd = [r for r in graded.rows if r["submission"].startswith("pat")]
+    assert odd and all(r["exercise"] == EX for r in odd)
+    assert _total(graded, "quinn/ex05-surrogate.ipynb") < _total(graded, "alice/ex05-solved.ipynb")
+    assert _rows(graded, "quinn/ex05-surrogate.ipynb")["ex05.a"]["status"] in ("error", "fail")

@@ -62,6 +62,11 @@ def main(argv=None) -> int:
     # rfc3987_syntax (a Lark grammar, about 2.5 s) for an "iri" format notebooks never use.
     # Only this command skips it; a student's kernel imports course_lib untouched.
     sys.modules.setdefault("rfc3987_syntax", None)
+    # a file name that is not UTF-8 (or a lone surrogate in a submission's output) is printed
+    # with backslash escapes rather than ending the command
+    for stream in (sys.stdout, sys.stderr):
+        if hasattr(stream, "reconfigure"):
+            stream.reconfigure(errors="backslashreplace")
     argv = sys.argv[1:] if argv is None else list(argv)
     # import only the module of the subcommand asked for (each pulls in its own dependencies)
     first = argv[0] if argv and argv[0] in SUBCOMMANDS else None

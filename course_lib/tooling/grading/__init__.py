@@ -88,8 +88,9 @@ def collect_submissions(paths, log=None):
 
     A file is named as given; a notebook found in a folder is named relative to that folder
     (prefixed with the folder when two folders would give the same name). A path that does not
-    exist is kept (it is graded ``invalid``). Non-notebook files inside folders are skipped and
-    listed on ``log``.
+    exist is kept (it is graded ``invalid``), and so is a symbolic link (a submission must be the
+    notebook itself, not a pointer to someone else's file or to the solutions). Non-notebook
+    files inside folders are skipped and listed on ``log``.
     """
     found = []
     for given in paths:
@@ -99,7 +100,11 @@ def collect_submissions(paths, log=None):
                 rel = f.relative_to(p)
                 if any(part in _SKIP_DIRS or part.startswith(".") for part in rel.parts):
                     continue
-                if not f.is_file():
+                if f.is_symlink() and f.suffix.lower() != ".ipynb":
+                    if log is not None:
+                        print(f"robocourse grade: skipping {f} (a symbolic link)", file=log)
+                    continue
+                if not f.is_file() and not f.is_symlink():
                     continue
                 if f.suffix.lower() != ".ipynb":
                     if log is not None:
@@ -116,7 +121,9 @@ def collect_submissions(paths, log=None):
         if names[name] > 1 and folder is not None:
             name = (Path(folder) / name).as_posix()
         try:
-            key = f.resolve()
+            # the same file given twice is graded once; a symbolic link is never merged with
+            # what it points at (it gets its own row, graded invalid: see load_submission)
+            key = f if f.is_symlink() else f.resolve()
         except OSError:
             key = f
         if key in seen:

@@ -55,7 +55,7 @@ def _log(record):
     path = CONF["ROBOCOURSE_GRADE_LOG"]
     if not path:
         return
-    with open(path, "a", encoding="utf-8") as fh:
+    with open(path, "a", encoding="utf-8", errors="backslashreplace") as fh:
         fh.write(json.dumps(record) + "\n")
         fh.flush()
 
@@ -154,7 +154,7 @@ def _take_answer(msg, part):
         {"format": "robocourse-answer", "version": 1, "part": part,
          "answer": {"t": "unsupported", "type": "answer too large"}})
     tmp = os.path.join(out, f".{part}.tmp")
-    with open(tmp, "w", encoding="utf-8") as fh:
+    with open(tmp, "w", encoding="utf-8", errors="backslashreplace") as fh:
         fh.write(body)
     os.replace(tmp, os.path.join(out, f"{part}.json"))
 

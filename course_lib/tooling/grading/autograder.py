@@ -147,7 +147,7 @@ def run_gradescope(root="/autograder", course=None, hidden_visibility="hidden") 
     if not notebooks:
         data = {"score": 0.0, "output": "No notebook (.ipynb) was found in the submission: upload "
                                         "the exercise notebook itself.", "tests": []}
-        out.write_text(json.dumps(data, indent=2), encoding="utf-8")
+        out.write_text(json.dumps(data, indent=2), encoding="utf-8", errors="backslashreplace")
         return out
     from .runner import Options
     from .sandbox import sandbox_problem
@@ -166,7 +166,7 @@ def run_gradescope(root="/autograder", course=None, hidden_visibility="hidden") 
     data = results_json(results, hidden_visibility=hidden_visibility)
     if notes:
         data["output"] = data["output"] + "\n" + "\n".join(notes)
-    out.write_text(json.dumps(data, indent=2), encoding="utf-8")
+    out.write_text(json.dumps(data, indent=2), encoding="utf-8", errors="backslashreplace")
     return out
 
 

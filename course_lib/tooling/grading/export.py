@@ -32,6 +32,8 @@ from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 from typing import Literal
 
+from . import _csvsafe
+
 __all__ = ["FORMATS", "StudentTotals", "student_key", "student_totals", "read_roster",
            "write_lms_csv"]
 
@@ -127,8 +129,8 @@ def write_lms_csv(rows, fmt: Format, out, roster=None, titles=None) -> Path:
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
-    with open(tmp, "w", newline="", encoding="utf-8") as fh:
-        w = csv.writer(fh)
+    with open(tmp, "w", newline="", encoding="utf-8", errors="backslashreplace") as fh:
+        w = _csvsafe.Writer(fh)
         if fmt == "canvas":
             w.writerow(["Student", "ID", "SIS User ID", "SIS Login ID", "Section"]
                        + [col[ex] for ex in table.exercises])

@@ -26,6 +26,7 @@ import secrets
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from . import _csvsafe
 from ..course import free_response_id, free_response_meta
 
 __all__ = ["FreeResponse", "free_responses", "response_text", "is_blank_response",
@@ -192,7 +193,8 @@ def write_review(out_dir, responses: list[Response], parts: dict[str, FreeRespon
             text = "<p class='blank'>(blank: 0 points filled in)</p>" if r.blank else f"<pre>{_esc(r.text)}</pre>"
             body += [f"<div class='response' id='{_esc(r.rid)}'><h3>{_esc(r.rid)}</h3>{text}</div>"]
         page = f"{part.replace('.', '-')}.html"
-        (out / page).write_text(_PAGE.format(title=_esc(part), body="\n".join(body)), encoding="utf-8")
+        (out / page).write_text(_PAGE.format(title=_esc(part), body="\n".join(body)),
+                                encoding="utf-8", errors="backslashreplace")
         blank = sum(r.blank for r in items)
         links.append(f"<li><a href='{page}'>{_esc(part)}</a>: {len(items)} answers, {blank} blank</li>")
     index = ["<h1>Free responses to mark</h1>",
@@ -200,15 +202,15 @@ def write_review(out_dir, responses: list[Response], parts: dict[str, FreeRespon
              "<code>robocourse grade ... --manual scores.csv</code>. <code>key.csv</code> says whose "
              "answer each id is: keep it to yourself.</p>", "<ul>", *links, "</ul>"]
     (out / "index.html").write_text(_PAGE.format(title="Free responses", body="\n".join(index)),
-                                    encoding="utf-8")
-    with open(out / "scores.csv", "w", newline="", encoding="utf-8") as fh:
-        w = csv.writer(fh)
+                                    encoding="utf-8", errors="backslashreplace")
+    with open(out / "scores.csv", "w", newline="", encoding="utf-8", errors="backslashreplace") as fh:
+        w = _csvsafe.Writer(fh)
         w.writerow(["response", "part", "max_points", "points", "comment"])
         for r in sorted(responses, key=lambda r: (r.part, r.rid)):
             w.writerow([r.rid, r.part, f"{parts[r.part].points:g}", "0" if r.blank else "",
                         "blank" if r.blank else ""])
-    with open(out / "key.csv", "w", newline="", encoding="utf-8") as fh:
-        w = csv.writer(fh)
+    with open(out / "key.csv", "w", newline="", encoding="utf-8", errors="backslashreplace") as fh:
+        w = _csvsafe.Writer(fh)
         w.writerow(["response", "part", "submission"])
         for r in sorted(responses, key=lambda r: (r.part, r.rid)):
             w.writerow([r.rid, r.part, r.submission])
@@ -235,7 +237,7 @@ def read_manual(scores_csv, key_csv=None, max_points=None) -> ManualMarks:
     key = {}
     with open(key_csv, newline="", encoding="utf-8-sig") as fh:
         for row in csv.DictReader(fh):
-            key[row["response"].strip()] = (row["submission"], row["part"].strip())
+            key[row["response"].strip()] = (_csvsafe.uncell(row["submission"]), row["part"].strip())
     out = ManualMarks()
     with open(scores_csv, newline="", encoding="utf-8-sig") as fh:
         reader = csv.DictReader(fh)

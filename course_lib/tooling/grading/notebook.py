@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import copy
 import json
+import os
+import stat
 import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -41,23 +43,34 @@ class InvalidSubmission(ValueError):
 def load_submission(path, max_bytes=MAX_NOTEBOOK_BYTES):
     """Read ``path`` as an nbformat 4 notebook; :class:`InvalidSubmission` if it is not one."""
     path = Path(path)
+    if path.is_symlink():
+        raise InvalidSubmission("a symbolic link, not a notebook file (submit the notebook itself)")
     try:
-        if not path.is_file():
-            raise InvalidSubmission("not a regular file")
-        size = path.stat().st_size
+        # opened without following a link, then checked and read through the same descriptor,
+        # so the file can't be swapped for a link between the check and the read
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0))
     except OSError as exc:
+        if not path.exists() and not path.is_symlink():
+            raise InvalidSubmission("not a regular file (no such file)") from None
         raise InvalidSubmission(f"cannot read the file ({exc.strerror or exc})") from None
-    if size == 0:
-        raise InvalidSubmission("empty file")
-    if size > max_bytes:
-        raise InvalidSubmission(f"file too large ({size / 2**20:.0f} MB; the limit is "
-                                f"{max_bytes / 2**20:.0f} MB)")
+    with os.fdopen(fd, "rb") as fh:
+        try:
+            st = os.fstat(fh.fileno())
+            if not stat.S_ISREG(st.st_mode):
+                raise InvalidSubmission("not a regular file")
+            size = st.st_size
+            if size == 0:
+                raise InvalidSubmission("empty file")
+            if size > max_bytes:
+                raise InvalidSubmission(f"file too large ({size / 2**20:.0f} MB; the limit is "
+                                        f"{max_bytes / 2**20:.0f} MB)")
+            data = fh.read(max_bytes + 1)
+        except OSError as exc:
+            raise InvalidSubmission(f"cannot read the file ({exc.strerror or exc})") from None
     try:
-        text = path.read_bytes().decode("utf-8")
+        text = data.decode("utf-8")
     except UnicodeDecodeError:
         raise InvalidSubmission("not a notebook (the file is not UTF-8 text)") from None
-    except OSError as exc:
-        raise InvalidSubmission(f"cannot read the file ({exc.strerror or exc})") from None
     try:
         raw = json.loads(text)
     except (json.JSONDecodeError, RecursionError) as exc:

@@ -6,6 +6,8 @@ import os
 import re
 from pathlib import Path
 
+from . import _csvsafe
+
 __all__ = ["GRADEBOOK_COLUMNS", "write_gradebook", "read_gradebook", "feedback_markdown",
            "write_feedback", "feedback_path", "write_totals"]
 
@@ -38,8 +40,8 @@ def write_gradebook(results, out):
     if out.parent and not out.parent.exists():
         out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
-    with open(tmp, "w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, fieldnames=GRADEBOOK_COLUMNS)
+    with open(tmp, "w", newline="", encoding="utf-8", errors="backslashreplace") as fh:
+        w = _csvsafe.DictWriter(fh, fieldnames=GRADEBOOK_COLUMNS)
         w.writeheader()
         for row in gradebook_rows(results):
             w.writerow(row)
@@ -53,6 +55,7 @@ def read_gradebook(path):
     rows = []
     with open(path, newline="", encoding="utf-8") as fh:
         for r in csv.DictReader(fh):
+            r = {k: _csvsafe.uncell(v) for k, v in r.items()}
             r["points"] = float(r["points"])
             r["max_points"] = float(r["max_points"])
             r["mistakes"] = [m.strip() for m in (r.get("mistakes") or "").split(";") if m.strip()]
@@ -170,7 +173,7 @@ def write_feedback(results, feedback_dir):
     for res in results:
         p = feedback_path(feedback_dir, res.submission)
         p.parent.mkdir(parents=True, exist_ok=True)
-        p.write_text(feedback_markdown(res), encoding="utf-8")
+        p.write_text(feedback_markdown(res), encoding="utf-8", errors="backslashreplace")
         paths.append(p)
     return paths
 
@@ -180,8 +183,8 @@ def write_totals(results, out):
     parts, problems`` (problems: how many parts ended in error, timeout or invalid)."""
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    with open(out, "w", newline="", encoding="utf-8") as fh:
-        w = csv.writer(fh)
+    with open(out, "w", newline="", encoding="utf-8", errors="backslashreplace") as fh:
+        w = _csvsafe.Writer(fh)
         w.writerow(["submission", "exercise", "points", "max_points", "parts_passed", "parts",
                     "problems"])
         for res in results:

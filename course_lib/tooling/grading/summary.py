@@ -17,10 +17,11 @@ Works from gradebook rows (dicts with ``exercise``, ``part``, ``points``, ``max_
 """
 from __future__ import annotations
 
-import csv
 import statistics
 from collections import Counter, OrderedDict
 from pathlib import Path
+
+from . import _csvsafe
 
 __all__ = ["summarise", "write_summary", "summary_markdown", "plot_summary", "SUMMARY_COLUMNS"]
 
@@ -150,11 +151,11 @@ def write_summary(rows, out_dir):
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     summary = summarise(rows)
-    with open(out_dir / "summary.csv", "w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, fieldnames=SUMMARY_COLUMNS, extrasaction="ignore")
+    with open(out_dir / "summary.csv", "w", newline="", encoding="utf-8", errors="backslashreplace") as fh:
+        w = _csvsafe.DictWriter(fh, fieldnames=SUMMARY_COLUMNS, extrasaction="ignore")
         w.writeheader()
         for s in summary:
             w.writerow(s)
-    (out_dir / "summary.md").write_text(summary_markdown(summary), encoding="utf-8")
+    (out_dir / "summary.md").write_text(summary_markdown(summary), encoding="utf-8", errors="backslashreplace")
     plot_summary(summary, out_dir / "summary.png")
     return summary
