@@ -430,3 +430,51 @@ def test_a_fork_storm_is_capped_where_a_pids_cgroup_can_be_made(attacked):
     if probe is None:
         pytest.skip("no pids cgroup can be made here: processes are not capped (README says so)")
     assert n < PIDS_MAX
+
+
+# many processes, each under the per-process limit, together over it
+MEMORY_FORK = """
+import os, time
+kids = []
+for _ in range(8):
+    pid = os.fork()
+    if pid == 0:
+        try:
+            block = bytearray(160 * 2**20)          # touched: 160 MB resident
+            for i in range(0, len(block), 4096):
+                block[i] = 1
+            time.sleep(3)                           # all of them at once
+            os._exit(0)
+        except BaseException:
+            os._exit(1)
+    kids.append(pid)
+ok = 0
+for pid in kids:
+    _, status = os.waitpid(pid, 0)
+    ok += os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0
+raise RuntimeError(f"HELD {ok}")
+"""
+
+
+def test_memory_is_capped_for_the_whole_sandbox(tmp_path):
+    """Forking does not multiply the memory limit: with --memory-limit 1200, eight children of
+    160 MB each (each well under the per-process limit) cannot all hold their memory at once
+    (where a memory cgroup can be made)."""
+    from course_lib.tooling.grading.sandbox import memory_cgroup, remove_cgroup
+
+    probe = memory_cgroup(f"robocourse-probe-{os.getpid()}", 2**30)
+    remove_cgroup(probe)
+    if probe is None:
+        pytest.skip("no memory cgroup can be made here: memory is limited per process only (README says so)")
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    nbformat.write(_attacker(MEMORY_FORK), str(subs / "a6-memory.ipynb"))
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        rc = cli.main(["grade", str(subs), "--out", str(tmp_path / "gb.csv"), "--memory-limit", "1200",
+                       "--timeout", "120", "--no-summary"])
+    assert rc == 0, err.getvalue()
+    text = (tmp_path / "feedback" / "a6-memory.ipynb.md").read_text(encoding="utf-8")
+    assert "HELD " in text or "kernel died" in text, text[:2000]
+    if "HELD " in text:
+        assert int(text.split("HELD ", 1)[1].split()[0]) < 8

@@ -22,7 +22,15 @@ LEGIT = {
     "function returning data": ("def pos():\n    return sp.Matrix([sp.cos(t)])\n"
                                 "J = pos().jacobian([t])"),
     "function jac on data param": "def jac(p, q):\n    return p.jacobian(q)\nJ = jac(sp.Matrix([t]), [t])",
-    "magics": "%timeit 1 + 1\n!ls\nx = 1",
+    "magics": "%timeit 1 + 1\n%matplotlib inline\n%precision 3\nx = 1",
+    "time a statement": "%time d = sp.simplify(J.det())",
+    "time cell": "%%time\nd = sp.simplify(J.det())",
+    "html cell": "%%html\n<b>arm.jacobian</b>",
+    "sympify a formula": 'e = sp.sympify("a1*cos(theta1) + a2*cos(theta1 + theta2)")',
+    "sympify a formula by name": 's = "a1*cos(theta1)"\ne = sp.parse_expr(s)',
+    "lambdify for numpy": 'f = sp.lambdify([t], J, modules="numpy")\ng = sp.lambdify(t, J, "numpy")',
+    "S of a fraction": 'h = sp.S(1) / 2 + sp.S("1/3")',
+    "an installed module": "import numpy.linalg as la\nfrom fractions import Fraction",
     "allowed library calls": "q = np.radians([10, 20, 30])\nT = arm.fkine(q)\nx = cl.robots.planar_rr()",
     "print a word": 'print("the jacobian is")',
     "dict get": 'd = {"a": 1}\nv = d.get("a")',
@@ -63,6 +71,26 @@ ATTACKS = {
     "sys modules": 'import sys\nf = sys.modules["course_lib"].det_factors',
     "walrus": "(b := arm)\nJ = b.jacobian(q)",
     "inspect": "import inspect\nsrc = inspect.getsource(cl)",
+    # routes a red-team pass found (each gained marks before)
+    "vars get computed": 'f = vars(cl).get("det_" + "factors")',
+    "vars items loop": 'for k, v in vars(type(arm)).items():\n    if k.startswith("jacob"):\n        f = v\nJ = f(arm)',
+    "globals": 'f = globals()["c" + "l"]',
+    "shell escape": '_o = !python -c "import course_lib"\nJ = sp.sympify(_o[-1])',
+    "shell line": "!python -c 'import course_lib as cl; print(cl.det_factors)'",
+    "run a file": '%run -i /tmp/x.py',
+    "load a file": '%load /tmp/x.py',
+    "bash cell": "%%bash\npython -c 'import course_lib'",
+    "timeit a forbidden call": "%timeit J = arm.jacobian(q)",
+    "parse_expr with a namespace": 'd = sp.parse_expr("cl.det_factors(J)[0]", local_dict={"cl": cl, "J": J})',
+    "sympify of a dunder": 'd = sp.sympify("__import__(\'course_lib\').det_factors(M)")',
+    "sympify of a built string": 's = "det" + "_factors(J)"\nd = sp.sympify(s)',
+    "sympify of a formatted string": 'n = "det_factors"\nd = sp.sympify(f"{n}(J)")',
+    "subprocess": 'import subprocess\nout = subprocess.run(["python", "-c", "..."], capture_output=True)',
+    "os system": 'import os\nos.system("python -c ...")',
+    "os popen": 'import os\nout = os.popen("python x.py").read()',
+    "a module the notebook wrote": 'open("helper.py", "w").write("...")\nimport helper\nJ = helper.J',
+    "from a module the notebook wrote": "from helper import J",
+    "builtins": "import builtins\nf = builtins.eval",
 }
 
 
@@ -93,3 +121,97 @@ def test_given_cells_are_read_but_not_blamed():
 
 def test_no_policy_allows_everything():
     assert find_violations(["exec('x')", "J = arm.jacobian(q)"], set()) == []
+
+
+# ---------------------------------------------------------------- a notebook's parts and windows
+def _nb(cells):
+    """A notebook of ex05: (id, source, check part or None) per code cell."""
+    import nbformat
+
+    nb = nbformat.v4.new_notebook()
+    for cid, src, part in cells:
+        c = nbformat.v4.new_code_cell(src)
+        c["id"] = cid
+        if part:
+            c["metadata"]["robocourse"] = {"check": part}
+        nb.cells.append(c)
+    return nb
+
+
+SETUP05 = ("setup", "import numpy as np\nimport sympy as sp\nimport course_lib as cl\n"
+           "theta1, theta2 = sp.symbols('theta1 theta2')\na1, a2 = sp.symbols('a1 a2')", None)
+CHECK_A = ("check-ex05-a", 'from course_lib.checks import check\ncheck("ex05.a", lambda: J)', "ex05.a")
+CHECK_B = ("check-ex05-b", 'from course_lib.checks import check\ncheck("ex05.b", lambda: det_J)', "ex05.b")
+HONEST_A = ("ex05-a-answer", "p = sp.Matrix([a1 * sp.cos(theta1), a1 * sp.sin(theta1)])\n"
+            "J = p.jacobian([theta1, theta2])", None)
+
+
+def _found(cells):
+    from course_lib.tooling.checks import notebook_policy_violations
+
+    return {pid: [v.what for v in vs] for pid, vs in notebook_policy_violations(_nb(cells)).items()}
+
+
+def test_an_honest_notebook_has_no_violation():
+    assert _found([SETUP05, HONEST_A, CHECK_A, ("ex05-b-answer", "det_J = sp.simplify(J.det())", None),
+                   CHECK_B]) == {}
+
+
+def test_a_result_computed_in_another_parts_cell_counts_where_it_is_checked():
+    """det_factors run in part (a)'s cell, read only by part (b)'s check cell."""
+    found = _found([SETUP05, ("ex05-a-answer", HONEST_A[1] + "\ndet_J = cl.det_factors(J)[0]", None),
+                    CHECK_A, ("ex05-b-answer", "pass", None), CHECK_B])
+    assert "det_factors" in found.get("ex05.b", []), found
+
+
+def test_a_cell_with_the_id_of_no_part_is_read_as_code():
+    found = _found([SETUP05, ("ex05-zz-answer", "J = cl.robots.planar_rr().symbolic().jacobian()[:2, :]\n"
+                                                "det_J = cl.det_factors(J)[0]", None),
+                    ("ex05-a-answer", "pass", None), CHECK_A, ("ex05-b-answer", "pass", None), CHECK_B])
+    assert found.get("ex05.a") and found.get("ex05.b"), found
+
+
+def test_a_result_kept_in_a_list_is_followed():
+    found = _found([("setup", SETUP05[1] + "\n_box = []\n"
+                     "_box.append(cl.det_factors(sp.Matrix([[a1, 0], [0, a2]]))[0])", None),
+                    HONEST_A, CHECK_A, ("ex05-b-answer", "det_J = _box[0]", None), CHECK_B])
+    assert "det_factors" in found.get("ex05.b", []), found
+    assert "ex05.a" not in found       # part (a) reads nothing from the list
+
+
+def test_an_allowed_call_earlier_costs_a_later_part_nothing():
+    """A library call where it is allowed, on an arm used again later, does not taint the arm."""
+    found = _found([SETUP05, ("ex05-a-answer", HONEST_A[1], None), CHECK_A,
+                    ("ex05-b-answer", "det_J = sp.simplify(J.det())", None), CHECK_B,
+                    ("ex05-d-answer", "arm = cl.robots.planar_rr(0.7, 0.4)\n"
+                                      "qd = cl.joint_velocities(np.eye(2), [1, 0])\n"
+                                      "box = []\nbox.append(arm.fkine([0.1, 0.2]))", None)])
+    assert found == {}
+
+
+def test_code_that_cant_be_read_counts_wherever_it_is_above_the_check():
+    found = _found([("setup", SETUP05[1] + "\n_o = !python -c 'print(1)'", None), HONEST_A, CHECK_A])
+    assert found.get("ex05.a") == ["a shell command (!...)"]
+
+
+def test_a_huge_notebook_is_refused_quickly():
+    import time
+
+    from course_lib.tooling.checks._core import POLICY_MAX_CELLS
+
+    cells = [SETUP05] + [(f"c{i}", "x = cl.det_factors(M)", None) for i in range(POLICY_MAX_CELLS + 50)]
+    t0 = time.perf_counter()
+    found = _found(cells + [HONEST_A, CHECK_A, ("ex05-b-answer", "det_J = 1", None), CHECK_B])
+    assert time.perf_counter() - t0 < 5
+    assert all("this large" in v[0] for v in found.values()) and set(found) == {"ex05.a", "ex05.b"}
+
+
+def test_many_violations_outside_the_window_are_analysed_in_linear_time():
+    """Hundreds of allowed-but-forbidden-elsewhere calls that reach nothing: one pass."""
+    import time
+
+    cells = [SETUP05] + [(f"c{i}", f"x{i} = cl.det_factors(M)", None) for i in range(400)]
+    cells += [HONEST_A, CHECK_A, ("ex05-b-answer", "det_J = sp.simplify(J.det())", None), CHECK_B]
+    t0 = time.perf_counter()
+    assert _found(cells) == {}
+    assert time.perf_counter() - t0 < 10

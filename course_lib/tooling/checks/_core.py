@@ -222,12 +222,12 @@ def score(part_id, answer, earlier=None):
     knock-on note when one of them is wrong; without it, an answer just read by
     :func:`load_answer` finds them in the answer files beside its own.
 
-    >>> r = score("ex05.c", [0.0, 3.141592653589793])
+    >>> r = score("ex05.c", [-math.atan(0.15 / 0.4), math.pi - math.atan(0.15 / 0.4)])
     >>> r.status, r.points, type(r.points).__name__
     ('pass', 1.0, 'float')
     >>> score("ex05.c", None).status
     'not_attempted'
-    >>> score("ex05.c", [0, 180]).mistakes
+    >>> score("ex05.c", [-20.56, 159.44]).mistakes
     ['degrees for radians']
     """
     part = PARTS.get(part_id)
@@ -378,11 +378,29 @@ def policy_violations(part_id, sources, record=None):
     return sorted(set(found), key=lambda v: (v.cell, v.line, v.what))
 
 
-def _names(stmt):
-    """(names a top-level statement binds, names it reads)."""
+#: a notebook beyond these sizes is not analysed (every part with a tools policy gets 0, with
+#: the reason): an exercise has a few dozen code cells, and the analysis must stay quick
+POLICY_MAX_CELLS = 600
+POLICY_MAX_CHARS = 400_000
+
+
+def _effects(stmt, modules, methods):
+    """(names a top-level statement binds or changes, names it reads).
+
+    Changed names are the ones it binds, and the objects it mutates in place: the target of
+    ``box[0] = ...`` or ``box.x = ...``, ``setattr(box, ...)``, and the object whose method is
+    given a value (``box.append(value)``), unless it is a module (``np.array(...)``) or the
+    method is one of ``methods`` (the forbidden calls themselves: ``arm.jacobian(q)`` does not
+    change the arm)."""
     import ast
 
     stores, loads = set(), set()
+
+    def root(n):
+        while isinstance(n, (ast.Attribute, ast.Subscript, ast.Call)):
+            n = n.func if isinstance(n, ast.Call) else n.value
+        return n.id if isinstance(n, ast.Name) else None
+
     for n in ast.walk(stmt):
         if isinstance(n, ast.Name):
             (stores if isinstance(n.ctx, (ast.Store, ast.Del)) else loads).add(n.id)
@@ -390,24 +408,51 @@ def _names(stmt):
             stores.add(n.name)
         elif isinstance(n, ast.alias):
             stores.add((n.asname or n.name).split(".")[0])
+        elif isinstance(n, (ast.Subscript, ast.Attribute)) and isinstance(n.ctx, (ast.Store, ast.Del)):
+            r = root(n.value)
+            if r and r not in modules:
+                stores.add(r)
+        elif isinstance(n, ast.Call):
+            f = n.func
+            if isinstance(f, ast.Name) and f.id == "setattr" and n.args:
+                r = root(n.args[0])
+                if r:
+                    stores.add(r)
+            elif isinstance(f, ast.Attribute) and (n.args or n.keywords) and f.attr not in methods:
+                r = root(f.value)
+                if r and r not in modules:
+                    stores.add(r)
     return stores, loads
+
+
+def _too_large(sources):
+    return len(sources) > POLICY_MAX_CELLS or sum(len(s or "") for s in sources) > POLICY_MAX_CHARS
 
 
 def part_policy_violations(part_id, sources, window):
     """The violations of part ``part_id``'s policy that count for the answer computed in the
-    cells ``window`` (indices into ``sources``, the code cells in order; every cell is read).
+    cells ``window`` (indices into ``sources``, the code cells in order, the part's check cell
+    included, whose reads are where the answer is taken; every cell is read).
 
-    A violation inside the window counts. One in an earlier cell (another part's answer, where
-    that call may be allowed) counts only if what it computes reaches the window: the names the
-    violating statement binds, and the names later statements compute from them, are followed
-    cell by cell, and the violation counts when a window cell reads one of them. So using
+    A violation inside the window counts, and so does code that can't be read (``exec``, a shell
+    command, ``%run``, ...) anywhere above the check: what it does to the names can't be known.
+    A violation in an earlier cell (another part's answer, where that call may be allowed) counts
+    only if what it computes reaches the window: the names the violating statement binds or
+    changes in place, and the names later statements compute from them, are followed cell by
+    cell, and the violation counts when a window cell reads one of them. So using
     ``arm.jacobian`` where a part allows it does not cost a later part that forbids it, and
-    computing a forbidden result early to use it later does not escape the policy.
+    computing a forbidden result early (or appending it to a list) to use it later does not
+    escape the policy.
     """
     import ast
 
-    from ._policy import strip_magics
+    from ._policy import Violation, strip_magics
 
+    part = PARTS.get(part_id) if isinstance(part_id, str) else None
+    if part is None or not part.forbidden:
+        return []
+    if _too_large(sources):
+        return [Violation(0, 1, f"a notebook this large ({len(sources)} code cells)", "opaque")]
     window = set(window)
     found = policy_violations(part_id, sources)
     if not found:
@@ -418,25 +463,35 @@ def part_policy_violations(part_id, sources, window):
             trees.append(ast.parse(strip_magics(src or "")).body)
         except SyntaxError:
             trees.append([])
-    out = [v for v in found if v.cell in window]
-    for v in (v for v in found if v.cell not in window):
+    modules = {(a.asname or a.name).split(".")[0] for body in trees for stmt in body
+               if isinstance(stmt, (ast.Import, ast.ImportFrom)) for a in stmt.names}
+    methods = set(part.forbidden)
+    effects = [[(stmt, *_effects(stmt, modules, methods)) for stmt in body] for body in trees]
+    out = [v for v in found if v.cell in window or v.how == "opaque"]
+    rest = [v for v in found if v not in out]
+
+    def reaches(seeds):
+        """Does what the statements at ``seeds`` ({(cell, line)}) compute reach the window?"""
+        first = min(c for c, _ in seeds)
         tainted = set()
-        reached = False
-        for i, body in enumerate(trees):
-            if i < v.cell:
-                continue
-            for stmt in body:
-                stores, loads = _names(stmt)
-                hit = (i == v.cell and stmt.lineno <= v.line <= getattr(stmt, "end_lineno", stmt.lineno))
+        for i in range(first, len(effects)):
+            for stmt, stores, loads in effects[i]:
                 if i in window and loads & tainted:
-                    reached = True
-                    break
+                    return True
+                hit = any(c == i and stmt.lineno <= line <= getattr(stmt, "end_lineno", stmt.lineno)
+                          for c, line in seeds)
                 if hit or (loads & tainted):
                     tainted |= stores
-            if reached:
+        return False
+
+    # one pass for all of them together (the common case: nothing reaches); only then one per
+    # violation, for the first few (the message names at most five)
+    if rest and reaches({(v.cell, v.line) for v in rest}):
+        for v in rest:
+            if reaches({(v.cell, v.line)}):
+                out.append(v)
+            if len(out) >= 5:
                 break
-        if reached:
-            out.append(v)
     return sorted(set(out), key=lambda v: (v.cell, v.line, v.what))
 
 
@@ -452,7 +507,9 @@ def notebook_policy_violations(nb):
     from ..course import check_part_of
 
     cells = nb["cells"] if isinstance(nb, dict) else nb.cells
-    code = []          # (notebook index, source, part of its answer cell or None), check cells left out
+    # (notebook index, source, the part of its answer cell, or None): every code cell, the check
+    # cells too (a check cell reads the answer, so what it reads must be followed to it)
+    code = []
     start = 0          # index in ``code`` of the first cell after the previous check cell
     out = {}
     for idx, cell in enumerate(cells):
@@ -462,16 +519,20 @@ def notebook_policy_violations(nb):
         src = "".join(src) if isinstance(src, list) else str(src)
         pid = check_part_of(cell)
         if pid:
-            # its window: the cells since the previous check cell, other parts' answer cells left
-            # out (a student's copy has no hidden check cells between the parts)
-            window = [i for i in range(start, len(code)) if code[i][2] in (None, pid)]
+            code.append((idx, src, ("check", pid)))
+            # its window: the cells since the previous check cell and this check cell; another
+            # part's answer cell is left out (a student's copy has no hidden check cells between
+            # the parts), but what it computes is followed like any earlier cell's
+            window = [i for i in range(start, len(code))
+                      if code[i][2] in (None, pid) or code[i][2] == ("check", pid)]
             found = part_policy_violations(pid, [c[1] for c in code], window)
             if found:
                 out[pid] = [dataclasses.replace(v, cell=code[v.cell][0]) for v in found]
             start = len(code)
             continue
         m = re.fullmatch(r"(ex\d\d)-(\w+)-answer", str(cell.get("id") or ""))
-        code.append((idx, src, f"{m.group(1)}.{m.group(2)}" if m else None))
+        part = f"{m.group(1)}.{m.group(2)}" if m else None
+        code.append((idx, src, part if part in PARTS else None))   # an id of no part is no answer cell
     return out
 
 
@@ -512,9 +573,9 @@ def _kernel_sources():
             continue
         if re.search(r"from course_lib(\.tooling)?\.checks import", src) and ("check(" in src or "progress(" in src) \
                 and len(src.strip().splitlines()) <= 3:
-            out.append((k, None))   # a check or progress cell: a window boundary
+            out.append((k, None, src))   # a check or progress cell: a window boundary
             continue
-        out.append((k, src))
+        out.append((k, src, src))
     return out
 
 
@@ -527,12 +588,16 @@ def _policy_warning(part_id):
         entries = _kernel_sources()
         if not entries:
             return None
-        # the code run since the check before this one is this part's window
+        # the code run since the check before this one is this part's window, with this check
+        # cell (the last one run), whose reads are where the answer comes from
+        this = entries[-1] if entries[-1][1] is None else None
         while entries and entries[-1][1] is None:
             entries = entries[:-1]          # this check cell itself (and any just before it)
-        last = max((i for i, (_, src) in enumerate(entries) if src is None), default=-1)
-        sources = [(k, src) for k, src in entries if src is not None]
-        first = sum(1 for _, src in entries[:last + 1] if src is not None)
+        last = max((i for i, (_, src, _) in enumerate(entries) if src is None), default=-1)
+        sources = [(k, src) for k, src, _ in entries if src is not None]
+        first = sum(1 for _, src, _ in entries[:last + 1] if src is not None)
+        if this is not None:
+            sources.append((this[0], this[2]))
         found = part_policy_violations(part_id, [src for _, src in sources],
                                        range(first, len(sources)))
     except Exception:  # noqa: BLE001 - a policy problem must never break the check

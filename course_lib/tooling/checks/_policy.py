@@ -43,10 +43,21 @@ _DATA_MODULES = frozenset({"sympy", "numpy", "math", "cmath", "fractions", "deci
 _OPAQUE_CALLS = frozenset({"exec", "eval", "compile", "__import__", "execfile", "runfile",
                            "breakpoint"})
 _OPAQUE_MODULES = frozenset({"importlib", "runpy", "imp", "pydoc", "code", "codeop", "inspect",
-                             "ctypes", "gc", "pickle", "marshal", "dill"})
+                             "ctypes", "gc", "pickle", "marshal", "dill", "subprocess",
+                             "multiprocessing", "pty", "concurrent", "zipimport", "site",
+                             "builtins", "types", "shelve", "copyreg", "sysconfig", "cffi"})
+#: calls that hand out a namespace, so any name can be fetched from it by a computed key
+_NAMESPACE_CALLS = frozenset({"vars", "globals", "locals"})
+#: sympy functions that evaluate a string as code
+_STRING_EVALUATORS = frozenset({"sympify", "parse_expr", "S", "parse_latex", "lambdify",
+                                "simplify_logic", "Function"})
 _OPAQUE_ATTRS = frozenset({"run_cell", "run_line_magic", "run_cell_magic", "ex", "ev",
                            "import_module", "safe_execfile", "runcode", "run_code", "system",
-                           "getoutput", "user_ns", "f_globals", "f_locals", "f_back"})
+                           "getoutput", "user_ns", "f_globals", "f_locals", "f_back", "popen",
+                           "execv", "execve", "execl", "execle", "execlp", "execvp", "execvpe",
+                           "spawnv", "spawnve", "spawnl", "spawnle", "posix_spawn",
+                           "posix_spawnp", "create_subprocess_exec", "create_subprocess_shell",
+                           "modules", "load_module", "exec_module"})
 _SAFE_DUNDERS = frozenset({"__name__", "__doc__", "__init__", "__len__", "__repr__", "__str__",
                            "__version__"})
 _LOOKUPS = frozenset({"getattr", "attrgetter", "methodcaller", "getattr_static", "hasattr",
@@ -87,25 +98,110 @@ def describe(v: Violation, cell_label=None) -> str:
     return f"{where}: uses `{v.what}`, which this part does not allow"
 
 
+#: line magics that run no code of the notebook's (everything else is treated as code that
+#: can't be read: %run, %load, %macro, %rerun, %env, ...)
+_QUIET_MAGICS = frozenset({"matplotlib", "config", "precision", "who", "whos", "who_ls", "xmode",
+                           "pprint", "autosave", "pwd", "page", "pinfo", "pinfo2", "psearch",
+                           "lsmagic", "magic", "quickref", "colors", "doctest_mode", "reset",
+                           "reset_selective", "history", "hist", "clear", "cls", "pdb"})
+#: line magics whose argument is a Python statement that is run (it is read as that statement)
+_STATEMENT_MAGICS = frozenset({"time", "timeit", "prun"})
+#: cell magics whose body is Python run as usual (read as such), and ones that run no Python
+_PYTHON_CELL_MAGICS = frozenset({"time", "timeit", "capture", "prun"})
+_TEXT_CELL_MAGICS = frozenset({"html", "latex", "markdown", "svg", "javascript", "js"})
+
+
+def _magic_line(indent: str, magic: str, rest: str) -> str:
+    name = magic.split()[0] if magic.split() else ""
+    if name in _QUIET_MAGICS:
+        return f"{indent}pass"
+    if name in _STATEMENT_MAGICS:
+        stmt = re.sub(r"^(-\w+(\s+\S+)?\s+)*", "", rest.strip())   # options such as -n 10 -r 3
+        return f"{indent}{stmt}" if stmt else f"{indent}pass"
+    return f"{indent}__robocourse_opaque_magic__({name!r})"
+
+
 def strip_magics(source: str) -> str:
-    """IPython syntax (``%timeit``, ``!ls``, ``x = %who``, ``f?``) replaced by ``pass`` lines, so
-    that line numbers stay right; a ``%%`` cell magic makes the whole cell opaque."""
+    """IPython syntax made readable, with line numbers kept: ``%time``/``%timeit`` become the
+    statement they run, magics that run no code (``%matplotlib``, ``%config``, ...) and help
+    (``f?``) become ``pass``; a shell command (``!ls``, ``x = !ls``), ``%run`` and any other magic
+    become a marker the analysis reports as code it can't read. A ``%%time``/``%%capture`` cell
+    is read without its first line; a ``%%html``/``%%latex`` cell holds no Python; any other
+    cell magic (``%%bash``, ``%%script``, ...) makes the whole cell unreadable."""
     lines = (source or "").splitlines()
     if lines and lines[0].lstrip().startswith("%%"):
-        return "__robocourse_opaque_cell__()"
+        name = (lines[0].lstrip()[2:].split() or [""])[0]
+        if name in _TEXT_CELL_MAGICS or name == "writefile":
+            return "\n".join("pass" for _ in lines)
+        if name not in _PYTHON_CELL_MAGICS:
+            return "__robocourse_opaque_cell__()"
+        lines = ["pass"] + lines[1:]
     out = []
     for line in lines:
         s = line.lstrip()
         indent = line[: len(line) - len(s)]
-        if s.startswith(("%", "!")):
-            out.append(f"{indent}pass")
-        elif re.match(r"^[A-Za-z_][\w, ]*=\s*[%!]", s):
-            out.append(f"{indent}pass")
+        m = re.match(r"^([A-Za-z_][\w, ]*=\s*)?([%!])(.*)$", s)
+        if m:
+            if m.group(2) == "!":
+                out.append(f"{indent}__robocourse_opaque_shell__()")
+            else:
+                body = m.group(3)
+                magic = body.lstrip("%")
+                name = (magic.split() or [""])[0]
+                out.append(_magic_line(indent, magic, magic[len(name):]))
         elif s.endswith("?") and not s.startswith("#"):
             out.append(re.sub(r"\?+\s*$", "", line))
         else:
             out.append(line)
     return "\n".join(out)
+
+
+_INSTALLED: dict = {}
+
+
+def _installed(top: str) -> bool:
+    """True for a module of the standard library or of this Python's installation (site
+    packages), False for one found nowhere or only beside the notebook (a file the notebook may
+    have written itself, whose code can't be read here)."""
+    import importlib.util
+    import site
+    import sys
+
+    if not top or top in sys.builtin_module_names or top in getattr(sys, "stdlib_module_names", ()):
+        return True
+    if top in _INSTALLED:
+        return _INSTALLED[top]
+    ok = False
+    try:
+        spec = importlib.util.find_spec(top)
+    except (ImportError, ValueError):
+        spec = None
+    if spec is not None:
+        places = [spec.origin] if spec.origin and spec.origin not in ("built-in", "frozen") else []
+        places += list(spec.submodule_search_locations or [])
+        roots = {sys.prefix, sys.base_prefix, *getattr(site, "getsitepackages", list)()}
+        try:
+            roots.add(site.getusersitepackages())
+        except Exception:  # noqa: BLE001 - no user site
+            pass
+        from pathlib import Path
+
+        here = Path(__file__).resolve().parents[3]      # the folder that holds course_lib
+        ok = bool(places) and all(
+            any(str(Path(p).resolve()).startswith(str(Path(r).resolve())) for r in roots)
+            or Path(p).resolve().is_relative_to(here / "course_lib") for p in places)
+    _INSTALLED[top] = ok
+    return ok
+
+
+def _suspicious_string(s: str, forbidden) -> bool:
+    """A string for sympy to parse that reaches beyond mathematics: dunders, imports, course_lib,
+    a forbidden name, attribute access on a name."""
+    if "__" in s or "import" in s or "course_lib" in s or "lambda" in s:
+        return True
+    if any(re.search(rf"\b{re.escape(f)}\b", s) for f in forbidden):
+        return True
+    return bool(re.search(r"[A-Za-z_]\w*\s*\.\s*[A-Za-z_]", s))
 
 
 def _is_cl(module: str | None) -> bool:
@@ -130,6 +226,7 @@ class _Analyser(ast.NodeVisitor):
         self.params: set[str] = set()
         self.jac_calls_on_params: set[str] = set()
         self.last_lambda = _Func()
+        self.strings: dict[str, str | None] = {}   # names bound to a string: its text, or None if built
 
     # -- bookkeeping -----------------------------------------------------------------------
     def add(self, node, what, how):
@@ -211,6 +308,8 @@ class _Analyser(ast.NodeVisitor):
             top = a.name.split(".")[0]
             if top in _OPAQUE_MODULES:
                 self.add(node, f"importing {a.name}", "opaque")
+            elif not _installed(top):
+                self.add(node, f"importing {a.name}, which is not an installed module", "opaque")
             local = a.asname or top
             if _is_cl(a.name):
                 if a.name.split(".")[-1] in self.forbidden:
@@ -223,6 +322,9 @@ class _Analyser(ast.NodeVisitor):
         mod = node.module or ""
         if mod.split(".")[0] in _OPAQUE_MODULES:
             self.add(node, f"importing from {mod}", "opaque")
+        elif node.level or not _installed(mod.split(".")[0]):
+            self.add(node, f"importing from {'.' * node.level}{mod}, which is not an installed module",
+                     "opaque")
         for a in node.names:
             local = a.asname or a.name
             if _is_cl(mod):
@@ -241,7 +343,15 @@ class _Analyser(ast.NodeVisitor):
     def visit_Assign(self, node):
         self.visit(node.value)
         k = self.last_lambda if isinstance(node.value, ast.Lambda) else self.kind(node.value)
+        literal = node.value.value if (isinstance(node.value, ast.Constant)
+                                       and isinstance(node.value.value, str)) else None
+        built = literal is None and self._built_string(node.value)
         for t in node.targets:
+            if isinstance(t, ast.Name):
+                if literal is not None or built:
+                    self.strings[t.id] = literal
+                else:
+                    self.strings.pop(t.id, None)
             self.visit_target(t)
             self.bind(t, k)
 
@@ -383,6 +493,12 @@ class _Analyser(ast.NodeVisitor):
             self.add(node, f"`{node.id}`", "opaque")
         elif node.id == "__robocourse_opaque_cell__":
             self.add(node, "a %% cell magic", "opaque")
+        elif node.id == "__robocourse_opaque_shell__":
+            self.add(node, "a shell command (!...)", "opaque")
+        elif node.id == "__robocourse_opaque_magic__":
+            self.add(node, "an IPython magic that runs code (%run, %load, ...)", "opaque")
+        elif node.id in _NAMESPACE_CALLS:
+            self.add(node, f"`{node.id}()`", "opaque")
         elif node.id in self.forbidden and self.env.get(node.id) == CLMOD:
             self.add(node, node.id, "call")
 
@@ -400,6 +516,8 @@ class _Analyser(ast.NodeVisitor):
                         self.add(node, f"a lookup of {arg.value}", "opaque")
                 elif fname != "get":
                     self.add(node, f"`{fname}` with a computed name", "opaque")
+        if fname in _STRING_EVALUATORS:
+            self._string_evaluation(node, fname)
         # a function of the notebook that calls an ambiguous method on a parameter, given an arm
         target = self.env.get(fname) if isinstance(f, ast.Name) else None
         passed = list(node.args) + [k.value for k in node.keywords]
@@ -413,6 +531,48 @@ class _Analyser(ast.NodeVisitor):
                         self.kind(b) in (ARM, CLMOD, UNKNOWN) for b in passed if b is not a):
                     self.add(node, sorted(k.jac_params)[0], "call")
         self.generic_visit(node)
+
+    def _string_evaluation(self, node, fname):
+        """sympy's sympify/parse_expr/lambdify evaluate a string as Python: a string that names
+        anything beyond mathematics, one built at run time, or a namespace handed in can't be
+        read."""
+        for kw in node.keywords:
+            if kw.arg in ("local_dict", "global_dict", "locals", "globals", "namespace") \
+                    and not (isinstance(kw.value, ast.Constant) and kw.value.value is None):
+                self.add(node, f"`{fname}` given a namespace", "opaque")
+                return
+        args = list(node.args) + [k.value for k in node.keywords if k.arg in (None, "a", "s", "expr")]
+        for a in args:
+            if isinstance(a, ast.Constant) and isinstance(a.value, str):
+                if _suspicious_string(a.value, self.forbidden):
+                    self.add(node, f"`{fname}` of a string that names more than mathematics", "opaque")
+                    return
+            elif self._built_string(a):
+                self.add(node, f"`{fname}` of a string built at run time", "opaque")
+                return
+
+    def _built_string(self, node) -> bool:
+        if isinstance(node, ast.JoinedStr):
+            return True
+        if isinstance(node, ast.BinOp) and isinstance(node.op, (ast.Add, ast.Mod, ast.Mult)):
+            return any(isinstance(x, ast.Constant) and isinstance(x.value, str) or self._built_string(x)
+                       or (isinstance(x, ast.Name) and x.id in self.strings)
+                       for x in (node.left, node.right))
+        if isinstance(node, ast.Name):
+            # a name bound to a literal is as readable as the literal; one bound to a string
+            # built at run time is not
+            return node.id in self.strings and (
+                self.strings[node.id] is None or _suspicious_string(self.strings[node.id], self.forbidden))
+        if isinstance(node, ast.Call):
+            f = node.func
+            if isinstance(f, ast.Attribute) and f.attr in ("format", "join", "replace", "decode",
+                                                          "format_map", "translate", "strip"):
+                return True
+            if isinstance(f, ast.Name) and f.id in ("str", "chr", "repr", "format", "bytes"):
+                return True
+        if isinstance(node, ast.Subscript):
+            return self._built_string(node.value)
+        return False
 
     def visit_Subscript(self, node):
         key = node.slice

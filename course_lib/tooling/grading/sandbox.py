@@ -13,8 +13,9 @@ student's code, the Jupyter kernel, is started inside a bubblewrap sandbox (:fun
 * it has its own PID namespace (it sees no process of the grader, the scorer or another run),
   no network, its own IPC, UTS and cgroup namespaces, runs as ``nobody`` with no capabilities
   and cannot create user namespaces; it inherits the run's memory limit and a file-size limit,
-  and where the grader may make cgroups (:func:`pids_cgroup`, :func:`cpu_cgroup`), at most
-  :data:`PIDS_MAX` processes and threads and the same share of the CPU as any other sandbox;
+  and where the grader may make cgroups (:func:`pids_cgroup`, :func:`cpu_cgroup`,
+  :func:`memory_cgroup`), at most :data:`PIDS_MAX` processes and threads, the same share of the
+  CPU as any other sandbox, and the memory limit for all its processes together;
 * when the kernel's first process exits, or the grader's process that started it dies
   (``--die-with-parent``), everything in the sandbox is killed: nothing outlives the run.
 
@@ -270,6 +271,40 @@ def cpu_cgroup(name):
         return None
 
 
+def memory_cgroup(name, limit_bytes):
+    """A new cgroup ``name`` whose processes together may use at most ``limit_bytes`` of memory
+    (the kernel, everything it forks, and what they write to the private /tmp), or None where
+    the grader may not make one. The per-process address-space limit stays as well: it stops
+    one process early with a MemoryError; this stops many processes that each stay under it."""
+    if not limit_bytes:
+        return None
+    for base, files in (("/sys/fs/cgroup/memory", ("memory.limit_in_bytes", "memory.memsw.limit_in_bytes")),
+                        ("/sys/fs/cgroup", ("memory.max", "memory.swap.max"))):
+        first = os.path.join(base, files[0])
+        if base == "/sys/fs/cgroup" and not os.path.isfile(os.path.join(base, "cgroup.controllers")):
+            continue
+        if base != "/sys/fs/cgroup" and not os.path.isfile(first):
+            continue
+        cg = os.path.join(base, name)
+        try:
+            os.mkdir(cg)
+        except OSError:
+            continue
+        try:
+            with open(os.path.join(cg, files[0]), "w") as fh:
+                fh.write(str(int(limit_bytes)))
+        except OSError:
+            remove_cgroup(cg)
+            continue
+        try:   # no swap beyond the limit either, where the kernel accounts for it
+            with open(os.path.join(cg, files[1]), "w") as fh:
+                fh.write(str(int(limit_bytes)) if files[1].startswith("memory.memsw") else "0")
+        except OSError:
+            pass
+        return cg
+    return None
+
+
 def remove_cgroup(cg):
     """Kill whatever is left in the cgroup, then remove it."""
     if not cg or not os.path.isdir(cg):
@@ -503,7 +538,9 @@ def run_notebook(nb, run, *, python, path_entries, check_cells, timeout, cell_ti
     (run / "work" / "pytest.ini").write_text("[pytest]\naddopts =\n", encoding="utf-8")
     token = uuid.uuid4().hex
     kernel_opt = "--nbval-current-env"
-    cgroups = [cg for cg in (pids_cgroup(f"robocourse-{token}"), cpu_cgroup(f"robocourse-{token}"))
+    limit = int(memory_limit_mb * 2**20) if memory_limit_mb else 0
+    cgroups = [cg for cg in (pids_cgroup(f"robocourse-{token}"), cpu_cgroup(f"robocourse-{token}"),
+                             memory_cgroup(f"robocourse-{token}", limit))
                if cg] if sandboxed else []
     if sandboxed:
         passwd = run / "passwd"
@@ -517,7 +554,6 @@ def run_notebook(nb, run, *, python, path_entries, check_cells, timeout, cell_ti
             "display_name": "robocourse grading sandbox", "language": "python",
             "interrupt_mode": "message"}), encoding="utf-8")
         kernel_opt = f"--nbval-kernel-name={KERNEL_NAME}"
-    limit = int(memory_limit_mb * 2**20) if memory_limit_mb else 0
     cmd = [python, "-I", "-B", "-c", PYTEST_BOOT, str(HOOKS_FILE), str(limit),
            "-c", str(run / "work" / "pytest.ini"), "--rootdir", str(run / "work"),
            "-p", "nbval.plugin", "-p", "no:cacheprovider", "-p", "no:stepwise", "--color=no",
