@@ -12,7 +12,13 @@ running it, for any way of reaching them:
   ``operator.methodcaller("jacobian")``, ``vars(cl)["det_factors"]``;
 * code the analysis can't read: ``exec``, ``eval``, ``compile``, ``__import__``, ``importlib``,
   IPython's ``run_cell``, ``getattr`` with a computed name, dunder attributes such as
-  ``__dict__``, a star import from course_lib, a ``%%`` cell magic.
+  ``__dict__``, ``vars()``/``globals()``/``locals()``, ``sys.modules``, a star import from
+  course_lib, a shell command (``!python ...``), ``%run``/``%load`` and other magics that run
+  code, a ``%%bash``-like cell magic, another process (``subprocess``, ``os.system``,
+  ``os.popen``), a module the notebook wrote itself (not installed), and sympy evaluating a
+  string (``sympify``, ``parse_expr``, ``lambdify``) that names more than mathematics, is built
+  at run time or comes with a namespace (``local_dict=``). Where the grader and the check cell
+  meet such code above the check, the part's answer can't be vouched for.
 
 ``jacobian`` is also a sympy method (``p.jacobian(q)`` differentiates a position vector, which
 *is* the derivation asked for). So a ``.jacobian`` call is allowed when the object it is called
