@@ -37,10 +37,19 @@ def _imports(path: Path, name: str) -> set[str]:
                 mod = node.module or ""
             if not mod.startswith("course_lib"):
                 continue
-            out.add(mod)
-            for a in node.names:  # ``from . import kinematics`` names a module
-                out.add(f"{mod}.{a.name}")
+            subs = {f"{mod}.{a.name}" for a in node.names if _is_module(f"{mod}.{a.name}")}
+            out |= subs     # ``from . import kinematics`` imports that module, not the package's
+            if len(subs) < len(node.names):
+                out.add(mod)
     return out
+
+
+def _is_module(name: str) -> bool:
+    """A module of course_lib, or an old name of one (see course_lib/_aliases.py)."""
+    from course_lib._aliases import new_name
+
+    path = PKG.parent.joinpath(*name.split("."))
+    return path.with_suffix(".py").is_file() or (path / "__init__.py").is_file() or bool(new_name(name))
 
 
 def import_graph() -> dict[str, set[str]]:

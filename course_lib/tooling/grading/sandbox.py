@@ -232,6 +232,26 @@ PIDS_MAX = 256                       #: processes and threads one sandbox may ha
 _CG_BASES = ("/sys/fs/cgroup/pids", "/sys/fs/cgroup/unified", "/sys/fs/cgroup")
 
 
+def _new_cgroup(base, name, settings):
+    """Make cgroup ``name`` under ``base`` and write ``settings`` ({file: value}; a value in
+    brackets is optional: the kernel may not account for it), or None if either fails."""
+    cg = os.path.join(base, name)
+    try:
+        os.mkdir(cg)
+    except OSError:
+        return None
+    for fname, value in settings.items():
+        optional = isinstance(value, list)
+        try:
+            with open(os.path.join(cg, fname), "w") as fh:
+                fh.write(str(value[0] if optional else value))
+        except OSError:
+            if not optional:
+                remove_cgroup(cg)
+                return None
+    return cg
+
+
 def pids_cgroup(name):
     """A new cgroup ``name`` with ``pids.max`` = :data:`PIDS_MAX`, or None where the grader may
     not make one (it needs write access to a cgroup hierarchy with the pids controller)."""
@@ -240,17 +260,9 @@ def pids_cgroup(name):
             continue
         if base != _CG_BASES[0] and os.path.isdir(_CG_BASES[0]):
             break                       # cgroup v1: the pids hierarchy or none
-        cg = os.path.join(base, name)
-        try:
-            os.mkdir(cg)
-        except OSError:
-            continue
-        try:
-            with open(os.path.join(cg, "pids.max"), "w") as fh:
-                fh.write(str(PIDS_MAX))
+        cg = _new_cgroup(base, name, {"pids.max": PIDS_MAX})
+        if cg:
             return cg
-        except OSError:
-            remove_cgroup(cg)
     return None
 
 
@@ -260,15 +272,7 @@ def cpu_cgroup(name):
     base = "/sys/fs/cgroup/cpu"
     if not os.path.isfile(os.path.join(base, "cpu.shares")):
         return None
-    cg = os.path.join(base, name)
-    try:
-        os.mkdir(cg)
-        with open(os.path.join(cg, "cpu.shares"), "w") as fh:
-            fh.write("1024")
-        return cg
-    except OSError:
-        remove_cgroup(cg)
-        return None
+    return _new_cgroup(base, name, {"cpu.shares": 1024})
 
 
 def memory_cgroup(name, limit_bytes):
@@ -278,30 +282,12 @@ def memory_cgroup(name, limit_bytes):
     one process early with a MemoryError; this stops many processes that each stay under it."""
     if not limit_bytes:
         return None
-    for base, files in (("/sys/fs/cgroup/memory", ("memory.limit_in_bytes", "memory.memsw.limit_in_bytes")),
-                        ("/sys/fs/cgroup", ("memory.max", "memory.swap.max"))):
-        first = os.path.join(base, files[0])
-        if base == "/sys/fs/cgroup" and not os.path.isfile(os.path.join(base, "cgroup.controllers")):
-            continue
-        if base != "/sys/fs/cgroup" and not os.path.isfile(first):
-            continue
-        cg = os.path.join(base, name)
-        try:
-            os.mkdir(cg)
-        except OSError:
-            continue
-        try:
-            with open(os.path.join(cg, files[0]), "w") as fh:
-                fh.write(str(int(limit_bytes)))
-        except OSError:
-            remove_cgroup(cg)
-            continue
-        try:   # no swap beyond the limit either, where the kernel accounts for it
-            with open(os.path.join(cg, files[1]), "w") as fh:
-                fh.write(str(int(limit_bytes)) if files[1].startswith("memory.memsw") else "0")
-        except OSError:
-            pass
-        return cg
+    limit = int(limit_bytes)
+    if os.path.isfile("/sys/fs/cgroup/memory/memory.limit_in_bytes"):           # cgroup v1
+        return _new_cgroup("/sys/fs/cgroup/memory", name, {
+            "memory.limit_in_bytes": limit, "memory.memsw.limit_in_bytes": [limit]})
+    if os.path.isfile("/sys/fs/cgroup/cgroup.controllers"):                      # cgroup v2
+        return _new_cgroup("/sys/fs/cgroup", name, {"memory.max": limit, "memory.swap.max": [0]})
     return None
 
 
