@@ -22,7 +22,7 @@ LEGIT = {
     "function returning data": ("def pos():\n    return sp.Matrix([sp.cos(t)])\n"
                                 "J = pos().jacobian([t])"),
     "function jac on data param": "def jac(p, q):\n    return p.jacobian(q)\nJ = jac(sp.Matrix([t]), [t])",
-    "magics": "%timeit 1 + 1\n%matplotlib inline\n%precision 3\nx = 1",
+    "magics": "%timeit 1 + 1\n%matplotlib inline\n%precision 3\n%load_ext autoreload\n%autoreload 2\nx = 1",
     "time a statement": "%time d = sp.simplify(J.det())",
     "time cell": "%%time\nd = sp.simplify(J.det())",
     "html cell": "%%html\n<b>arm.jacobian</b>",
@@ -79,6 +79,8 @@ ATTACKS = {
     "shell line": "!python -c 'import course_lib as cl; print(cl.det_factors)'",
     "run a file": '%run -i /tmp/x.py',
     "load a file": '%load /tmp/x.py',
+    "an extension the notebook wrote": '%load_ext myhelper',
+    "pip": '%pip install something',
     "bash cell": "%%bash\npython -c 'import course_lib'",
     "timeit a forbidden call": "%timeit J = arm.jacobian(q)",
     "parse_expr with a namespace": 'd = sp.parse_expr("cl.det_factors(J)[0]", local_dict={"cl": cl, "J": J})',

@@ -109,7 +109,11 @@ def describe(v: Violation, cell_label=None) -> str:
 _QUIET_MAGICS = frozenset({"matplotlib", "config", "precision", "who", "whos", "who_ls", "xmode",
                            "pprint", "autosave", "pwd", "page", "pinfo", "pinfo2", "psearch",
                            "lsmagic", "magic", "quickref", "colors", "doctest_mode", "reset",
-                           "reset_selective", "history", "hist", "clear", "cls", "pdb"})
+                           "reset_selective", "history", "hist", "clear", "cls", "pdb",
+                           "autoreload", "aimport", "widgets"})
+#: IPython extensions that ``%load_ext`` may load (others may be a module the notebook wrote)
+_KNOWN_EXTENSIONS = frozenset({"autoreload", "line_profiler", "memory_profiler", "jupyter_black",
+                               "watermark", "ipywidgets", "sympy.interactive.ipythonprinting"})
 #: line magics whose argument is a Python statement that is run (it is read as that statement)
 _STATEMENT_MAGICS = frozenset({"time", "timeit", "prun"})
 #: cell magics whose body is Python run as usual (read as such), and ones that run no Python
@@ -119,7 +123,7 @@ _TEXT_CELL_MAGICS = frozenset({"html", "latex", "markdown", "svg", "javascript",
 
 def _magic_line(indent: str, magic: str, rest: str) -> str:
     name = magic.split()[0] if magic.split() else ""
-    if name in _QUIET_MAGICS:
+    if name in _QUIET_MAGICS or (name == "load_ext" and rest.split() and set(rest.split()) <= _KNOWN_EXTENSIONS):
         return f"{indent}pass"
     if name in _STATEMENT_MAGICS:
         stmt = re.sub(r"^(-\w+(\s+\S+)?\s+)*", "", rest.strip())   # options such as -n 10 -r 3
