@@ -8,7 +8,7 @@ from course_lib.tooling.checks._policy import describe, find_violations
 
 SETUP = ("import numpy as np\nimport sympy as sp\nimport course_lib as cl\n"
          "arm = cl.robots.planar_3r()\nsym = arm.symbolic()")
-F = {"jacobian", "det_factors", "wrist_decoupling", "change_frame"}
+F = {"jacobian", "det_factors", "wrist_decoupling", "change_frame", "reduce", "chain", "rows"}
 
 LEGIT = {
     "sympy jacobian of p": "p = sp.Matrix([sp.cos(t), sp.sin(t)])\nJ = p.jacobian([t])",
@@ -31,6 +31,22 @@ LEGIT = {
     "lambdify for numpy": 'f = sp.lambdify([t], J, modules="numpy")\ng = sp.lambdify(t, J, "numpy")',
     "S of a fraction": 'h = sp.S(1) / 2 + sp.S("1/3")',
     "an installed module": "import numpy.linalg as la\nfrom fractions import Fraction",
+    # legitimate code a student panel wrote that an earlier version refused
+    "functools reduce": ("import functools\ncols = [sp.Matrix([1, 0]), sp.Matrix([0, 1])]\n"
+                         "J = functools.reduce(sp.Matrix.row_join, cols)"),
+    "numpy ufunc reduce": "s = np.add.reduce(np.ones(3))",
+    "itertools chain": "import itertools\nT = sp.eye(4)\nfor M in itertools.chain([sp.eye(4)]):\n    T = T * M",
+    "matrix rows": "D = sp.Matrix([[1, 2], [3, 4]])\nn = [D[i, 0] for i in range(D.rows)]",
+    "star import from sympy": ("from sympy import *\nx, y = symbols('x y')\np = Matrix([cos(x), sin(y)])\n"
+                               "J = p.jacobian([x, y])"),
+    "transforms by reduce": ("from functools import reduce\nimport operator\nA = [sp.eye(4), sp.eye(4)]\n"
+                             "T = reduce(sp.Matrix.multiply, A)\nT2 = reduce(operator.mul, A)\n"
+                             "T3 = reduce(lambda X, Y: X * Y, A)\np = T3[:3, 3]\nJ = p.jacobian([t])\n"
+                             "Jb = T[:3, 3].jacobian([t]) + T2[:3, 3].jacobian([t])"),
+    "products in a comprehension": ("from functools import reduce\nA = [sp.eye(4), sp.eye(4)]\n"
+                                    "Ts = [reduce(lambda X, Y: X * Y, A[:k + 1]) for k in range(2)]\n"
+                                    "p = Ts[1][:2, 3]\nJ = p.jacobian([t])"),
+    "deepcopy of a matrix": "import copy\np = copy.deepcopy(sp.Matrix([t]))\nJ = p.jacobian([t])",
     "allowed library calls": "q = np.radians([10, 20, 30])\nT = arm.fkine(q)\nx = cl.robots.planar_rr()",
     "print a word": 'print("the jacobian is")',
     "dict get": 'd = {"a": 1}\nv = d.get("a")',
@@ -93,6 +109,12 @@ ATTACKS = {
     "a module the notebook wrote": 'open("helper.py", "w").write("...")\nimport helper\nJ = helper.J',
     "from a module the notebook wrote": "from helper import J",
     "builtins": "import builtins\nf = builtins.eval",
+    "an arm in a numpy array": 'd = np.array([cl], dtype=object)[0].det_factors(J)',
+    "an arm through functools": "import functools\nJ = functools.reduce(lambda a, b: b, [arm, arm]).jacobian(q)",
+    "a copy of an arm": "import copy\nJ = copy.copy(arm).jacobian(q)",
+    "arms in a comprehension": "Js = [a for a in [arm]]\nJ = Js[0].jacobian(q)",
+    "an arm after a star import": "from sympy import *\nJ = arm.jacobian(q)",
+    "a module's function through functools": "import functools\nf = functools.partial(cl.det_factors)",
 }
 
 

@@ -74,6 +74,10 @@ _PLAIN_BUILTINS = frozenset({"float", "int", "abs", "round", "len", "min", "max"
 
 # value kinds
 ARM, DATA, DMOD, CLMOD, UNKNOWN = "arm", "data", "data-module", "course_lib", "unknown"
+#: another installed module (functools, itertools, copy, operator, ...) or a name imported from
+#: one: never course_lib, so its attributes are never course_lib's calls; what it computes from
+#: data is data
+OTHER = "other-module"
 
 
 @dataclass(frozen=True)
@@ -237,6 +241,7 @@ class _Analyser(ast.NodeVisitor):
         self.jac_calls_on_params: set[str] = set()
         self.last_lambda = _Func()
         self.strings: dict[str, str | None] = {}   # names bound to a string: its text, or None if built
+        self.star_data = False             # ``from sympy import *`` (or numpy's) was read
 
     # -- bookkeeping -----------------------------------------------------------------------
     def add(self, node, what, how):
@@ -245,8 +250,10 @@ class _Analyser(ast.NodeVisitor):
 
     def kind(self, node) -> str:
         if isinstance(node, ast.Name):
-            k = self.env.get(node.id, UNKNOWN)
-            return UNKNOWN if isinstance(k, _Func) else k
+            k = self.env.get(node.id, self._unbound(node.id))
+            if isinstance(k, _Func):
+                return DATA if k.returns == DATA else UNKNOWN
+            return k
         if isinstance(node, ast.Constant):
             return DATA
         if isinstance(node, (ast.List, ast.Tuple, ast.Set)):
@@ -263,6 +270,8 @@ class _Analyser(ast.NodeVisitor):
                 return DATA
             if base in (ARM, CLMOD):
                 return ARM
+            if base == OTHER:
+                return OTHER                 # operator.mul, itertools.chain: another module's
             return UNKNOWN
         if isinstance(node, ast.Subscript):
             base = self.kind(node.value)
@@ -274,10 +283,41 @@ class _Analyser(ast.NodeVisitor):
             return self.kind(node.operand)
         if isinstance(node, ast.Call):
             return self.call_kind(node)
+        if isinstance(node, (ast.ListComp, ast.SetComp, ast.GeneratorExp)):
+            saved = dict(self.env)
+            try:
+                for gen in node.generators:
+                    self.bind(gen.target, self._element_kind(gen.iter))
+                k = self.kind(node.elt)
+            finally:
+                self.env = saved
+            return ARM if k in (ARM, CLMOD) else (DATA if k in (DATA, DMOD, OTHER) else UNKNOWN)
         if isinstance(node, ast.IfExp):
             kinds = {self.kind(node.body), self.kind(node.orelse)}
             return kinds.pop() if len(kinds) == 1 else (ARM if ARM in kinds else UNKNOWN)
         return UNKNOWN
+
+    def _unbound(self, name):
+        """The kind of a name the code never binds: a sympy/numpy name after ``from sympy import *``."""
+        if self.star_data and name not in self.forbidden and name not in _OPAQUE_CALLS \
+                and name not in _NAMESPACE_CALLS:
+            return DMOD
+        return UNKNOWN
+
+    def _data_args(self, node) -> bool:
+        """Every argument is data, a data module's function, or a function of the notebook's
+        that returns no arm (so a call of another module's function on them gives data)."""
+        for a in list(node.args) + [k.value for k in node.keywords]:
+            a = a.value if isinstance(a, ast.Starred) else a
+            if isinstance(a, ast.Lambda):
+                continue                     # its body was read; an arm in it is seen there
+            if isinstance(a, ast.Name) and isinstance(self.env.get(a.id), _Func):
+                if self.env[a.id].returns == ARM or self.env[a.id].jac_params:
+                    return False
+                continue
+            if self.kind(a) not in (DATA, DMOD, OTHER):
+                return False
+        return True
 
     def call_kind(self, node) -> str:
         f = node.func
@@ -288,10 +328,17 @@ class _Analyser(ast.NodeVisitor):
                     return DATA
                 return ARM
             if base in (DATA, DMOD):
+                # data from data; what is built around an arm or course_lib may hold it
+                held = {self.kind(a.value if isinstance(a, ast.Starred) else a)
+                        for a in list(node.args) + [k.value for k in node.keywords]}
+                return ARM if held & {ARM, CLMOD} else DATA
+            if base == OTHER and f.attr not in _LOOKUPS and self._data_args(node):
                 return DATA
             return UNKNOWN
         if isinstance(f, ast.Name):
-            k = self.env.get(f.id)
+            k = self.env.get(f.id, self._unbound(f.id) if f.id not in self.env else None)
+            if k == OTHER and f.id not in _LOOKUPS:
+                return DATA if self._data_args(node) else UNKNOWN
             if isinstance(k, _Func):
                 return k.returns
             if k in (DMOD,):
@@ -327,6 +374,8 @@ class _Analyser(ast.NodeVisitor):
                 self.env[local] = CLMOD
             elif top in _DATA_MODULES:
                 self.env[local] = DMOD
+            elif top not in _OPAQUE_MODULES and _installed(top):
+                self.env[local] = OTHER
 
     def visit_ImportFrom(self, node):
         mod = node.module or ""
@@ -344,9 +393,14 @@ class _Analyser(ast.NodeVisitor):
                     self.add(node, a.name, "import")
                 self.env[local] = CLMOD
             elif mod.split(".")[0] in _DATA_MODULES:
-                self.env[local] = DMOD
+                if a.name == "*":
+                    self.star_data = True        # sympy's or numpy's names, unbound below
+                else:
+                    self.env[local] = DMOD
             elif a.name == "*":
                 pass
+            elif not node.level and mod.split(".")[0] not in _OPAQUE_MODULES and _installed(mod.split(".")[0]):
+                self.env[local] = OTHER
             else:
                 self.env[local] = UNKNOWN
 
@@ -490,8 +544,8 @@ class _Analyser(ast.NodeVisitor):
                     self.add(node, attr, "call")
                 else:
                     self.add(node, attr, "unknown-receiver")
-            else:
-                self.add(node, attr, "call")
+            elif self.kind(node.value) not in (DATA, DMOD, OTHER):
+                self.add(node, attr, "call")        # functools.reduce, M.rows: not course_lib's
         elif attr.startswith("__") and attr.endswith("__") and attr not in _SAFE_DUNDERS:
             self.add(node, f"the attribute {attr}", "opaque")
         elif attr in _OPAQUE_ATTRS:
