@@ -296,3 +296,57 @@ def test_no_exercise_answer_is_printed_in_the_notes(pid):
     else:
         hits = [nb for nb, nums in NOTE_NUMBERS if same_numbers(value, nums)]
     assert not hits, f"{pid}: its answer is printed in {sorted(set(hits))}"
+
+
+def _exercise_texts():
+    """(notebook, text) for every Markdown cell of the student exercises (what students read)."""
+    for path in sorted((ROOT / "exercises").glob("ex*.ipynb")):
+        nb = json.loads(path.read_text())
+        for cell in nb["cells"]:
+            if cell["cell_type"] == "markdown":
+                yield path.name, "".join(cell["source"])
+
+
+def _plain_math(s):
+    """Formulas as the exercises write them in prose (−a2 a3 S3 (a1 + a2 C2), θ2, b²) as text
+    sympy's parser reads."""
+    s = s.replace("−", "-").replace("·", "*").replace("×", "*").replace("²", "**2").replace("√", "sqrt")
+    s = re.sub(r"\b([SC])(\d{1,3})\b", lambda m: f" {'sin' if m.group(1) == 'S' else 'cos'}"
+               f"({_angles(m.group(2))}) ", s)
+    return s
+
+
+def _prose_formulas(text):
+    """What follows an '=' in running text, cut where the formula ends (the longest prefix, up
+    to a comma, a semicolon, a full stop or the end of the line, that sympy reads)."""
+    found = []
+    for line in text.splitlines():
+        for m in re.finditer(r"=", line):
+            rest = _plain_math(line[m.end():])
+            cuts = [k.start() for k in re.finditer(r"[,;:]|\.(\s|$)|\s(and|or|where|with|for|at)\s", rest)]
+            for end in sorted(set(cuts + [len(rest)]), reverse=True):
+                e = _parse(rest[:end])
+                if isinstance(e, sp.Expr) and len(e.free_symbols) >= 2:
+                    found.append(e)
+                    break
+    return found
+
+
+EX_EXPRS = [(nb, e) for nb, t in _exercise_texts() for e in _expressions(t) + _prose_formulas(t)]
+
+
+def test_the_exercises_reader_finds_their_formulas():
+    assert len(EX_EXPRS) >= 4
+    t2, t3, a1, a2, a3 = sp.symbols("theta2 theta3 a1 a2 a3")
+    leaked = _prose_formulas("the singularities of det J11 = −a2 a3 S3 (a1 + a2 C2 + a3 C23), and which")
+    assert any(same_symbolic(-a2 * a3 * sp.sin(t3) * (a1 + a2 * sp.cos(t2) + a3 * sp.cos(t2 + t3)), e)
+               for e in leaked)
+
+
+@pytest.mark.parametrize("pid", sorted(p for p, (kind, _) in EXPECTED.items() if kind == "sym"))
+def test_no_exercise_text_states_an_answer(pid):
+    """The task text of the student exercises states no symbolic answer (of its own parts or
+    another exercise's): a later part's question must not hand out an earlier part's result."""
+    _, value = EXPECTED[pid]
+    hits = [nb for nb, e in EX_EXPRS if same_symbolic(value, e)]
+    assert not hits, f"{pid}: its answer is stated in the text of {sorted(set(hits))}"
