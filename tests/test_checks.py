@@ -1001,3 +1001,22 @@ def test_a_letter_with_its_description_is_the_letter(typed, passed):
 def test_a_word_option_followed_by_a_reason_is_that_option(typed, read):
     from course_lib.tooling.checks._compare import ChoiceCheck
     assert ChoiceCheck("negative", ["positive", "negative", "zero"])._read(typed) == read
+
+
+def test_rates_stacked_as_columns_are_the_same_table():
+    """Four rate vectors computed as 2 × 1 columns (inv(J) @ v.reshape(2, 1)) stack to 4 × 2 × 1:
+    the same numbers as the 4 × 2 table asked for, so full marks; a transpose is still named."""
+    from course_lib.tooling.checks import PARTS
+
+    rates = np.asarray(PARTS["ex05.d"].checker().expected.entries, dtype=float)
+    assert score("ex05.d", rates.reshape(4, 2, 1)).status == "pass"
+    assert score("ex05.d", [r.reshape(2, 1) for r in rates]).status == "pass"
+    assert score("ex05.d", rates.T).status == "fail"
+    assert score("ex05.d", rates.reshape(2, 4)).status == "fail"
+
+
+def test_the_straight_arm_singularities_are_named_for_the_offset_arm():
+    r = score("ex05.c", [0, np.pi])
+    assert r.status == "fail" and "straight RR arm (b = 0)" in r.message
+    assert "straight-arm singularities" in r.mistakes
+    assert "straight" not in score("ex05.c", [0.3, 1.0]).message

@@ -182,6 +182,11 @@ class MatrixCheck:
             v = v.reshape((-1,))
         if self.expected.shape == () and v.entries.size == 1:
             v = v.reshape(())
+        es, gs = self.expected.shape, v.shape
+        if gs != es and len(es) >= 2 and v.entries.size == int(np.prod(es)) and \
+                tuple(d for d in gs if d != 1) == tuple(d for d in es if d != 1) and len(gs) > len(es):
+            # extra axes of length 1 (4 rate vectors stacked as 4 × 2 × 1 columns): the same table
+            v = v.reshape(es)
         return v
 
     def loc(self, idx):
@@ -529,7 +534,9 @@ class SetCheck:
     """
 
     def __init__(self, expected, periodic=None, angle=True, tol=2e-3, what="values",
-                 lopen=(-math.pi, math.pi), range_text="(-π, π]", variable=None):
+                 lopen=(-math.pi, math.pi), range_text="(-π, π]", variable=None, mistakes=()):
+        #: declared mistakes: (values, tag, message), said when the answer is those values
+        self.mistakes = [([float(v) for v in vals], tag, msg) for vals, tag, msg in mistakes]
         self.variable = variable  # e.g. "theta2": solutions given as {theta2: pi} or Eq(theta2, pi)
         self.periodic = periodic
         self.tol = tol
@@ -681,6 +688,11 @@ class SetCheck:
         if wrong:
             lines.append("Not correct: " + ", ".join(_fmt_num(x) for x in wrong) + ".")
             tags.append("extra value")
+            for vals_m, tag, msg in self.mistakes:
+                if len(got) == len(vals_m) and all(any(self._dist(g, m) <= self.tol for g in got)
+                                                   for m in vals_m):
+                    lines.append(msg)
+                    tags.append(tag)
         if missing and not outside:
             lines.append(f"{missing} of the {n} {self.what} {'is' if missing == 1 else 'are'} "
                          "missing.")

@@ -701,7 +701,10 @@ _part("ex05.b", 2, "det J", lambda: MatrixCheck(
     answer="a sympy expression in theta1, theta2, a1, a2, b")
 
 _part("ex05.c", 1, "singular values of θ2", lambda: SetCheck(
-    _ex05_singular(), periodic=2 * math.pi, what="singular values of θ2", variable="theta2"),
+    _ex05_singular(), periodic=2 * math.pi, what="singular values of θ2", variable="theta2",
+    mistakes=[([0.0, math.pi], "straight-arm singularities",
+               "0 and π are where a straight RR arm (b = 0) is singular; with the tool offset b "
+               "along y2, set your det J to zero again with b in it.")]),
     answer="a list of the values of θ2 in (-π, π], in radians, each to within 0.002 rad")
 
 
