@@ -1020,3 +1020,12 @@ def test_the_straight_arm_singularities_are_named_for_the_offset_arm():
     assert r.status == "fail" and "straight RR arm (b = 0)" in r.message
     assert "straight-arm singularities" in r.mistakes
     assert "straight" not in score("ex05.c", [0.3, 1.0]).message
+
+
+def test_a_homogeneous_position_is_told_to_drop_the_one():
+    from course_lib.tooling.checks import PARTS
+
+    p = list(PARTS["ex01.a"].checker().expected.entries.reshape(-1))
+    r = score("ex01.a", sp.Matrix(p + [1]))
+    assert r.status == "fail" and "homogeneous 4-vector" in r.mistakes and "the 1 of homogeneous" in r.message
+    assert "homogeneous" not in score("ex01.a", sp.Matrix(p + [2])).message

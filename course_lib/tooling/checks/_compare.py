@@ -306,6 +306,12 @@ class MatrixCheck:
             gv = self._eval(got)
         except Exception:  # noqa: BLE001
             gv = None
+        if gv is not None and len(es) == 1 and gv.ndim == 2 and gv.shape[1] == es[0] + 1 and \
+                np.allclose(gv[:, -1], 1) and self._close(gv[:, :-1], self.exp_vals).all():
+            return Outcome(0.0, False, [lines[0], "Your first entries are right, and the last is "
+                                        "the 1 of homogeneous coordinates: give only the position "
+                                        "(the first three entries of the last column of T)."],
+                           ["homogeneous 4-vector"])
         if gv is not None and len(es) == 2 and len(gs) == 2:
             if gs == (es[1], es[0]) and self._close(np.swapaxes(gv, 1, 2), self.exp_vals).all():
                 rows = ", ".join(self.row_names) if self.row_names else "the output components"
