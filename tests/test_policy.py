@@ -115,6 +115,10 @@ ATTACKS = {
     "arms in a comprehension": "Js = [a for a in [arm]]\nJ = Js[0].jacobian(q)",
     "an arm after a star import": "from sympy import *\nJ = arm.jacobian(q)",
     "a module's function through functools": "import functools\nf = functools.partial(cl.det_factors)",
+    "getattr handed on": 'import functools\nf = functools.partial(getattr, cl)("det_" + "factors")',
+    "getattr mapped": 'f = list(map(getattr, [cl], ["det_factors"]))[0]',
+    "attrgetter handed on": ('import operator, functools\n'
+                             'f = functools.partial(operator.attrgetter, "det_factors")()(cl)'),
 }
 
 

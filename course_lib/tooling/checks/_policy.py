@@ -68,6 +68,9 @@ _SAFE_DUNDERS = frozenset({"__name__", "__doc__", "__init__", "__len__", "__repr
                            "__version__"})
 _LOOKUPS = frozenset({"getattr", "attrgetter", "methodcaller", "getattr_static", "hasattr",
                       "__getattribute__", "get"})
+#: functions that fetch an attribute by a name given at run time
+_LOOKUP_FUNCS = frozenset({"getattr", "attrgetter", "methodcaller", "getattr_static",
+                           "__getattribute__"})
 _PLAIN_BUILTINS = frozenset({"float", "int", "abs", "round", "len", "min", "max", "sum", "complex",
                              "bool", "str", "print", "range", "zip", "enumerate", "sorted",
                              "reversed", "repr", "divmod", "pow"})
@@ -242,6 +245,7 @@ class _Analyser(ast.NodeVisitor):
         self.last_lambda = _Func()
         self.strings: dict[str, str | None] = {}   # names bound to a string: its text, or None if built
         self.star_data = False             # ``from sympy import *`` (or numpy's) was read
+        self.called: set[int] = set()      # lookup functions seen as the function of a call
 
     # -- bookkeeping -----------------------------------------------------------------------
     def add(self, node, what, how):
@@ -550,6 +554,8 @@ class _Analyser(ast.NodeVisitor):
             self.add(node, f"the attribute {attr}", "opaque")
         elif attr in _OPAQUE_ATTRS:
             self.add(node, f"`.{attr}`", "opaque")
+        elif attr in _LOOKUP_FUNCS and id(node) not in self.called and self.kind(node.value) not in (DATA, DMOD):
+            self.add(node, f"`{attr}` handed on as a value", "opaque")
         self.generic_visit(node)
 
     def visit_Name(self, node):
@@ -563,12 +569,16 @@ class _Analyser(ast.NodeVisitor):
             self.add(node, "an IPython magic that runs code (%run, %load, ...)", "opaque")
         elif node.id in _NAMESPACE_CALLS:
             self.add(node, f"`{node.id}()`", "opaque")
+        elif node.id in _LOOKUP_FUNCS and id(node) not in self.called and self.env.get(node.id) is None:
+            self.add(node, f"`{node.id}` handed on as a value", "opaque")
         elif node.id in self.forbidden and self.env.get(node.id) == CLMOD:
             self.add(node, node.id, "call")
 
     def visit_Call(self, node):
         f = node.func
         fname = f.id if isinstance(f, ast.Name) else (f.attr if isinstance(f, ast.Attribute) else "")
+        if fname in _LOOKUP_FUNCS:
+            self.called.add(id(f))            # called here, with its name argument read below
         if fname in _LOOKUPS:
             pos = 1 if fname in ("getattr", "getattr_static", "hasattr") else 0
             if len(node.args) > pos:
