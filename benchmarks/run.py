@@ -525,8 +525,12 @@ def bench_grading_class(course, opts, tmp):
         res = grade([str(cls)], course=course, options=o, workers=2)
         per = (time.perf_counter() - t) / len(res)
         load = os.getloadavg()[0]
-        right = sum(r.points == r.max_points for r in res) == 11 and \
-            sum(r.points == 0 for r in res) == 11
+        # full marks on every auto-graded part (free responses wait for the instructor's marks)
+        def full(r):
+            rows = [x for x in r.rows if x.part and x.part not in (getattr(r, "responses", None) or {})]
+            return bool(rows) and all(x.points == x.max_points for x in rows)
+
+        right = sum(full(r) for r in res) == 11 and sum(r.points == 0 for r in res) == 11
         what = "sandboxed (bubblewrap)" if sandboxed else "--no-sandbox, for comparison"
         row(f"grading a class of 22 (ex02/ex05/ex08), 2 workers, {what}",
             f"{per:.2f} s wall per submission",
