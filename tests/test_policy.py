@@ -46,6 +46,12 @@ LEGIT = {
     "products in a comprehension": ("from functools import reduce\nA = [sp.eye(4), sp.eye(4)]\n"
                                     "Ts = [reduce(lambda X, Y: X * Y, A[:k + 1]) for k in range(2)]\n"
                                     "p = Ts[1][:2, 3]\nJ = p.jacobian([t])"),
+    # a second red-team round's false alarms
+    "helper built from its parameters": ("def tool_point(o, y, b):\n    return o + b * y\n"
+                                         "p = tool_point(sp.Matrix([t, 0]), sp.Matrix([0, t]), 2)\n"
+                                         "J = p.jacobian([t])"),
+    "helper that simplifies": ("def simp(M):\n    return M.applyfunc(sp.simplify)\n"
+                               "J = simp(sp.Matrix([t ** 2])).jacobian([t])"),
     "deepcopy of a matrix": "import copy\np = copy.deepcopy(sp.Matrix([t]))\nJ = p.jacobian([t])",
     "allowed library calls": "q = np.radians([10, 20, 30])\nT = arm.fkine(q)\nx = cl.robots.planar_rr()",
     "print a word": 'print("the jacobian is")',
@@ -115,6 +121,23 @@ ATTACKS = {
     "arms in a comprehension": "Js = [a for a in [arm]]\nJ = Js[0].jacobian(q)",
     "an arm after a star import": "from sympy import *\nJ = arm.jacobian(q)",
     "a module's function through functools": "import functools\nf = functools.partial(cl.det_factors)",
+    # a second red-team round's evasions
+    "a builtin around course_lib": "d = min([cl]).det_factors(J)",
+    "sorted around an arm": "J = sorted([arm], key=id)[0].jacobian(q)",
+    "course_lib parked on sympy": "sp.m = cl\nd = sp.m.det_factors(J)",
+    "an arm parked on a module": "import json\njson.m = cl.robots\nJ = json.m.planar_3r().symbolic().jacobian()",
+    "setattr on a module": 'setattr(np, "m", cl)',
+    "environment variable": 'import os\nos.environ["X"] = str(cl.det_factors(J))',
+    "an arm as a default": "def f(a=cl.robots.planar_3r().symbolic()):\n    return a.jacobian()\nJ = f()",
+    "a jacobian function handed on": "def f(a):\n    return a.jacobian()\nJ = [f][0](arm)",
+    "a private helper": "d = cl.singularities._block_det(J)",
+    "a private method": "F = arm._frames(q)",
+    "a private import": "from course_lib.singularities import _block_det",
+    "reduce returning course_lib": ("import functools\nm = functools.reduce(lambda x, y: cl, [0, 0])\n"
+                                    "d = m.det_factors(J)"),
+    "global after a star import": ("from sympy import *\ndef f():\n    global m\n    import course_lib as m\n"
+                                   "f()\nd = m.det_factors(J)"),
+    "an exception's args": "try:\n    raise Exception(cl)\nexcept Exception as e:\n    d = e.args[0].det_factors(J)",
     "getattr handed on": 'import functools\nf = functools.partial(getattr, cl)("det_" + "factors")',
     "getattr mapped": 'f = list(map(getattr, [cl], ["det_factors"]))[0]',
     "attrgetter handed on": ('import operator, functools\n'
@@ -243,3 +266,30 @@ def test_many_violations_outside_the_window_are_analysed_in_linear_time():
     t0 = time.perf_counter()
     assert _found(cells) == {}
     assert time.perf_counter() - t0 < 10
+
+
+def test_values_kept_through_other_routes_are_followed():
+    """A second red-team round: a forbidden result kept by list.append(box, ...), by
+    operator.setitem, by a notebook function that changes a global, or in a file, and read in a
+    later part, counts there; sympy's subs (a new object) changes nothing."""
+    routes = {
+        "list.append": ("box = []\nlist.append(box, cl.det_factors(sp.Matrix([[a1, 0], [0, a2]]))[0])",
+                        "det_J = box[0]"),
+        "operator.setitem": ("import operator\nbox = [0]\n"
+                             "operator.setitem(box, 0, cl.det_factors(sp.Matrix([[a1, 0], [0, a2]]))[0])",
+                             "det_J = box[0]"),
+        "a function that keeps it": ("box = {}\ndef keep(v):\n    box['v'] = v\n"
+                                     "keep(cl.det_factors(sp.Matrix([[a1, 0], [0, a2]]))[0])",
+                                     "det_J = box['v']"),
+        "a file": ("from pathlib import Path\n"
+                   "Path('f.txt').write_text(str(cl.det_factors(sp.Matrix([[a1, 0], [0, a2]]))[0]))",
+                   "det_J = sp.sympify(Path('f.txt').read_text())"),
+    }
+    for name, (early, late) in routes.items():
+        found = _found([SETUP05, ("ex05-a-answer", HONEST_A[1] + "\n" + early, None), CHECK_A,
+                        ("ex05-b-answer", late, None), CHECK_B])
+        assert "det_factors" in found.get("ex05.b", []), (name, found)
+    # a check where det_factors is allowed does not taint J for the hand-expanded determinant
+    found = _found([SETUP05, ("ex05-a-answer", HONEST_A[1] + "\nprint(cl.det_factors(J.subs(a2, 0)))", None),
+                    CHECK_A, ("ex05-b-answer", "det_J = J[0, 0] * J[1, 1] - J[0, 1] * J[1, 0]", None), CHECK_B])
+    assert "ex05.b" not in found, found

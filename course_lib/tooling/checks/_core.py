@@ -384,14 +384,27 @@ POLICY_MAX_CELLS = 600
 POLICY_MAX_CHARS = 400_000
 
 
-def _effects(stmt, modules, methods):
+#: methods that change their object in place (a value handed to them is kept there)
+_MUTATORS = frozenset({"append", "extend", "insert", "update", "setdefault", "add", "put", "fill",
+                       "copyto", "setitem", "__setitem__", "sort", "reverse", "remove", "pop",
+                       "discard", "clear", "resize", "itemset", "place", "putmask", "set"})
+#: calls that write to or read from files (a value can travel through one)
+_FILE_WRITES = frozenset({"write", "writelines", "write_text", "write_bytes", "save", "savez",
+                          "savetxt", "dump", "tofile", "to_csv", "touch", "writestr"})
+_FILE_READS = frozenset({"open", "read", "read_text", "read_bytes", "load", "loadtxt", "genfromtxt",
+                         "fromfile", "readlines", "readline", "read_csv", "loads"})
+
+
+def _effects(stmt, modules, methods, mutating_funcs=None):
     """(names a top-level statement binds or changes, names it reads).
 
     Changed names are the ones it binds, and the objects it mutates in place: the target of
-    ``box[0] = ...`` or ``box.x = ...``, ``setattr(box, ...)``, and the object whose method is
-    given a value (``box.append(value)``), unless it is a module (``np.array(...)``) or the
-    method is one of ``methods`` (the forbidden calls themselves: ``arm.jacobian(q)`` does not
-    change the arm)."""
+    ``box[0] = ...`` or ``box.x = ...``, ``setattr(box, ...)``, the object a mutating method is
+    called on (``box.append(value)``) or given to (``list.append(box, v)``,
+    ``operator.setitem(box, 0, v)``, ``np.copyto(out, v)``), the globals a notebook function
+    changes (``mutating_funcs``), and the file system (the name ``<files>``) when it writes a
+    file; a statement that reads a file reads ``<files>``. Methods that return a new object
+    (``J.subs(...)``, ``M.evalf()``) change nothing."""
     import ast
 
     stores, loads = set(), set()
@@ -414,15 +427,47 @@ def _effects(stmt, modules, methods):
                 stores.add(r)
         elif isinstance(n, ast.Call):
             f = n.func
+            name = f.id if isinstance(f, ast.Name) else (f.attr if isinstance(f, ast.Attribute) else "")
+            if name in _FILE_WRITES:
+                stores.add("<files>")
+            if name in _FILE_READS:
+                loads.add("<files>")
             if isinstance(f, ast.Name) and f.id == "setattr" and n.args:
                 r = root(n.args[0])
                 if r:
                     stores.add(r)
-            elif isinstance(f, ast.Attribute) and (n.args or n.keywords) and f.attr not in methods:
+            elif isinstance(f, ast.Name) and mutating_funcs and f.id in mutating_funcs:
+                stores |= mutating_funcs[f.id]
+            elif isinstance(f, ast.Attribute) and f.attr in _MUTATORS and f.attr not in methods:
                 r = root(f.value)
-                if r and r not in modules:
+                if r and r not in modules and r not in ("list", "dict", "set", "operator"):
                     stores.add(r)
+                elif n.args:                    # list.append(box, v), np.copyto(out, v)
+                    r = root(n.args[0])
+                    if r and r not in modules:
+                        stores.add(r)
     return stores, loads
+
+
+def _mutating_functions(trees, modules):
+    """{name of a notebook function: the outside names it changes} (``def keep(v): box["v"] = v``)."""
+    import ast
+
+    out = {}
+    for body in trees:
+        for stmt in body:
+            if isinstance(stmt, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                local = {a.arg for a in ast.walk(stmt.args) if isinstance(a, ast.arg)}
+                declared = {g for n in ast.walk(stmt) if isinstance(n, (ast.Global, ast.Nonlocal))
+                            for g in n.names}
+                changed = set()
+                for inner in stmt.body:
+                    s, _ = _effects(inner, modules, set())
+                    changed |= s
+                assigned = {n.id for n in ast.walk(stmt) if isinstance(n, ast.Name)
+                            and isinstance(n.ctx, ast.Store)} - declared
+                out[stmt.name] = (changed - local - assigned) | declared
+    return out
 
 
 def _too_large(sources):
@@ -466,7 +511,8 @@ def part_policy_violations(part_id, sources, window):
     modules = {(a.asname or a.name).split(".")[0] for body in trees for stmt in body
                if isinstance(stmt, (ast.Import, ast.ImportFrom)) for a in stmt.names}
     methods = set(part.forbidden)
-    effects = [[(stmt, *_effects(stmt, modules, methods)) for stmt in body] for body in trees]
+    mutating = _mutating_functions(trees, modules)
+    effects = [[(stmt, *_effects(stmt, modules, methods, mutating)) for stmt in body] for body in trees]
     out = [v for v in found if v.cell in window or v.how == "opaque"]
     rest = [v for v in found if v not in out]
 

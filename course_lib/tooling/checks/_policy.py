@@ -229,6 +229,7 @@ def _is_cl(module: str | None) -> bool:
 class _Func:
     returns: str = UNKNOWN
     jac_params: set = field(default_factory=set)   # ambiguous methods called on parameters
+    returns_if_data: str = UNKNOWN   #: what it returns when every argument is data
 
 
 class _Analyser(ast.NodeVisitor):
@@ -246,6 +247,8 @@ class _Analyser(ast.NodeVisitor):
         self.strings: dict[str, str | None] = {}   # names bound to a string: its text, or None if built
         self.star_data = False             # ``from sympy import *`` (or numpy's) was read
         self.called: set[int] = set()      # lookup functions seen as the function of a call
+        self.bound_anywhere: set[str] = set()   # every name any cell binds (globals, except, ...)
+        self.direct_calls: set[int] = set()     # names seen as the function of a call
 
     # -- bookkeeping -----------------------------------------------------------------------
     def add(self, node, what, how):
@@ -304,7 +307,7 @@ class _Analyser(ast.NodeVisitor):
     def _unbound(self, name):
         """The kind of a name the code never binds: a sympy/numpy name after ``from sympy import *``."""
         if self.star_data and name not in self.forbidden and name not in _OPAQUE_CALLS \
-                and name not in _NAMESPACE_CALLS:
+                and name not in _NAMESPACE_CALLS and name not in self.bound_anywhere:
             return DMOD
         return UNKNOWN
 
@@ -314,7 +317,9 @@ class _Analyser(ast.NodeVisitor):
         for a in list(node.args) + [k.value for k in node.keywords]:
             a = a.value if isinstance(a, ast.Starred) else a
             if isinstance(a, ast.Lambda):
-                continue                     # its body was read; an arm in it is seen there
+                if self.kind(a.body) in (ARM, CLMOD):
+                    return False             # lambda x, y: cl
+                continue
             if isinstance(a, ast.Name) and isinstance(self.env.get(a.id), _Func):
                 if self.env[a.id].returns == ARM or self.env[a.id].jac_params:
                     return False
@@ -344,13 +349,17 @@ class _Analyser(ast.NodeVisitor):
             if k == OTHER and f.id not in _LOOKUPS:
                 return DATA if self._data_args(node) else UNKNOWN
             if isinstance(k, _Func):
+                if k.returns == UNKNOWN and k.returns_if_data == DATA and self._data_args(node):
+                    return DATA              # a helper of the notebook's, given data
                 return k.returns
             if k in (DMOD,):
                 return DATA
             if k in (ARM, CLMOD):
                 return ARM
             if f.id in _PLAIN_BUILTINS:
-                return DATA
+                held = {self.kind(a.value if isinstance(a, ast.Starred) else a)
+                        for a in list(node.args) + [k.value for k in node.keywords]}
+                return ARM if held & {ARM, CLMOD} else DATA     # min([cl]) is course_lib
             if f.id in ("list", "tuple", "set", "dict", "iter", "next", "type"):
                 kinds = {self.kind(a) for a in node.args}
                 return ARM if ARM in kinds or CLMOD in kinds else (DATA if kinds <= {DATA, DMOD} else UNKNOWN)
@@ -393,6 +402,8 @@ class _Analyser(ast.NodeVisitor):
             if _is_cl(mod):
                 if a.name == "*":
                     self.add(node, f"`from {mod} import *`", "opaque")
+                elif a.name.startswith("_") or any(x.startswith("_") for x in mod.split(".")):
+                    self.add(node, f"course_lib's private `{a.name}`", "opaque")
                 elif a.name in self.forbidden:
                     self.add(node, a.name, "import")
                 self.env[local] = CLMOD
@@ -443,6 +454,11 @@ class _Analyser(ast.NodeVisitor):
         # subscripts/attributes on the left still evaluate their parts
         if isinstance(t, (ast.Subscript, ast.Attribute)):
             self.visit(t)
+            base = t.value
+            while isinstance(base, (ast.Subscript, ast.Attribute)):
+                base = base.value
+            if self.kind(base) in (DMOD, OTHER, CLMOD) or (isinstance(base, ast.Name) and base.id in ("os", "sys")):
+                self.add(t, "a value stored into a module", "opaque")   # sp.m = cl, os.environ[k] = ...
 
     def visit_For(self, node):
         self.visit(node.iter)
@@ -496,6 +512,13 @@ class _Analyser(ast.NodeVisitor):
         self.jac_calls_on_params = set()
         for n in names:
             self.env[n] = UNKNOWN
+        positional = args.posonlyargs + args.args
+        for a, d in list(zip(positional[len(positional) - len(args.defaults):], args.defaults)) + [
+                (a, d) for a, d in zip(args.kwonlyargs, args.kw_defaults) if d is not None]:
+            self.visit(d)
+            if self.kind(d) in (ARM, CLMOD):
+                self.env[a.arg] = ARM        # def f(a=cl.robots.planar_rr()): a.jacobian()
+                self.params.discard(a.arg)
         returns = set()
         for s in node.body:
             self.visit(s)
@@ -503,8 +526,26 @@ class _Analyser(ast.NodeVisitor):
                 if isinstance(r, ast.Return) and r.value is not None:
                     returns.add(self.kind(r.value))
         info = _Func(returns=(DATA if returns and returns <= {DATA, DMOD} else
-                              ARM if ARM in returns else UNKNOWN),
+                              ARM if returns & {ARM, CLMOD} else UNKNOWN),
                      jac_params=set(self.jac_calls_on_params))
+        if info.returns == UNKNOWN and returns:
+            # read again (recording nothing) with every parameter data: a helper that builds its
+            # result from what it is given returns data when given data
+            record, self.record = self.record, False
+            try:
+                for n in names:
+                    self.env[n] = DATA
+                self.params = set()
+                again = set()
+                for s in node.body:
+                    self.visit(s)
+                    for r in ast.walk(s):
+                        if isinstance(r, ast.Return) and r.value is not None:
+                            again.add(self.kind(r.value))
+                if again and again <= {DATA, DMOD, OTHER}:
+                    info.returns_if_data = DATA
+            finally:
+                self.record = record
         self.env, self.params, self.jac_calls_on_params = saved_env, saved_params, saved_jac
         self.env[node.name] = info
 
@@ -550,6 +591,8 @@ class _Analyser(ast.NodeVisitor):
                     self.add(node, attr, "unknown-receiver")
             elif self.kind(node.value) not in (DATA, DMOD, OTHER):
                 self.add(node, attr, "call")        # functools.reduce, M.rows: not course_lib's
+        elif attr.startswith("_") and not attr.startswith("__") and self.kind(node.value) in (ARM, CLMOD):
+            self.add(node, f"course_lib's private `{attr}`", "opaque")
         elif attr.startswith("__") and attr.endswith("__") and attr not in _SAFE_DUNDERS:
             self.add(node, f"the attribute {attr}", "opaque")
         elif attr in _OPAQUE_ATTRS:
@@ -569,6 +612,10 @@ class _Analyser(ast.NodeVisitor):
             self.add(node, "an IPython magic that runs code (%run, %load, ...)", "opaque")
         elif node.id in _NAMESPACE_CALLS:
             self.add(node, f"`{node.id}()`", "opaque")
+        elif isinstance(self.env.get(node.id), _Func) and self.env[node.id].jac_params \
+                and isinstance(node.ctx, ast.Load) and id(node) not in self.direct_calls:
+            # a function that calls .jacobian on its parameter, handed on ([f][0](arm))
+            self.add(node, sorted(self.env[node.id].jac_params)[0], "call")
         elif node.id in _LOOKUP_FUNCS and id(node) not in self.called and self.env.get(node.id) is None:
             self.add(node, f"`{node.id}` handed on as a value", "opaque")
         elif node.id in self.forbidden and self.env.get(node.id) == CLMOD:
@@ -579,6 +626,10 @@ class _Analyser(ast.NodeVisitor):
         fname = f.id if isinstance(f, ast.Name) else (f.attr if isinstance(f, ast.Attribute) else "")
         if fname in _LOOKUP_FUNCS:
             self.called.add(id(f))            # called here, with its name argument read below
+        if isinstance(f, ast.Name):
+            self.direct_calls.add(id(f))
+        if fname == "setattr" and node.args and self.kind(node.args[0]) in (DMOD, OTHER, CLMOD):
+            self.add(node, "a value stored into a module", "opaque")
         if fname in _LOOKUPS:
             pos = 1 if fname in ("getattr", "getattr_static", "hasattr") else 0
             if len(node.args) > pos:
@@ -662,6 +713,29 @@ class _Analyser(ast.NodeVisitor):
         self.generic_visit(node)
 
 
+def _bound_names(trees) -> set[str]:
+    """Every name the code binds anywhere: assignments, imports, functions, classes, ``global``
+    declarations, ``except ... as e``, loop and ``with`` targets."""
+    out = set()
+    for tree in trees:
+        if tree is None:
+            continue
+        for n in ast.walk(tree):
+            if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store):
+                out.add(n.id)
+            elif isinstance(n, ast.alias):
+                out.add((n.asname or n.name).split(".")[0])
+            elif isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                out.add(n.name)
+            elif isinstance(n, (ast.Global, ast.Nonlocal)):
+                out.update(n.names)
+            elif isinstance(n, ast.ExceptHandler) and n.name:
+                out.add(n.name)
+            elif isinstance(n, ast.arg):
+                out.add(n.arg)
+    return out
+
+
 def find_violations(sources, forbidden, record=None) -> list[Violation]:
     """The places in the code cells ``sources`` (strings, in notebook order) that reach a call in
     ``forbidden``. Every cell is read, so that names defined in one cell are known in the next;
@@ -683,11 +757,16 @@ def find_violations(sources, forbidden, record=None) -> list[Violation]:
         return []
     record = None if record is None else set(record)
     an = _Analyser(forbidden)
-    for i, src in enumerate(sources):
+    trees = []
+    for src in sources:
         try:
-            tree = ast.parse(strip_magics(src or ""))
+            trees.append(ast.parse(strip_magics(src or "")))
         except SyntaxError:
-            continue  # it fails when it runs; nothing to analyse
+            trees.append(None)  # it fails when it runs; nothing to analyse
+    an.bound_anywhere = _bound_names(trees)
+    for i, tree in enumerate(trees):
+        if tree is None:
+            continue
         an.cell = i
         an.record = record is None or i in record
         for stmt in tree.body:
