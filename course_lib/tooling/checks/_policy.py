@@ -519,12 +519,7 @@ class _Analyser(ast.NodeVisitor):
             if self.kind(d) in (ARM, CLMOD):
                 self.env[a.arg] = ARM        # def f(a=cl.robots.planar_rr()): a.jacobian()
                 self.params.discard(a.arg)
-        returns = set()
-        for s in node.body:
-            self.visit(s)
-            for r in ast.walk(s):
-                if isinstance(r, ast.Return) and r.value is not None:
-                    returns.add(self.kind(r.value))
+        returns = self._read_body(node.body)
         info = _Func(returns=(DATA if returns and returns <= {DATA, DMOD} else
                               ARM if returns & {ARM, CLMOD} else UNKNOWN),
                      jac_params=set(self.jac_calls_on_params))
@@ -536,12 +531,7 @@ class _Analyser(ast.NodeVisitor):
                 for n in names:
                     self.env[n] = DATA
                 self.params = set()
-                again = set()
-                for s in node.body:
-                    self.visit(s)
-                    for r in ast.walk(s):
-                        if isinstance(r, ast.Return) and r.value is not None:
-                            again.add(self.kind(r.value))
+                again = self._read_body(node.body)
                 if again and again <= {DATA, DMOD, OTHER}:
                     info.returns_if_data = DATA
             finally:
@@ -550,6 +540,16 @@ class _Analyser(ast.NodeVisitor):
         self.env[node.name] = info
 
     visit_AsyncFunctionDef = visit_FunctionDef
+
+    def _read_body(self, body) -> set:
+        """Visit a function's statements; the kinds of the values it returns."""
+        returns = set()
+        for s in body:
+            self.visit(s)
+            for r in ast.walk(s):
+                if isinstance(r, ast.Return) and r.value is not None:
+                    returns.add(self.kind(r.value))
+        return returns
 
     def visit_Lambda(self, node):
         saved_env, saved_params, saved_jac = dict(self.env), self.params, self.jac_calls_on_params
