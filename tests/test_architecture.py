@@ -195,17 +195,15 @@ print("ok")
     assert out.stdout.strip() == "ok", out.stderr
 
 
+def _spelled_outside(home, patterns):
+    """``file: pattern`` for each package module other than ``home`` whose text has a pattern."""
+    return [f"{path.relative_to(PKG)}: {s}" for path in PKG.rglob("*.py") if path.name != home
+            for s in patterns if s in path.read_text(encoding="utf-8")]
+
+
 def test_task_rows_are_written_once():
     """No module but tasks.py spells out a table of task rows such as (0, 1, 5)."""
-    offenders = []
-    for path in PKG.rglob("*.py"):
-        if path.name == "tasks.py":
-            continue
-        text = path.read_text(encoding="utf-8")
-        for spelled in ("[0, 1, 5]", "(0, 1, 5)"):
-            if spelled in text:
-                offenders.append(f"{path.relative_to(PKG)}: {spelled}")
-    assert offenders == []
+    assert _spelled_outside("tasks.py", ("[0, 1, 5]", "(0, 1, 5)")) == []
 
 
 def test_import_leaves_sys_modules_alone():
@@ -288,14 +286,7 @@ def test_every_command_finds_the_course_the_same_way(tmp_path, monkeypatch):
 
 def test_the_cell_schema_is_read_in_one_place():
     """Only course_lib/tooling/course.py reads a cell's metadata["robocourse"] directly."""
-    offenders = []
-    for path in PKG.rglob("*.py"):
-        if path.name == "course.py":
-            continue
-        text = path.read_text(encoding="utf-8")
-        for pattern in ('get("robocourse"', '["robocourse"]'):
-            if pattern in text:
-                offenders.append(f"{path.relative_to(PKG)}: {pattern}")
+    offenders = _spelled_outside("course.py", ('get("robocourse"', '["robocourse"]'))
     assert offenders == [], offenders
 
 

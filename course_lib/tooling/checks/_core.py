@@ -500,8 +500,10 @@ def part_policy_violations(part_id, sources, window):
         return [Violation(0, 1, f"a notebook this large ({len(sources)} code cells)", "opaque")]
     window = set(window)
     found = policy_violations(part_id, sources)
-    if not found:
-        return []
+    out = [v for v in found if v.cell in window or v.how == "opaque"]
+    rest = [v for v in found if v not in out]
+    if not rest:                         # nothing outside the window: no flow to follow
+        return sorted(set(out), key=lambda v: (v.cell, v.line, v.what))
     trees = []
     for src in sources:
         try:
@@ -513,8 +515,6 @@ def part_policy_violations(part_id, sources, window):
     methods = set(part.forbidden)
     mutating = _mutating_functions(trees, modules)
     effects = [[(stmt, *_effects(stmt, modules, methods, mutating)) for stmt in body] for body in trees]
-    out = [v for v in found if v.cell in window or v.how == "opaque"]
-    rest = [v for v in found if v not in out]
 
     def reaches(seeds):
         """Does what the statements at ``seeds`` ({(cell, line)}) compute reach the window?"""
@@ -532,7 +532,7 @@ def part_policy_violations(part_id, sources, window):
 
     # one pass for all of them together (the common case: nothing reaches); only then one per
     # violation, for the first few (the message names at most five)
-    if rest and reaches({(v.cell, v.line) for v in rest}):
+    if reaches({(v.cell, v.line) for v in rest}):
         for v in rest:
             if reaches({(v.cell, v.line)}):
                 out.append(v)

@@ -246,9 +246,8 @@ class _Analyser(ast.NodeVisitor):
         self.last_lambda = _Func()
         self.strings: dict[str, str | None] = {}   # names bound to a string: its text, or None if built
         self.star_data = False             # ``from sympy import *`` (or numpy's) was read
-        self.called: set[int] = set()      # lookup functions seen as the function of a call
+        self.called: set[int] = set()      # nodes seen as the function of a call
         self.bound_anywhere: set[str] = set()   # every name any cell binds (globals, except, ...)
-        self.direct_calls: set[int] = set()     # names seen as the function of a call
 
     # -- bookkeeping -----------------------------------------------------------------------
     def add(self, node, what, how):
@@ -457,7 +456,7 @@ class _Analyser(ast.NodeVisitor):
             base = t.value
             while isinstance(base, (ast.Subscript, ast.Attribute)):
                 base = base.value
-            if self.kind(base) in (DMOD, OTHER, CLMOD) or (isinstance(base, ast.Name) and base.id in ("os", "sys")):
+            if self.kind(base) in (DMOD, OTHER, CLMOD):
                 self.add(t, "a value stored into a module", "opaque")   # sp.m = cl, os.environ[k] = ...
 
     def visit_For(self, node):
@@ -613,7 +612,7 @@ class _Analyser(ast.NodeVisitor):
         elif node.id in _NAMESPACE_CALLS:
             self.add(node, f"`{node.id}()`", "opaque")
         elif isinstance(self.env.get(node.id), _Func) and self.env[node.id].jac_params \
-                and isinstance(node.ctx, ast.Load) and id(node) not in self.direct_calls:
+                and isinstance(node.ctx, ast.Load) and id(node) not in self.called:
             # a function that calls .jacobian on its parameter, handed on ([f][0](arm))
             self.add(node, sorted(self.env[node.id].jac_params)[0], "call")
         elif node.id in _LOOKUP_FUNCS and id(node) not in self.called and self.env.get(node.id) is None:
@@ -624,10 +623,7 @@ class _Analyser(ast.NodeVisitor):
     def visit_Call(self, node):
         f = node.func
         fname = f.id if isinstance(f, ast.Name) else (f.attr if isinstance(f, ast.Attribute) else "")
-        if fname in _LOOKUP_FUNCS:
-            self.called.add(id(f))            # called here, with its name argument read below
-        if isinstance(f, ast.Name):
-            self.direct_calls.add(id(f))
+        self.called.add(id(f))                # a function called here, not handed on
         if fname == "setattr" and node.args and self.kind(node.args[0]) in (DMOD, OTHER, CLMOD):
             self.add(node, "a value stored into a module", "opaque")
         if fname in _LOOKUPS:

@@ -34,7 +34,7 @@ def cell(value):
 
 def uncell(value):
     """The text :func:`cell` was given."""
-    if isinstance(value, str) and value.startswith("'") and value[1:2] and value[1] in "=+-@\t\r":
+    if isinstance(value, str) and value.startswith("'") and value[1:].startswith(_FORMULA):
         return value[1:]
     return value
 

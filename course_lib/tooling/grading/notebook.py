@@ -50,7 +50,7 @@ def load_submission(path, max_bytes=MAX_NOTEBOOK_BYTES):
         # so the file can't be swapped for a link between the check and the read
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0))
     except OSError as exc:
-        if not path.exists() and not path.is_symlink():
+        if not path.exists():
             raise InvalidSubmission("not a regular file (no such file)") from None
         raise InvalidSubmission(f"cannot read the file ({exc.strerror or exc})") from None
     with os.fdopen(fd, "rb") as fh:

@@ -89,25 +89,30 @@ _LIVE_WHAT = {
 }
 
 
+def _note(classes, title, before, nb_file, after) -> nodes.container:
+    """A note box under a widget: a bold title, text, a link to the notebook, text."""
+    box = nodes.container(classes=classes)
+    para = nodes.paragraph()
+    para += nodes.strong("", title)
+    para += nodes.Text(before)
+    ref = nodes.reference("", "", refuri=nb_file, classes=["nb-source"])
+    ref += nodes.literal(nb_file, nb_file)
+    para += ref
+    para += nodes.Text(after)
+    box += para
+    return box
+
+
 def _live_note(nb_file: str, spec=None) -> nodes.container:
     spec = spec or {}
     what = _LIVE_WHAT.get(spec.get("kind"), "its readouts and drawing follow the controls")
     if spec.get("dims") == 3:
         what += "; drag the 3D view to rotate it"
-    box = nodes.container(classes=["widget-static-note", "widget-live-note"])
-    para = nodes.paragraph()
-    para += nodes.strong("", "Live in this page. ")
-    para += nodes.Text(
-        "This explorer computes in your browser, with no Python kernel and no network: its "
-        "kinematics were generated from course_lib's DH chain into JavaScript when the notebook "
-        f"ran, so {what}. The code cells around it are as saved; to change them, open "
-    )
-    ref = nodes.reference("", "", refuri=nb_file, classes=["nb-source"])
-    ref += nodes.literal(nb_file, nb_file)
-    para += ref
-    para += nodes.Text(" in JupyterLab (robocourse lab).")
-    box += para
-    return box
+    return _note(["widget-static-note", "widget-live-note"], "Live in this page. ",
+                 "This explorer computes in your browser, with no Python kernel and no network: its "
+                 "kinematics were generated from course_lib's DH chain into JavaScript when the "
+                 f"notebook ran, so {what}. The code cells around it are as saved; to change them, "
+                 "open ", nb_file, " in JupyterLab (robocourse lab).")
 
 
 #: the anywidget class of course_lib.pictures.widgets (its ``_anywidget_id`` in the saved state)
@@ -139,20 +144,11 @@ def _explorer_views(env, docname: str) -> dict:
 
 
 def _widget_note(nb_file: str) -> nodes.container:
-    box = nodes.container(classes=["widget-static-note"])
-    para = nodes.paragraph()
-    para += nodes.strong("", "Static copy. ")
-    para += nodes.Text(
-        "These controls show the values saved when the notebook was run; moving them "
-        "here cannot recompute the plot or the numbers (there is no Python kernel in "
-        "the HTML notes). To explore, open "
-    )
-    ref = nodes.reference("", "", refuri=nb_file, classes=["nb-source"])
-    ref += nodes.literal(nb_file, nb_file)
-    para += ref
-    para += nodes.Text(" in JupyterLab (robocourse lab) and run it.")
-    box += para
-    return box
+    return _note(["widget-static-note"], "Static copy. ",
+                 "These controls show the values saved when the notebook was run; moving them "
+                 "here cannot recompute the plot or the numbers (there is no Python kernel in "
+                 "the HTML notes). To explore, open ", nb_file,
+                 " in JupyterLab (robocourse lab) and run it.")
 
 
 def _add_source_links(doctree: nodes.document, nb_file: str, live=None) -> None:
